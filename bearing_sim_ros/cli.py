@@ -1,0 +1,128 @@
+"""The ``bearing-sim`` command: run the bearing model without ROS.
+
+    bearing-sim simulate --params config/default.yaml --duration 1.0 --out run.npz
+    bearing-sim simulate --set radial_load=500 --set defect.angle_deg=1.9 --duration 0.5 \\
+        --out run.npz
+    bearing-sim params            # every parameter with unit, range and source
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from .errors import BearingSimError
+from .params_file import parse_assignment, read_parameter_files
+
+
+def load_model_parameters(files: Sequence[str], assignments: Sequence[str]):
+    """Parameter files, then ``--set`` overrides, validated into ModelParameters."""
+    from .physics.parameters import from_flat
+
+    flat: dict[str, Any] = read_parameter_files(files)
+    for text in assignments:
+        name, value = parse_assignment(text)
+        flat[name] = value
+    return from_flat(flat)
+
+
+def _simulate(args: argparse.Namespace) -> int:
+    from .physics.simulator import Chunk, Simulator
+
+    params = load_model_parameters(args.params, args.set)
+    if not (args.duration > 0 and math.isfinite(args.duration)):
+        raise BearingSimError(f"--duration must be a positive number of seconds, got "
+                              f"{args.duration}")
+    out = Path(args.out)
+    if out.suffix != ".npz":
+        out = out.with_suffix(out.suffix + ".npz")
+    if out.exists() and not args.force:
+        raise BearingSimError(f"{out} exists; choose another --out or pass --force")
+    if not out.parent.exists():
+        raise BearingSimError(f"directory {out.parent} does not exist")
+    sim = Simulator(params)
+    n_total = int(round(args.duration / params.dt))
+    chunk_steps = max(1, int(round(0.05 / params.dt)))
+    chunks, t0 = [], time.perf_counter()
+    done = 0
+    while done < n_total:
+        n = min(chunk_steps, n_total - done)
+        chunks.append(sim.step(n))
+        done += n
+    elapsed = time.perf_counter() - t0
+    c = Chunk.concatenate(chunks)
+    m = sim.model
+    arrays = {
+        "t": c.t, "housing_accel": c.housing_accel, "shaft_accel": c.shaft_accel,
+        "housing_disp": c.housing_disp, "shaft_disp": c.shaft_disp,
+        "housing_vel": c.housing_vel, "shaft_vel": c.shaft_vel,
+        "n_lz": c.n_lz, "cage_angle": c.cage_angle, "squeeze_damping": c.squeeze_damping,
+        "impact_t": c.impacts.t, "impact_ball": c.impacts.ball,
+        "impact_force": c.impacts.force, "impact_x_cmax": c.impacts.x_cmax,
+        "impact_velocity": c.impacts.velocity, "impact_duration": c.impacts.duration,
+        "params": np.array(json.dumps(params.to_flat(), sort_keys=True)),
+        "bpfo": np.array(m.kin.bpfo), "dt": np.array(params.dt),
+    }
+    try:
+        with open(out, "wb") as fh:
+            np.savez(fh, **arrays)
+    except OSError as e:
+        raise BearingSimError(f"cannot write {out}: {e.strerror}") from None
+    print(f"simulated {args.duration:g} s ({n_total} steps of {params.dt:g} s) in "
+          f"{elapsed:.2f} s: {args.duration / elapsed:.1f}x real time")
+    print(f"  speed {params.speed_rpm:g} rpm, load {params.radial_load:g} N, BPFO "
+          f"{m.kin.bpfo:.2f} Hz, defect {'at %g deg' % params.defect.angle_deg if params.defect.enabled else 'none'}")
+    print(f"  housing acceleration: rms {np.std(c.housing_accel):.4g} m/s^2, peak "
+          f"{np.max(np.abs(c.housing_accel)):.4g} m/s^2; impacts {len(c.impacts)}; "
+          f"N_LZ {int(c.n_lz.min())}..{int(c.n_lz.max())}")
+    print(f"  wrote {out}")
+    return 0
+
+
+def _params(args: argparse.Namespace) -> int:
+    from .physics.parameters import parameter_specs
+
+    for e in parameter_specs():
+        rng = e.spec.describe_range() if (e.spec.minimum is not None or e.spec.choices) else ""
+        print(f"{e.name:40s} {e.default!s:>12} {e.spec.unit:8s} {rng}")
+        print(f"{'':40s} {e.spec.description}" + (f" [{e.spec.source}]" if e.spec.source else ""))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="bearing-sim", description=__doc__.split("\n")[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    sim = sub.add_parser("simulate", help="run the model offline and write an .npz")
+    sim.add_argument("--params", action="append", default=[], metavar="FILE",
+                     help="ROS parameter YAML (bearing_sim: ros__parameters:); repeatable, "
+                          "later files override earlier ones")
+    sim.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                     help="override one parameter, e.g. --set radial_load=500")
+    sim.add_argument("--duration", type=float, required=True, help="simulated seconds")
+    sim.add_argument("--out", required=True, help="output .npz file")
+    sim.add_argument("--force", action="store_true", help="overwrite --out if it exists")
+    sim.set_defaults(func=_simulate)
+    par = sub.add_parser("params", help="list every model parameter")
+    par.set_defaults(func=_params)
+    return parser
+
+
+def main(args: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    ns = parser.parse_args(args)
+    try:
+        return ns.func(ns)
+    except BearingSimError as e:
+        print(f"bearing-sim: error: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,313 @@
+"""Compiled (numba) kernels: quasi-static load distribution and the RK4 integrator.
+
+Imports numpy and numba only. Everything arrives as plain floats and arrays in SI
+units (m, N, s, rad); :mod:`.model` derives them from the parameters.
+
+The integrated equations (Eq. 30, as read in docs/model.md) with x = x_s - x_h:
+
+    f     = F_r + K_b(t) (x - x_q(t))              bearing force on the housing
+    m_s a_s = -c_s v_s - C_e(t)(v_s - v_h) - k_s x_s - f
+    m_h a_h = -c_h v_h + C_e(t)(v_s - v_h) + f - F_r + F_imp(t)
+
+where x_q, K_b = sum K_i cos^2 psi_i (Eq. 19) and C_e = sum c_e,i cos^2 psi_i
+(Eq. 32) come from the quasi-static solution of Eq. 22 at the cage angle.
+"""
+
+from __future__ import annotations
+
+import math
+import types
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+from .defect import sink_depth
+
+
+class KernelConstants(NamedTuple):
+    """Plain constants of the compiled model (SI units)."""
+
+    n_balls: int
+    spacing: float          # phi_s = 2 pi / Z (rad)
+    radial_load: float      # F_r (N)
+    kn: float               # K_n of a ball on both raceways (N/m^1.5)
+    kn_defect: float        # K_n of a ball whose outer contact is the defect edge
+    offset: float           # p_d/2 + film thickness (m), Eq. 21
+    damping_coef: float     # C of c_e,ball = C F^p (N s/m / N^p), Eq. 32-33
+    damping_exp: float      # p
+    defect_on: int          # 1 when the defect is modelled
+    defect_entry: float     # psi_l = alpha - theta_d / 2 (rad)
+    theta_d: float          # angular span of the defect (rad)
+    sink_st: float          # sqrt(rf) * T of Eq. 29, <= 0 for an unloaded ball
+    sink_ratio: float       # (R_o + r_d)/(R_b + r_d), Eq. 24
+    sink_radius: float      # R_b + r_d, Eq. 23
+
+
+class Structure(NamedTuple):
+    """Lumped shaft and housing (Fig. 7b); the housing carries the dead load F_r."""
+
+    inv_ms: float   # 1 / m_s (1/kg): the kernels multiply, never divide
+    inv_mh: float
+    ks: float
+    cs: float
+    ch: float
+    fr: float
+
+
+TWO_PI = 2.0 * math.pi
+
+
+@njit(cache=True)
+def solve_approach(cosv, offv, knv, n, fr, x_guess):
+    """Solve Eq. 22 for the relative approach x (m) of the rings.
+
+    sum_i K_n,i [x cos psi_i - o_i]_+^1.5 cos psi_i = F_r, for the n balls given
+    by their cos psi_i, offsets o_i = p_d/2 + h_s,i + h_min (Eq. 21) and K_n,i.
+    The left side is convex and increasing in x, so Newton's method started on
+    the right of the root decreases monotonically to it; the start is the warm
+    guess if it lies right of the root, else an upper bound from the most
+    favourably placed ball carrying the whole load.
+    """
+    best = -1
+    for i in range(n):
+        if cosv[i] > 0.0 and (best < 0 or cosv[i] > cosv[best]):
+            best = i
+    c = cosv[best]
+    x_hi = (offv[best] + (fr / (knv[best] * c)) ** (2.0 / 3.0)) / c
+    x = x_hi
+    if x_guess > 0.0 and x_guess < x_hi:
+        g = -fr
+        for i in range(n):
+            d = x_guess * cosv[i] - offv[i]
+            if cosv[i] > 0.0 and d > 0.0:
+                g += knv[i] * d * math.sqrt(d) * cosv[i]
+        if g >= 0.0:
+            x = x_guess
+    for _ in range(200):
+        g = -fr
+        dg = 0.0
+        for i in range(n):
+            d = x * cosv[i] - offv[i]
+            if cosv[i] > 0.0 and d > 0.0:
+                sq = math.sqrt(d)
+                g += knv[i] * d * sq * cosv[i]
+                dg += 1.5 * knv[i] * sq * cosv[i] * cosv[i]
+        step = g / dg
+        x_new = x - step
+        if not (step > 1e-14 * x):
+            if x_new > 0.0 and step > 0.0:
+                x = x_new
+            break
+        x = x_new
+    return x
+
+
+@njit(cache=True)
+def quasi_static(psi, k, x_guess, cosv, offv, knv):
+    """Quasi-static state at cage angle ``psi`` (rad, ball 1 from the load line).
+
+    Returns (x_q (m), K_b (N/m), C_e (N s/m), N_LZ, h_s (m) and F (N) of the ball
+    in the defect, index of that ball or -1). Ball i (0-based) sits at
+    psi + i phi_s (Sec. 3.1: ball 1 moves towards ball 2's place).
+    """
+    n = k.n_balls
+    in_defect = -1
+    hs = 0.0
+    for i in range(n):
+        ang = psi + i * k.spacing
+        cosv[i] = math.cos(ang)
+        offv[i] = k.offset
+        knv[i] = k.kn
+        if k.defect_on == 1:
+            rel = (ang - k.defect_entry) % TWO_PI
+            if rel < k.theta_d:
+                in_defect = i
+                hs = sink_depth(rel, k.theta_d, k.sink_st, k.sink_ratio, k.sink_radius)
+                offv[i] = k.offset + hs
+                knv[i] = k.kn_defect
+    x = solve_approach(cosv, offv, knv, n, k.radial_load, x_guess)
+    kb = 0.0
+    ce = 0.0
+    nlz = 0
+    f_def = 0.0
+    for i in range(n):
+        d = x * cosv[i] - offv[i]
+        if cosv[i] > 0.0 and d > 0.0:
+            sq = math.sqrt(d)
+            f = knv[i] * d * sq
+            c2 = cosv[i] * cosv[i]
+            kb += 1.5 * knv[i] * sq * c2
+            ce += k.damping_coef * f ** k.damping_exp * c2
+            nlz += 1
+            if i == in_defect:
+                f_def = f
+    return x, kb, ce, nlz, hs, f_def, in_defect
+
+
+@njit(cache=True)
+def ball_loads(psi, k, cosv, offv, knv, out_force):
+    """Per-ball contact force (N) at cage angle ``psi`` into ``out_force``; returns x."""
+    x, kb, ce, nlz, hs, f_def, idx = quasi_static(psi, k, -1.0, cosv, offv, knv)
+    for i in range(k.n_balls):
+        d = x * cosv[i] - offv[i]
+        out_force[i] = knv[i] * d * math.sqrt(d) if (cosv[i] > 0.0 and d > 0.0) else 0.0
+    return x
+
+
+@njit(cache=True)
+def build_table(k, n_grid, table):
+    """Quasi-static x_q, K_b, C_e, N_LZ in the rows of ``table`` (n_grid + 1, 4) on a
+    uniform grid of cage phases over one ball spacing [0, phi_s]: at steady
+    conditions the solution repeats with phi_s."""
+    n = k.n_balls
+    cosv = np.empty(n)
+    offv = np.empty(n)
+    knv = np.empty(n)
+    h = k.spacing / n_grid
+    x = -1.0
+    for j in range(n_grid + 1):
+        x, kb, ce, nlz, hs, fd, idx = quasi_static(j * h, k, x, cosv, offv, knv)
+        table[j, 0] = x
+        table[j, 1] = kb
+        table[j, 2] = ce
+        table[j, 3] = nlz
+
+
+@njit(cache=True)
+def _deriv(xs, vs, xh, vh, xq, kb, ce, fimp, st):
+    f = st.fr + kb * ((xs - xh) - xq)
+    rel_v = vs - vh
+    a_s = (-st.cs * vs - ce * rel_v - st.ks * xs - f) * st.inv_ms
+    a_h = (-st.ch * vh + ce * rel_v + f - st.fr + fimp) * st.inv_mh
+    return a_s, a_h
+
+
+@njit(cache=True)
+def _pulse(t, p, p_t0, p_dur, p_peak):
+    """Half-sine impact force (N) at time t; p is the first pulse not yet over."""
+    n = p_t0.shape[0]
+    while p < n and t > p_t0[p] + p_dur[p]:
+        p += 1
+    if p < n and t >= p_t0[p]:
+        return p_peak[p] * math.sin(math.pi * (t - p_t0[p]) / p_dur[p]), p
+    return 0.0, p
+
+
+@njit(cache=True)
+def table_coefficients(psi, table, n_grid, k, x_guess, cosv, offv, knv):
+    """x_q, K_b, C_e (linear interpolation) and N_LZ (nearest) from the phase table."""
+    u = psi * (n_grid / k.spacing)
+    u -= n_grid * math.floor(u / n_grid)
+    j = int(u)
+    if j >= n_grid:
+        j = n_grid - 1
+    w = u - j
+    xq = table[j, 0] + w * (table[j + 1, 0] - table[j, 0])
+    kb = table[j, 1] + w * (table[j + 1, 1] - table[j, 1])
+    ce = table[j, 2] + w * (table[j + 1, 2] - table[j, 2])
+    nlz = table[j, 3] if w < 0.5 else table[j + 1, 3]
+    return xq, kb, ce, np.int64(nlz)
+
+
+@njit(cache=True)
+def direct_coefficients(psi, table, n_grid, k, x_guess, cosv, offv, knv):
+    """x_q, K_b, C_e and N_LZ from solving Eq. 22 at psi (the reference path)."""
+    xq, kb, ce, nlz, hs, fd, idx = quasi_static(psi, k, x_guess, cosv, offv, knv)
+    return xq, kb, ce, np.int64(nlz)
+
+
+def _integrate(state, n0, n_steps, dt, n_ref, psi_ref, omega_c, st, k,
+               table, n_grid, p_t0, p_dur, p_peak, full,
+              out_xs, out_vs, out_xh, out_vh, out_as, out_ah, out_nlz, out_ce):
+    """Advance ``state`` = [x_s, v_s, x_h, v_h, x_q guess] by n_steps RK4 steps of dt.
+
+    Step n (absolute index) starts at t = n dt with cage angle
+    psi_ref + omega_c dt (n - n_ref). Row i of the outputs is the state, the
+    acceleration and the quasi-static N_LZ, C_e at the start of step n0 + i;
+    displacements, velocities and C_e are written only when ``full``.
+    The global ``coefficients`` is :func:`table_coefficients` in
+    :func:`integrate_table` and :func:`direct_coefficients` (Eq. 22 solved at every
+    stage time) in :func:`integrate_direct`: one source, two compiled loops.
+    """
+    n = k.n_balls
+    cosv = np.empty(n)
+    offv = np.empty(n)
+    knv = np.empty(n)
+    xs, vs, xh, vh, xg = state[0], state[1], state[2], state[3], state[4]
+    wdt = omega_c * dt
+    half = 0.5 * dt
+    sixth = dt / 6.0
+    p = 0
+    m0 = n0 - n_ref
+    psi = psi_ref + wdt * m0
+    xq0, kb0, ce0, nlz0 = coefficients(psi, table,
+                                        n_grid, k, xg, cosv, offv, knv)
+    xg = xq0
+    for i in range(n_steps):
+        m = m0 + i
+        t = (n0 + i) * dt
+        f1, p = _pulse(t, p, p_t0, p_dur, p_peak)
+        a1s, a1h = _deriv(xs, vs, xh, vh, xq0, kb0, ce0, f1, st)
+        out_as[i] = a1s
+        out_ah[i] = a1h
+        out_nlz[i] = nlz0
+        if full:
+            out_xs[i] = xs
+            out_vs[i] = vs
+            out_xh[i] = xh
+            out_vh[i] = vh
+            out_ce[i] = ce0
+        psi_m = psi_ref + wdt * (m + 0.5)
+        xqm, kbm, cem, nlzm = coefficients(psi_m, table,
+                                            n_grid, k, xg, cosv, offv, knv)
+        xg = xqm
+        fm, p = _pulse(t + half, p, p_t0, p_dur, p_peak)
+        x2s = xs + half * vs
+        v2s = vs + half * a1s
+        x2h = xh + half * vh
+        v2h = vh + half * a1h
+        a2s, a2h = _deriv(x2s, v2s, x2h, v2h, xqm, kbm, cem, fm, st)
+        x3s = xs + half * v2s
+        v3s = vs + half * a2s
+        x3h = xh + half * v2h
+        v3h = vh + half * a2h
+        a3s, a3h = _deriv(x3s, v3s, x3h, v3h, xqm, kbm, cem, fm, st)
+        psi_e = psi_ref + wdt * (m + 1)
+        xq0, kb0, ce0, nlz0 = coefficients(psi_e, table,
+                                            n_grid, k, xg, cosv, offv, knv)
+        xg = xq0
+        fe, p = _pulse(t + dt, p, p_t0, p_dur, p_peak)
+        x4s = xs + dt * v3s
+        v4s = vs + dt * a3s
+        x4h = xh + dt * v3h
+        v4h = vh + dt * a3h
+        a4s, a4h = _deriv(x4s, v4s, x4h, v4h, xq0, kb0, ce0, fe, st)
+        xs = xs + sixth * (vs + 2.0 * v2s + 2.0 * v3s + v4s)
+        vs = vs + sixth * (a1s + 2.0 * a2s + 2.0 * a3s + a4s)
+        xh = xh + sixth * (vh + 2.0 * v2h + 2.0 * v3h + v4h)
+        vh = vh + sixth * (a1h + 2.0 * a2h + 2.0 * a3h + a4h)
+    state[0] = xs
+    state[1] = vs
+    state[2] = xh
+    state[3] = vh
+    state[4] = xg
+
+
+def _specialize(name: str, coefficients_fn):
+    """Compile ``_integrate`` with ``coefficients`` bound to ``coefficients_fn``.
+
+    A separate function object per binding keeps numba's on-disk cache valid
+    (a function passed as an argument would be recompiled in every process).
+    """
+    g = dict(globals())
+    g["coefficients"] = coefficients_fn
+    fn = types.FunctionType(_integrate.__code__, g, name, _integrate.__defaults__)
+    fn.__qualname__ = name
+    fn.__doc__ = _integrate.__doc__
+    fn.__module__ = __name__
+    return njit(cache=True)(fn)
+
+
+integrate_table = _specialize("integrate_table", table_coefficients)
+integrate_direct = _specialize("integrate_direct", direct_coefficients)

@@ -1,0 +1,344 @@
+"""Model parameters: frozen dataclasses in SI units, validated on construction.
+
+The dataclass fields are the single source of truth for every model parameter:
+their default, unit, valid range, description and the source of the default.
+The CLI and the ROS node both read them through :func:`parameter_specs`, and
+parameter files use the flat dotted names it yields (``speed_rpm``,
+``defect.length``, ``bearing.clearance``, ...).
+
+Defaults are the paper's Table 1 (SKF BB1B420204) and Table 2 (defect); values
+the paper does not give carry their own source in ``Spec.source``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any, Mapping
+
+from ..errors import DefectModelError, ParameterError, UnknownParameterError
+
+
+@dataclass(frozen=True)
+class Spec:
+    """Metadata of one parameter field."""
+
+    description: str
+    unit: str
+    minimum: float | None = None
+    maximum: float | None = None
+    source: str = ""
+    choices: tuple[str, ...] = ()
+    min_exclusive: bool = False
+
+    def describe_range(self) -> str:
+        if self.choices:
+            return "one of " + ", ".join(repr(c) for c in self.choices)
+        lo = "(" if self.min_exclusive else "["
+        unit = f" {self.unit}" if self.unit and self.unit != "1" else ""
+        return f"{lo}{self.minimum:g}, {self.maximum:g}]{unit}"
+
+
+def _p(default: Any, description: str, unit: str, lo: float | None = None,
+       hi: float | None = None, source: str = "", *, lo_open: bool = False,
+       choices: tuple[str, ...] = ()) -> Any:
+    spec = Spec(description, unit, lo, hi, source, choices, lo_open)
+    return field(default=default, metadata={"spec": spec})
+
+
+TABLE1 = "paper Table 1 (SKF BB1B420204)"
+TABLE2 = "paper Table 2"
+
+
+@dataclass(frozen=True)
+class BearingGeometry:
+    """Deep-groove ball bearing geometry (paper Table 1)."""
+
+    pitch_diameter: float = _p(32.94e-3, "Pitch diameter D_p", "m", 1e-3, 2.0, TABLE1)
+    ball_diameter: float = _p(8.7e-3, "Ball diameter d_b", "m", 1e-4, 0.5, TABLE1)
+    n_balls: int = _p(7, "Number of balls Z", "1", 3, 60, TABLE1)
+    clearance: float = _p(10e-6, "Diametral clearance p_d", "m", 0.0, 1e-3, TABLE1)
+    ball_mass: float = _p(0.0027, "Mass of one ball m_b", "kg", 1e-6, 50.0, TABLE1)
+    inner_groove_curvature: float = _p(
+        0.52, "Inner groove radius / ball diameter f_i", "1", 0.5, 0.6,
+        "not in the paper; 0.52 is the usual deep-groove value (Harris & Kotzalas, "
+        "Rolling Bearing Analysis, 5th ed., Vol. 1, Ch. 2: 0.515-0.53)", lo_open=True)
+    outer_groove_curvature: float = _p(
+        0.52, "Outer groove radius / ball diameter f_o", "1", 0.5, 0.6,
+        "not in the paper; as inner_groove_curvature", lo_open=True)
+
+
+@dataclass(frozen=True)
+class Material:
+    """Elastic constants of rings and balls (the same through-hardened steel)."""
+
+    youngs_modulus: float = _p(
+        208e9, "Young's modulus E of rings and balls", "Pa", 1e9, 1e12,
+        "not in the paper; AISI 52100 bearing steel (Harris & Kotzalas, Vol. 1, Table 5.1)")
+    poisson_ratio: float = _p(
+        0.3, "Poisson ratio nu of rings and balls", "1", 0.0, 0.5,
+        "not in the paper; AISI 52100 bearing steel (Harris & Kotzalas, Vol. 1, Table 5.1)")
+
+
+@dataclass(frozen=True)
+class Lubricant:
+    """Lubricant of the EHL film (Eq. 32-33)."""
+
+    viscosity: float = _p(
+        0.098, "Dynamic viscosity eta_0 at atmospheric pressure", "Pa s", 1e-4, 10.0,
+        "not in the paper (lithium NLGI-2 grease, Sec. 4.1); base oil of a general-purpose "
+        "lithium NLGI-2 grease, 110 mm^2/s at 40 C x 890 kg/m^3 (SKF LGMT 2 data sheet)",
+        lo_open=True)
+    pressure_viscosity: float = _p(
+        2.2e-8, "Pressure-viscosity coefficient xi", "m^2/N", 1e-9, 1e-7,
+        "not in the paper; mineral oil, Hamrock, Schmid & Jacobson, Fundamentals of Machine "
+        "Elements (1.5-2.5e-8 m^2/N)")
+
+
+@dataclass(frozen=True)
+class Defect:
+    """Localized outer-race defect (paper Table 2, Eq. 1-3)."""
+
+    enabled: bool = _p(True, "Outer-race defect present", "", source=TABLE2)
+    angle_deg: float = _p(30.0, "Angle alpha of the defect centre from the load line, "
+                          "in the direction of cage rotation", "deg", -180.0, 180.0, TABLE2)
+    length: float = _p(1e-3, "Defect length a_d (circumferential)", "m", 1e-6, 20e-3, TABLE2)
+    depth: float = _p(0.5e-3, "Defect depth h_d; must exceed the critical depth of Eq. 3",
+                      "m", 1e-7, 20e-3,
+                      "Table 2 says only > h_d,crit; 0.5 mm is the EDM depth of Sec. 4.1")
+    edge_radius: float = _p(1e-5, "Radius r_d of the rounded defect edges", "m", 1e-7, 1e-3,
+                            TABLE2)
+
+
+@dataclass(frozen=True)
+class Structure:
+    """Lumped shaft and housing of the 2-DOF model (Fig. 7b, Table 1).
+
+    Table 1's housing stiffness k_h = 1.451e10 N/m is not a parameter: the housing
+    carries the dead load F_r, and a support spring in series with a dead load
+    transmits a constant force (docs/model.md, Eq. 30).
+    """
+
+    shaft_mass: float = _p(0.375, "Mass m_s of inner ring and overhung shaft", "kg",
+                           1e-3, 1e4, TABLE1 + ": 0.210 + 0.165")
+    housing_mass: float = _p(1.335, "Mass m_h of outer ring and housing", "kg",
+                             1e-3, 1e4, TABLE1 + ": 0.445 + 0.890")
+    shaft_stiffness: float = _p(4.667e8, "Shaft stiffness k_s", "N/m", 1e3, 1e13, TABLE1)
+    shaft_damping: float = _p(24.76, "Shaft material damping c_s (Eq. 31)", "N s/m",
+                              0.0, 1e7, TABLE1)
+    housing_damping: float = _p(769.78, "Housing material damping c_h (Eq. 31)", "N s/m",
+                                0.0, 1e7, TABLE1)
+
+
+@dataclass(frozen=True)
+class Contact:
+    """Load-deflection constants of the ball contacts (Eq. 17-18)."""
+
+    calibration: str = _p(
+        "hertz", "Where the load-deflection constants come from: 'hertz' computes them "
+        "from geometry and material (Eq. 18); 'paper' uses the constants calibrated to "
+        "Fig. 10c and Fig. 14 (docs/validation.md)", "", choices=("hertz", "paper"))
+    load_deflection_constant: float = _p(
+        0.0, "Override of K_n of a ball between both races (inner and outer contact in "
+        "series); 0 keeps the calibration's value", "N/m^1.5", 0.0, 1e14)
+    edge_load_deflection_constant: float = _p(
+        0.0, "Override of K_n of the ball on the rounded defect edge (Eq. 10, 16); "
+        "0 keeps the calibration's value", "N/m^1.5", 0.0, 1e14)
+
+
+@dataclass(frozen=True)
+class ModelParameters:
+    """Every input of the physics model. Construct, then it is valid."""
+
+    speed_rpm: float = _p(1500.0, "Shaft (inner ring) speed N_s", "rpm", 0.0, 20000.0,
+                          TABLE1, lo_open=True)
+    radial_load: float = _p(100.0, "Radial load F_r on the housing", "N", 0.0, 1e6,
+                            TABLE1, lo_open=True)
+    dt: float = _p(5e-7, "RK4 time step", "s", 1e-9, 5e-7, "paper Sec. 3")
+    bearing: BearingGeometry = field(default_factory=BearingGeometry)
+    material: Material = field(default_factory=Material)
+    lubricant: Lubricant = field(default_factory=Lubricant)
+    defect: Defect = field(default_factory=Defect)
+    structure: Structure = field(default_factory=Structure)
+    contact: Contact = field(default_factory=Contact)
+
+    def __post_init__(self) -> None:
+        for spec_entry in parameter_specs(type(self)):
+            _check_range(spec_entry, get_flat(self, spec_entry.name))
+        _check_consistency(self)
+
+    # -- flat-name access -------------------------------------------------
+    def to_flat(self) -> dict[str, Any]:
+        """All parameters as ``{dotted_name: value}``."""
+        return {s.name: get_flat(self, s.name) for s in parameter_specs(type(self))}
+
+    def with_updates(self, updates: Mapping[str, Any]) -> "ModelParameters":
+        """A new validated instance with the given flat names changed."""
+        flat = self.to_flat()
+        for name, value in updates.items():
+            if name not in flat:
+                raise UnknownParameterError(name, sorted(flat))
+            flat[name] = value
+        return from_flat(flat, cls=type(self))
+
+
+@dataclass(frozen=True)
+class ParameterEntry:
+    """One parameter as seen from outside: flat name, default, type and spec."""
+
+    name: str
+    default: Any
+    type: type
+    spec: Spec
+
+
+_TYPES = {"float": float, "int": int, "bool": bool, "str": str}
+
+
+def parameter_specs(cls: type = ModelParameters, prefix: str = "") -> list[ParameterEntry]:
+    """Every leaf parameter of ``cls``, depth first, with dotted names."""
+    out: list[ParameterEntry] = []
+    for f in dataclasses.fields(cls):
+        if "spec" in f.metadata:
+            typ = _TYPES[f.type] if isinstance(f.type, str) else f.type
+            out.append(ParameterEntry(prefix + f.name, f.default, typ, f.metadata["spec"]))
+        else:
+            sub = f.default_factory  # type: ignore[misc]
+            out.extend(parameter_specs(sub, prefix + f.name + "."))
+    return out
+
+
+def get_flat(obj: Any, name: str) -> Any:
+    for part in name.split("."):
+        obj = getattr(obj, part)
+    return obj
+
+
+def coerce(entry: ParameterEntry, value: Any) -> Any:
+    """Convert ``value`` to the entry's type, or raise a ParameterError."""
+    typ = entry.type
+    if typ is bool:
+        if isinstance(value, bool):
+            return value
+        if isinstance(value, str) and value.lower() in ("true", "false", "1", "0", "yes", "no"):
+            return value.lower() in ("true", "1", "yes")
+        if isinstance(value, int) and value in (0, 1):
+            return bool(value)
+        raise ParameterError(entry.name, value, "true or false")
+    if typ is str:
+        if not isinstance(value, str):
+            raise ParameterError(entry.name, value, entry.spec.describe_range())
+        return value
+    if isinstance(value, bool):
+        raise ParameterError(entry.name, value, f"a number in {entry.spec.describe_range()}")
+    try:
+        if typ is int:
+            f = float(value)
+            if not f.is_integer():
+                raise ValueError
+            return int(f)
+        return float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(entry.name, value,
+                             f"a number in {entry.spec.describe_range()}") from None
+
+
+def from_flat(values: Mapping[str, Any], cls: type = ModelParameters) -> ModelParameters:
+    """Build a validated instance from ``{dotted_name: value}``; missing names keep defaults."""
+    entries = {e.name: e for e in parameter_specs(cls)}
+    for name in values:
+        if name not in entries:
+            raise UnknownParameterError(name, sorted(entries))
+    return _build(cls, "", {k: coerce(entries[k], v) for k, v in values.items()})
+
+
+def _build(cls: type, prefix: str, values: Mapping[str, Any]) -> Any:
+    kwargs: dict[str, Any] = {}
+    for f in dataclasses.fields(cls):
+        name = prefix + f.name
+        if "spec" in f.metadata:
+            if name in values:
+                kwargs[f.name] = values[name]
+        else:
+            sub = _build_group(f.default_factory, name + ".", values)  # type: ignore[misc]
+            kwargs[f.name] = sub
+    return cls(**kwargs)
+
+
+def _build_group(cls: type, prefix: str, values: Mapping[str, Any]) -> Any:
+    kwargs = {f.name: values[prefix + f.name] for f in dataclasses.fields(cls)
+              if prefix + f.name in values}
+    return cls(**kwargs)
+
+
+def _check_range(entry: ParameterEntry, value: Any) -> None:
+    spec = entry.spec
+    expected = entry.type
+    if expected is float and isinstance(value, int) and not isinstance(value, bool):
+        value = float(value)
+    if not isinstance(value, expected) or (expected is not bool and isinstance(value, bool)):
+        raise ParameterError(entry.name, value, f"a value of type {expected.__name__}")
+    if spec.choices:
+        if value not in spec.choices:
+            raise ParameterError(entry.name, value, spec.describe_range())
+        return
+    if spec.minimum is None or isinstance(value, bool):
+        return
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ParameterError(entry.name, value, spec.describe_range())
+    too_low = value <= spec.minimum if spec.min_exclusive else value < spec.minimum
+    if too_low or value > spec.maximum:
+        raise ParameterError(entry.name, value, spec.describe_range())
+
+
+def critical_depth(ball_diameter: float, length: float, edge_radius: float) -> float:
+    """Critical defect depth h_d,crit (m): the ball's maximum sink, Eq. 1-3 and Eq. 23.
+
+    Eq. 3 writes R_b (1 - cos eta_s); the sink of Eq. 23 at its deepest point is
+    (R_b + r_d)(1 - cos eta_s). The larger of the two is used so that a valid
+    depth is never reached by the sink.
+    """
+    rb = ball_diameter / 2.0
+    s = (length / 2.0 + edge_radius) / (rb + edge_radius)
+    if s >= 1.0:
+        return math.inf
+    eta = math.asin(s)
+    return (rb + edge_radius) * (1.0 - math.cos(eta))
+
+
+def _check_consistency(p: ModelParameters) -> None:
+    b = p.bearing
+    if b.ball_diameter >= b.pitch_diameter / 2.0:
+        raise ParameterError(
+            "bearing.ball_diameter", b.ball_diameter,
+            f"< pitch_diameter / 2 = {b.pitch_diameter / 2:g} m",
+            "the inner race radius D_p/2 - d_b/2 would not exceed the ball radius")
+    spacing = b.pitch_diameter * math.sin(math.pi / b.n_balls)
+    if b.ball_diameter >= spacing:
+        raise ParameterError(
+            "bearing.n_balls", b.n_balls,
+            f"small enough that balls of {b.ball_diameter:g} m fit on the pitch circle "
+            f"(chord {spacing:g} m)", "neighbouring balls would overlap")
+    d = p.defect
+    if not d.enabled:
+        return
+    rb = b.ball_diameter / 2.0
+    if d.length / 2.0 + d.edge_radius >= rb + d.edge_radius:
+        raise DefectModelError(
+            "defect.length", d.length, f"< ball diameter {b.ball_diameter:g} m",
+            "Eq. 1 has no solution: the ball would fall into the defect")
+    r_o = b.pitch_diameter / 2.0 + rb
+    theta_d = 2.0 * math.asin((d.length / 2.0 + d.edge_radius) / (r_o + d.edge_radius))
+    phi_s = 2.0 * math.pi / b.n_balls
+    if theta_d >= phi_s:
+        raise DefectModelError(
+            "defect.length", d.length,
+            f"an angular span below the ball spacing {math.degrees(phi_s):.2f} deg",
+            "two balls would be in the defect at once")
+    h_crit = critical_depth(b.ball_diameter, d.length, d.edge_radius)
+    if d.depth <= h_crit:
+        raise DefectModelError(
+            "defect.depth", d.depth, f"> critical depth {h_crit:.4g} m (Eq. 3)",
+            "the ball would touch the defect bottom: the multi-impact regime of Sec. 2.1.2, "
+            "which the paper does not model")

@@ -1,0 +1,33 @@
+"""ament_python package: `colcon build` in a Jazzy workspace, or `pip install .`."""
+
+from glob import glob
+
+from setuptools import find_packages, setup
+
+PACKAGE = "bearing_sim_ros"
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(exclude=["tests", "tests.*"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
+        (f"share/{PACKAGE}", ["package.xml"]),
+        (f"share/{PACKAGE}/config", glob("config/*.yaml")),
+    ],
+    python_requires=">=3.10",
+    # Versions are pinned in requirements.txt (the one place); these are the names.
+    install_requires=["numpy", "scipy", "numba", "pyyaml"],
+    extras_require={"recorder": ["mcap"], "figures": ["matplotlib"], "test": ["pytest"]},
+    zip_safe=True,
+    maintainer="bearing_sim_ros developers",
+    maintainer_email="bearing-sim@example.com",
+    description="Virtual accelerometer for a ball bearing with a localized outer-race defect",
+    license="Apache-2.0",
+    tests_require=["pytest"],
+    entry_points={
+        "console_scripts": [
+            "bearing-sim = bearing_sim_ros.cli:main",
+        ],
+    },
+)

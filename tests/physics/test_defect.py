@@ -1,0 +1,94 @@
+"""Defect geometry (Eq. 1-3), ball sink (Eq. 23-29) and impact (Eq. 9-16, Fig. 14)."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from bearing_sim_ros.physics.defect import defect_geometry, sink_depth
+from bearing_sim_ros.physics.model import PAPER_KN_EDGE, derive
+from bearing_sim_ros.physics.parameters import ModelParameters, critical_depth
+
+RB, RO = 4.35e-3, (32.94e-3 + 8.7e-3) / 2
+
+
+def test_eq1_eq3_geometry():
+    g = defect_geometry(8.7e-3, RO, 1e-3, 1e-5)
+    # Eq. 1: sin eta_s = (a_d/2 + r_d) / (R_b + r_d)
+    assert math.sin(g.eta) == pytest.approx(0.51e-3 / 4.36e-3, rel=1e-12)
+    # at the centre Eq. 24 gives beta = eta: (R_o + r_d) sin(theta_d/2) = a_d/2 + r_d
+    assert g.sink_ratio * math.sin(g.theta_d / 2) == pytest.approx(math.sin(g.eta), rel=1e-12)
+    # Eq. 3 critical depth, R_b (1 - cos eta) ~ 29.9 um; Eq. 23 adds r_d
+    assert RB * (1 - math.cos(g.eta)) == pytest.approx(29.87e-6, rel=1e-3)
+    assert critical_depth(8.7e-3, 1e-3, 1e-5) == pytest.approx(g.max_sink, rel=1e-12)
+
+
+def test_sink_profile_eq23_29():
+    g = defect_geometry(8.7e-3, RO, 1e-3, 1e-5)
+    s_t = 8.0
+    rel = np.linspace(0, g.theta_d * 0.999999, 2001)
+    h = np.array([sink_depth(r, g.theta_d, s_t, g.sink_ratio, g.sink_radius) for r in rel])
+    assert h[0] == 0.0 and np.all(h >= 0)
+    # deepest at the centre, equal to (R_b + r_d)(1 - cos eta)
+    i_max = int(np.argmax(h))
+    assert rel[i_max] == pytest.approx(g.theta_d / 2, abs=g.theta_d / 1000)
+    assert h.max() == pytest.approx(g.max_sink, rel=1e-4)
+    # Eq. 29: the entry half follows sinh(s t)/sinh(s T); at t = T/2 theta is far below half
+    half = sink_depth(g.theta_d / 4, g.theta_d, s_t, g.sink_ratio, g.sink_radius)
+    theta = g.theta_d / 2 * math.sinh(s_t / 2) / math.sinh(s_t)
+    beta = math.asin(g.sink_ratio * math.sin(theta))
+    assert half == pytest.approx((1 - math.cos(beta)) * g.sink_radius, rel=1e-10)
+    # exit half is geometric and monotone; outside the defect nothing
+    assert np.all(np.diff(h[i_max + 1:]) <= 0)
+    assert sink_depth(g.theta_d, g.theta_d, s_t, g.sink_ratio, g.sink_radius) == 0.0
+    # an unloaded ball (s_t = 0) does not follow the defect (docs/model.md)
+    assert sink_depth(g.theta_d / 2, g.theta_d, 0.0, g.sink_ratio, g.sink_radius) == 0.0
+
+
+def _impact(**upd):
+    return derive(ModelParameters().with_updates(upd)).impact
+
+
+def test_eq16_root_and_eq15_energy():
+    imp = _impact(radial_load=1000.0)
+    m = derive(ModelParameters().with_updates({"radial_load": 1000.0}))
+    eta, mb = m.geometry.eta, 0.0027
+    a = 10 * imp.contact_force * math.cos(eta) / (7 * mb)
+    b = 4 * m.kn_edge / (7 * mb)
+    residual = imp.velocity ** 2 + a * imp.x_cmax - b * imp.x_cmax ** 2.5
+    assert abs(residual) < 1e-9 * imp.velocity ** 2
+    assert imp.force == pytest.approx(m.kn_edge * imp.x_cmax ** 1.5, rel=1e-12)
+    # Eq. 10 integrated as an ODE reaches x_c,max when the velocity vanishes, at t_c
+    def rhs(t, y):
+        return [y[1], (imp.contact_force * math.cos(eta) - m.kn_edge * max(y[0], 0) ** 1.5)
+                / (1.4 * mb)]
+
+    stop = lambda t, y: y[1]  # noqa: E731
+    stop.terminal, stop.direction = True, -1
+    sol = solve_ivp(rhs, (0, 1e-3), [0.0, imp.velocity], events=stop, rtol=1e-11, atol=1e-16,
+                    max_step=1e-7)
+    assert sol.y_events[0][0][0] == pytest.approx(imp.x_cmax, rel=1e-6)
+    assert sol.t_events[0][0] == pytest.approx(imp.duration / 2, rel=1e-4)
+
+
+def test_fig14_paper_calibration():
+    # Fig. 14 (1500 rpm, 1000 N): striking velocity 0.6821 m/s, x_c,max = 7.173 um.
+    # x_c,max is the calibration target of PAPER_KN_EDGE (tolerance: its 4-digit rounding);
+    # v_0 follows from Eq. 9-14 with this model's F_co and is 7.4 % high (docs/validation.md).
+    imp = _impact(radial_load=1000.0, **{"contact.calibration": "paper"})
+    assert imp.x_cmax == pytest.approx(7.173e-6, rel=2e-4)
+    assert imp.velocity == pytest.approx(0.6821, rel=0.10)
+    assert PAPER_KN_EDGE > 0
+
+
+def test_impact_grows_with_load_on_the_ball():
+    low = _impact(**{"defect.angle_deg": 30.0})
+    high = _impact(**{"defect.angle_deg": 1.9})  # Fig. 19: one ball carries the load
+    assert high.contact_force > low.contact_force
+    assert high.velocity > low.velocity and high.force > low.force
+
+
+def test_defect_outside_load_zone_has_no_impact():
+    imp = _impact(**{"defect.angle_deg": 180.0})
+    assert imp.contact_force == 0.0

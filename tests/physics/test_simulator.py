@@ -1,0 +1,152 @@
+"""Simulator: exact continuation, determinism, fast path = direct path, convergence,
+runtime changes and impact timing (Fig. 16)."""
+
+import numpy as np
+import pytest
+
+from bearing_sim_ros.errors import ParameterError
+from bearing_sim_ros.physics.kinematics import kinematics
+from bearing_sim_ros.physics.parameters import ModelParameters
+from bearing_sim_ros.physics.simulator import ARRAYS, Chunk, Simulator
+
+DEFAULT = ModelParameters()
+HEALTHY = DEFAULT.with_updates({"defect.enabled": False})
+
+
+def assert_chunks_equal(a: Chunk, b: Chunk) -> None:
+    assert a.step0 == b.step0 and len(a) == len(b)
+    for name in ARRAYS:
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
+    for name in ("t", "ball", "force", "x_cmax", "velocity", "duration"):
+        np.testing.assert_array_equal(getattr(a.impacts, name), getattr(b.impacts, name))
+
+
+def test_one_second_in_one_chunk_equals_1000_chunks():
+    whole = Simulator(DEFAULT).advance(1.0)
+    sim = Simulator(DEFAULT)
+    parts = Chunk.concatenate([sim.advance(1e-3) for _ in range(1000)])
+    assert len(whole) == 2_000_000 and len(whole.impacts) == 64
+    assert_chunks_equal(whole, parts)
+
+
+def test_irregular_chunks_equal_too():
+    rng = np.random.default_rng(3)
+    sizes = rng.integers(1, 9000, size=40)
+    whole = Simulator(DEFAULT).step(int(sizes.sum()))
+    sim = Simulator(DEFAULT)
+    assert_chunks_equal(whole, Chunk.concatenate([sim.step(int(n)) for n in sizes]))
+
+
+def test_deterministic():
+    a = Simulator(DEFAULT).advance(0.03)
+    b = Simulator(DEFAULT).advance(0.03)
+    assert_chunks_equal(a, b)
+
+
+def _rel_rms(a, b):
+    return float(np.sqrt(np.mean((a - b) ** 2)) / np.std(a))
+
+
+def test_table_path_equals_direct_solve_healthy():
+    # the table only interpolates Eq. 22's solution between phases dt/2 apart
+    a = Simulator(HEALTHY).advance(0.04)
+    d = Simulator(HEALTHY, method="direct").advance(0.04)
+    assert _rel_rms(d.housing_accel, a.housing_accel) < 1e-4
+    assert _rel_rms(d.shaft_accel, a.shaft_accel) < 1e-3
+    np.testing.assert_array_equal(a.n_lz, d.n_lz)
+    np.testing.assert_allclose(a.housing_disp, d.housing_disp, rtol=0, atol=1e-13)
+
+
+def test_table_path_equals_direct_solve_defective():
+    # the defect edge changes K_n in a step: interpolation smears it over one grid
+    # cell, which is the same size as the time-step error (see dt halving below)
+    a = Simulator(DEFAULT).advance(0.04)
+    d = Simulator(DEFAULT, method="direct").advance(0.04)
+    assert _rel_rms(d.housing_accel, a.housing_accel) < 1e-2
+    assert _rel_rms(d.shaft_accel, a.shaft_accel) < 5e-2
+    changes = np.flatnonzero(np.diff(d.n_lz.astype(int)))
+    for i in np.flatnonzero(a.n_lz != d.n_lz):
+        assert np.min(np.abs(changes - i)) <= 1  # only at a switch, within one step
+    np.testing.assert_array_equal(a.impacts.t, d.impacts.t)
+
+
+@pytest.mark.parametrize("params,tol", [(HEALTHY, 1e-4), (DEFAULT, 1e-2)])
+def test_halving_dt_changes_nothing(params, tol):
+    a = Simulator(params).advance(0.04)
+    b = Simulator(params.with_updates({"dt": 2.5e-7})).advance(0.04)
+    assert _rel_rms(a.housing_accel, b.housing_accel[::2][: len(a)]) < tol
+
+
+def test_starts_at_quasi_static_equilibrium():
+    c = Simulator(HEALTHY).advance(0.002)
+    # no start-up transient: the accelerations stay at the varying-compliance level
+    assert np.abs(c.housing_accel).max() < 1.0
+    assert c.shaft_disp[0] == pytest.approx(-100.0 / DEFAULT.structure.shaft_stiffness)
+
+
+def test_runtime_change_keeps_state_continuous():
+    sim = Simulator(DEFAULT)
+    sim.advance(0.02)
+    before = sim.state
+    sim.update({"radial_load": 500.0, "speed_rpm": 1800.0})
+    np.testing.assert_array_equal(sim.state, before)
+    c = sim.advance(0.001)
+    assert c.housing_disp[0] == before[2] and c.shaft_vel[0] == before[1]
+    # cage angle continues without a jump at the new speed
+    w = kinematics(1800.0, 32.94e-3, 8.7e-3, 7).cage_speed
+    assert c.cage_angle[1] - c.cage_angle[0] == pytest.approx(w * 5e-7, rel=1e-9)
+
+
+def test_bad_runtime_change_changes_nothing():
+    sim = Simulator(DEFAULT)
+    sim.advance(0.005)
+    params, state = sim.params, sim.state
+    with pytest.raises(ParameterError, match="radial_load"):
+        sim.update({"radial_load": -1.0})
+    with pytest.raises(ParameterError, match="dt"):
+        sim.update({"dt": 2.5e-7})
+    assert sim.params == params
+    np.testing.assert_array_equal(sim.state, state)
+    ref = Simulator(DEFAULT)
+    ref.advance(0.005)
+    assert_chunks_equal(sim.advance(0.002), ref.advance(0.002))
+
+
+def test_defect_onset_mid_run():
+    sim = Simulator(HEALTHY)
+    assert len(sim.advance(0.05).impacts) == 0
+    sim.update({"defect.enabled": True})
+    assert len(sim.advance(0.05).impacts) == 3  # 0.05 s x BPFO 64.4 Hz
+
+
+def test_impacts_repeat_at_bpfo():
+    c = Simulator(DEFAULT).advance(0.5)
+    period = kinematics(1500.0, 32.94e-3, 8.7e-3, 7).ball_pass_period
+    np.testing.assert_allclose(np.diff(c.impacts.t), period, rtol=1e-9)
+    # each ball in turn: 7, 6, 5, ... (ball 1 starts on the load line, defect ahead)
+    assert list(c.impacts.ball[:8]) == [1, 7, 6, 5, 4, 3, 2, 1]
+
+
+def test_fig16_event_times_paper_calibration():
+    # Fig. 16 (100 N, 1500 rpm, defect at 30 deg): N_LZ rises 1 -> 2 at t = 0.0517 s,
+    # a ball enters the defect at 0.0552 s and strikes its trailing edge at 0.0556 s.
+    p = DEFAULT.with_updates({"contact.calibration": "paper"})
+    sim = Simulator(p)
+    c = sim.advance(0.06)
+    t, n = c.t, c.n_lz.astype(int)
+    rises = t[1:][(np.diff(n) > 0)]
+    assert np.min(np.abs(rises - 0.0517)) < 1e-4
+    m = sim.model
+    entry = (m.defect_center - m.geometry.theta_d / 2 + 3 * m.spacing) / m.kin.cage_speed
+    assert entry == pytest.approx(0.0552, abs=1e-4)
+    # the defect ball unloads while it sinks: N_LZ drops 2 -> 1 between entry and impact
+    window = (t > entry) & (t < 0.0557)
+    assert n[window].min() == 1
+    assert np.any(np.abs(c.impacts.t - 0.0556) < 1e-4)
+
+
+def test_record_accel_only_matches_full():
+    full = Simulator(DEFAULT).advance(0.01)
+    lean = Simulator(DEFAULT, record="accel").advance(0.01)
+    np.testing.assert_array_equal(full.housing_accel, lean.housing_accel)
+    assert lean.housing_disp is None and lean.squeeze_damping is None
