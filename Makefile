@@ -6,7 +6,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 PIP    := $(VENV)/bin/pip --disable-pip-version-check -q
 STAMP  := $(VENV)/.installed
-DURATION ?= 2.0
+DURATION ?= 0.5
 SCENARIO ?= config/default.yaml
 
 .PHONY: venv run test bench clean

@@ -175,11 +175,30 @@ def build_table(k, n_grid, table):
 
 
 @njit(cache=True)
-def _deriv(xs, vs, xh, vh, xq, kb, ce, fimp, st):
-    f = st.fr + kb * ((xs - xh) - xq)
-    rel_v = vs - vh
-    a_s = (-st.cs * vs - ce * rel_v - st.ks * xs - f) * st.inv_ms
-    a_h = (-st.ch * vh + ce * rel_v + f - st.fr + fimp) * st.inv_mh
+def _rows(xq, kb, ce, fimp, st):
+    """The equations of motion as a_s = s . y + s0, a_h = h . y + h0, y = (x_s, v_s, x_h, v_h).
+
+    The rows depend on the coefficients only, so they are computed off the
+    integrator's critical path; the RK4 stages are then short dot products.
+    """
+    ims, imh = st.inv_ms, st.inv_mh
+    s1 = -(st.ks + kb) * ims
+    s2 = -(st.cs + ce) * ims
+    s3 = kb * ims
+    s4 = ce * ims
+    s0 = (kb * xq - st.fr) * ims
+    h1 = kb * imh
+    h2 = ce * imh
+    h3 = -kb * imh
+    h4 = -(st.ch + ce) * imh
+    h0 = (fimp - kb * xq) * imh
+    return s0, s1, s2, s3, s4, h0, h1, h2, h3, h4
+
+
+@njit(cache=True)
+def _accel(r, xs, vs, xh, vh):
+    a_s = (r[1] * xs + r[2] * vs) + (r[3] * xh + r[4] * vh) + r[0]
+    a_h = (r[6] * xs + r[7] * vs) + (r[8] * xh + r[9] * vh) + r[5]
     return a_s, a_h
 
 
@@ -187,6 +206,8 @@ def _deriv(xs, vs, xh, vh, xq, kb, ce, fimp, st):
 def _pulse(t, p, p_t0, p_dur, p_peak):
     """Half-sine impact force (N) at time t; p is the first pulse not yet over."""
     n = p_t0.shape[0]
+    if p >= n or t < p_t0[p]:
+        return 0.0, p
     while p < n and t > p_t0[p] + p_dur[p]:
         p += 1
     if p < n and t >= p_t0[p]:
@@ -198,15 +219,19 @@ def _pulse(t, p, p_t0, p_dur, p_peak):
 def table_coefficients(psi, table, n_grid, k, x_guess, cosv, offv, knv):
     """x_q, K_b, C_e (linear interpolation) and N_LZ (nearest) from the phase table."""
     u = psi * (n_grid / k.spacing)
-    u -= n_grid * math.floor(u / n_grid)
+    u -= n_grid * math.floor(u * (1.0 / n_grid))
     j = int(u)
-    if j >= n_grid:
+    if j >= n_grid:  # u rounded up to n_grid
         j = n_grid - 1
+    elif j < 0:
+        j = 0
     w = u - j
-    xq = table[j, 0] + w * (table[j + 1, 0] - table[j, 0])
-    kb = table[j, 1] + w * (table[j + 1, 1] - table[j, 1])
-    ce = table[j, 2] + w * (table[j + 1, 2] - table[j, 2])
-    nlz = table[j, 3] if w < 0.5 else table[j + 1, 3]
+    a = table[j]
+    b = table[j + 1]
+    xq = a[0] + w * (b[0] - a[0])
+    kb = a[1] + w * (b[1] - a[1])
+    ce = a[2] + w * (b[2] - a[2])
+    nlz = a[3] if w < 0.5 else b[3]
     return xq, kb, ce, np.int64(nlz)
 
 
@@ -217,76 +242,90 @@ def direct_coefficients(psi, table, n_grid, k, x_guess, cosv, offv, knv):
     return xq, kb, ce, np.int64(nlz)
 
 
+BLOCK = 2048  # steps per block: coefficients of a block are filled before it is integrated
+
+
 def _integrate(state, n0, n_steps, dt, n_ref, psi_ref, omega_c, st, k,
                table, n_grid, p_t0, p_dur, p_peak, full,
-              out_xs, out_vs, out_xh, out_vh, out_as, out_ah, out_nlz, out_ce):
+               out_xs, out_vs, out_xh, out_vh, out_as, out_ah, out_nlz, out_ce):
     """Advance ``state`` = [x_s, v_s, x_h, v_h, x_q guess] by n_steps RK4 steps of dt.
 
     Step n (absolute index) starts at t = n dt with cage angle
     psi_ref + omega_c dt (n - n_ref). Row i of the outputs is the state, the
     acceleration and the quasi-static N_LZ, C_e at the start of step n0 + i;
     displacements, velocities and C_e are written only when ``full``.
+
     The global ``coefficients`` is :func:`table_coefficients` in
     :func:`integrate_table` and :func:`direct_coefficients` (Eq. 22 solved at every
-    stage time) in :func:`integrate_direct`: one source, two compiled loops.
+    stage time) in :func:`integrate_direct`: one source, two compiled loops. The
+    coefficients of a block of steps (at every half step) are evaluated first, so
+    that the latency-bound RK4 recurrence runs apart from the lookups.
     """
     n = k.n_balls
     cosv = np.empty(n)
     offv = np.empty(n)
     knv = np.empty(n)
+    cx = np.empty(2 * BLOCK + 1)
+    ckb = np.empty(2 * BLOCK + 1)
+    cce = np.empty(2 * BLOCK + 1)
+    cnlz = np.empty(2 * BLOCK + 1, dtype=np.int64)
     xs, vs, xh, vh, xg = state[0], state[1], state[2], state[3], state[4]
-    wdt = omega_c * dt
+    half_w = 0.5 * omega_c * dt
     half = 0.5 * dt
     sixth = dt / 6.0
     p = 0
-    m0 = n0 - n_ref
-    psi = psi_ref + wdt * m0
-    xq0, kb0, ce0, nlz0 = coefficients(psi, table,
-                                        n_grid, k, xg, cosv, offv, knv)
-    xg = xq0
-    for i in range(n_steps):
-        m = m0 + i
-        t = (n0 + i) * dt
-        f1, p = _pulse(t, p, p_t0, p_dur, p_peak)
-        a1s, a1h = _deriv(xs, vs, xh, vh, xq0, kb0, ce0, f1, st)
-        out_as[i] = a1s
-        out_ah[i] = a1h
-        out_nlz[i] = nlz0
-        if full:
-            out_xs[i] = xs
-            out_vs[i] = vs
-            out_xh[i] = xh
-            out_vh[i] = vh
-            out_ce[i] = ce0
-        psi_m = psi_ref + wdt * (m + 0.5)
-        xqm, kbm, cem, nlzm = coefficients(psi_m, table,
-                                            n_grid, k, xg, cosv, offv, knv)
-        xg = xqm
-        fm, p = _pulse(t + half, p, p_t0, p_dur, p_peak)
-        x2s = xs + half * vs
-        v2s = vs + half * a1s
-        x2h = xh + half * vh
-        v2h = vh + half * a1h
-        a2s, a2h = _deriv(x2s, v2s, x2h, v2h, xqm, kbm, cem, fm, st)
-        x3s = xs + half * v2s
-        v3s = vs + half * a2s
-        x3h = xh + half * v2h
-        v3h = vh + half * a2h
-        a3s, a3h = _deriv(x3s, v3s, x3h, v3h, xqm, kbm, cem, fm, st)
-        psi_e = psi_ref + wdt * (m + 1)
-        xq0, kb0, ce0, nlz0 = coefficients(psi_e, table,
-                                            n_grid, k, xg, cosv, offv, knv)
-        xg = xq0
-        fe, p = _pulse(t + dt, p, p_t0, p_dur, p_peak)
-        x4s = xs + dt * v3s
-        v4s = vs + dt * a3s
-        x4h = xh + dt * v3h
-        v4h = vh + dt * a3h
-        a4s, a4h = _deriv(x4s, v4s, x4h, v4h, xq0, kb0, ce0, fe, st)
-        xs = xs + sixth * (vs + 2.0 * v2s + 2.0 * v3s + v4s)
-        vs = vs + sixth * (a1s + 2.0 * a2s + 2.0 * a3s + a4s)
-        xh = xh + sixth * (vh + 2.0 * v2h + 2.0 * v3h + v4h)
-        vh = vh + sixth * (a1h + 2.0 * a2h + 2.0 * a3h + a4h)
+    base = 2 * (n0 - n_ref)  # half steps since the reference
+    done = 0
+    while done < n_steps:
+        nb = min(BLOCK, n_steps - done)
+        for j in range(2 * nb + 1):
+            psi = psi_ref + half_w * (base + 2 * done + j)
+            xq, kb, ce, nlz = coefficients(psi, table, n_grid, k, xg, cosv, offv, knv)
+            xg = xq
+            cx[j] = xq
+            ckb[j] = kb
+            cce[j] = ce
+            cnlz[j] = nlz
+        t_blk = (n0 + done) * dt
+        f1, p = _pulse(t_blk, p, p_t0, p_dur, p_peak)
+        r1 = _rows(cx[0], ckb[0], cce[0], f1, st)
+        for b in range(nb):
+            i = done + b
+            t = (n0 + i) * dt
+            a1s, a1h = _accel(r1, xs, vs, xh, vh)
+            out_as[i] = a1s
+            out_ah[i] = a1h
+            out_nlz[i] = cnlz[2 * b]
+            if full:
+                out_xs[i] = xs
+                out_vs[i] = vs
+                out_xh[i] = xh
+                out_vh[i] = vh
+                out_ce[i] = cce[2 * b]
+            fm, p = _pulse(t + half, p, p_t0, p_dur, p_peak)
+            rm = _rows(cx[2 * b + 1], ckb[2 * b + 1], cce[2 * b + 1], fm, st)
+            x2s = xs + half * vs
+            v2s = vs + half * a1s
+            x2h = xh + half * vh
+            v2h = vh + half * a1h
+            a2s, a2h = _accel(rm, x2s, v2s, x2h, v2h)
+            x3s = xs + half * v2s
+            v3s = vs + half * a2s
+            x3h = xh + half * v2h
+            v3h = vh + half * a2h
+            a3s, a3h = _accel(rm, x3s, v3s, x3h, v3h)
+            fe, p = _pulse((n0 + i + 1) * dt, p, p_t0, p_dur, p_peak)  # = next step's t
+            r1 = _rows(cx[2 * b + 2], ckb[2 * b + 2], cce[2 * b + 2], fe, st)  # next k1 too
+            x4s = xs + dt * v3s
+            v4s = vs + dt * a3s
+            x4h = xh + dt * v3h
+            v4h = vh + dt * a3h
+            a4s, a4h = _accel(r1, x4s, v4s, x4h, v4h)
+            xs = xs + sixth * (vs + 2.0 * v2s + 2.0 * v3s + v4s)
+            vs = vs + sixth * (a1s + 2.0 * a2s + 2.0 * a3s + a4s)
+            xh = xh + sixth * (vh + 2.0 * v2h + 2.0 * v3h + v4h)
+            vh = vh + sixth * (a1h + 2.0 * a2h + 2.0 * a3h + a4h)
+        done += nb
     state[0] = xs
     state[1] = vs
     state[2] = xh

@@ -1,0 +1,65 @@
+"""Print the paper's numbers next to this model's, for docs/validation.md.
+
+    .venv/bin/python benchmarks/paper_numbers.py
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from bearing_sim_ros.physics.load import distribute, n_lz_switches
+from bearing_sim_ros.physics.model import derive
+from bearing_sim_ros.physics.parameters import ModelParameters
+from bearing_sim_ros.physics.simulator import Simulator
+
+
+def peak(params: ModelParameters, settle: float = 0.05, span: float = 0.1) -> float:
+    sim = Simulator(params, record="accel")
+    sim.advance(settle)
+    return float(np.abs(sim.advance(span).housing_accel).max())
+
+
+def main() -> None:
+    base = ModelParameters()
+    for cal in ("hertz", "paper"):
+        p = base.with_updates({"contact.calibration": cal})
+        m = derive(p)
+        print(f"== calibration '{cal}': K_n ball {m.kn:.4g}, in defect {m.kn_defect:.4g}, "
+              f"edge {m.kn_edge:.4g} N/m^1.5; film {m.film * 1e6:.3f} um at {m.film_load:.1f} N")
+        print(f"   raceway constants: inner {m.kn_inner:.4g}, outer {m.kn_outer:.4g}, "
+              f"edge (Hertz) {m.kn_edge_hertz:.4g} N/m^1.5")
+        healthy = p.with_updates({"defect.enabled": False})
+        sw = n_lz_switches(derive(healthy))
+        print("   Fig. 10c N_LZ switches (100 N): " + ", ".join(
+            f"{a} -> {b} at {psi:.5f} rad" for psi, a, b in sw) +
+            f"; psi_LZ at psi=0.3: {distribute(derive(healthy), 0.3).half_angle:.4f} rad")
+        imp = derive(p.with_updates({"radial_load": 1000.0})).impact
+        print(f"   Fig. 14 (1000 N): F_co {imp.contact_force:.1f} N, v0 {imp.velocity:.4f} m/s, "
+              f"x_cmax {imp.x_cmax * 1e6:.3f} um, F_imp {imp.force:.1f} N, "
+              f"pulse {imp.duration * 1e6:.1f} us")
+        imp100 = m.impact
+        print(f"   impact at 100 N: F_co {imp100.contact_force:.1f} N, v0 {imp100.velocity:.4f} "
+              f"m/s, x_cmax {imp100.x_cmax * 1e6:.3f} um, F_imp {imp100.force:.1f} N")
+        sim = Simulator(p)
+        c = sim.advance(0.06)
+        rises = c.t[1:][np.diff(c.n_lz.astype(int)) > 0]
+        g = sim.model.geometry
+        entry = (sim.model.defect_center - g.theta_d / 2 + 3 * sim.model.spacing) \
+            / sim.model.kin.cage_speed
+        print(f"   Fig. 16: N_LZ rises at {', '.join(f'{t:.4f}' for t in rises[(rises > 0.045)])} s;"
+              f" entry {entry:.4f} s; impacts {', '.join(f'{t:.4f}' for t in c.impacts.t)} s")
+        loads = {f: peak(healthy.with_updates({"radial_load": f})) for f in (100.0, 500.0, 1000.0)}
+        print("   Fig. 12 healthy peak |a_h| (m/s^2): " +
+              ", ".join(f"{f:g} N: {v:.3f}" for f, v in loads.items()))
+        speeds = {n: peak(healthy.with_updates({"radial_load": 1000.0, "speed_rpm": n}), 0.1, 0.2)
+                  for n in (500.0, 1000.0, 1500.0, 2000.0)}
+        print("   Fig. 13 healthy peak |a_h| at 1000 N (m/s^2): " +
+              ", ".join(f"{n:g} rpm: {v:.3f}" for n, v in speeds.items()))
+        defect = {a: peak(p.with_updates({"defect.angle_deg": a}), 0.02)
+                  for a in (30.0, 1.9)}
+        print("   Figs. 16/19 defective peak |a_h| at 100 N (m/s^2): " +
+              ", ".join(f"{a:g} deg: {v:.1f}" for a, v in defect.items()))
+
+
+if __name__ == "__main__":
+    main()

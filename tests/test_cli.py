@@ -1,0 +1,71 @@
+"""`bearing-sim simulate`: the npz contents, parameter files, --set and bad input."""
+
+import json
+import textwrap
+
+import numpy as np
+import pytest
+
+from bearing_sim_ros.cli import main
+
+
+def test_simulate_writes_documented_npz(tmp_path, capsys):
+    out = tmp_path / "run.npz"
+    assert main(["simulate", "--duration", "0.02", "--out", str(out),
+                 "--set", "radial_load=500", "--set", "defect.angle_deg=1.9"]) == 0
+    with np.load(out) as z:
+        for key in ("t", "housing_accel", "shaft_accel", "n_lz", "cage_angle", "impact_t",
+                    "impact_ball", "impact_force", "params"):
+            assert key in z.files
+        assert z["t"].shape == z["housing_accel"].shape == (40000,)
+        params = json.loads(str(z["params"]))
+    assert params["radial_load"] == 500.0 and params["defect.angle_deg"] == 1.9
+    assert "wrote" in capsys.readouterr().out
+
+
+def test_params_file_and_override(tmp_path):
+    f = tmp_path / "p.yaml"
+    f.write_text(textwrap.dedent("""\
+        bearing_sim:
+          ros__parameters:
+            speed_rpm: 1000
+            defect:
+              enabled: false
+              length: 1e-3
+        """))
+    out = tmp_path / "a.npz"
+    assert main(["simulate", "--params", str(f), "--set", "speed_rpm=1200",
+                 "--duration", "0.005", "--out", str(out)]) == 0
+    with np.load(out) as z:
+        p = json.loads(str(z["params"]))
+        assert len(z["impact_t"]) == 0
+    assert p["speed_rpm"] == 1200.0 and p["defect.enabled"] is False
+
+
+@pytest.mark.parametrize("argv,message", [
+    (["--set", "radial_load=-5"], "radial_load"),
+    (["--set", "nonsense=1"], "unknown parameter 'nonsense'"),
+    (["--set", "defect.depth=1e-5"], "critical depth"),
+    (["--set", "radial_load"], "name=value"),
+    (["--params", "/nonexistent.yaml"], "cannot read parameter file"),
+])
+def test_bad_arguments_exit_nonzero(tmp_path, capsys, argv, message):
+    code = main(["simulate", "--duration", "0.001", "--out", str(tmp_path / "x.npz"), *argv])
+    assert code != 0
+    assert message in capsys.readouterr().err
+
+
+def test_refuses_to_overwrite(tmp_path, capsys):
+    out = tmp_path / "x.npz"
+    out.write_bytes(b"keep")
+    assert main(["simulate", "--duration", "0.001", "--out", str(out)]) != 0
+    assert out.read_bytes() == b"keep"
+    assert "exists" in capsys.readouterr().err
+
+
+def test_wrong_section_in_params_file(tmp_path, capsys):
+    f = tmp_path / "p.yaml"
+    f.write_text("other_node:\n  ros__parameters: {speed_rpm: 1}\n")
+    assert main(["simulate", "--params", str(f), "--duration", "0.001",
+                 "--out", str(tmp_path / "x.npz")]) != 0
+    assert "no section for node 'bearing_sim'" in capsys.readouterr().err
