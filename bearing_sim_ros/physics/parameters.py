@@ -12,39 +12,14 @@ the paper does not give carry their own source in ``Spec.source``.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
-from ..errors import DefectModelError, ParameterError, UnknownParameterError
-
-
-@dataclass(frozen=True)
-class Spec:
-    """Metadata of one parameter field."""
-
-    description: str
-    unit: str
-    minimum: float | None = None
-    maximum: float | None = None
-    source: str = ""
-    choices: tuple[str, ...] = ()
-    min_exclusive: bool = False
-
-    def describe_range(self) -> str:
-        if self.choices:
-            return "one of " + ", ".join(repr(c) for c in self.choices)
-        lo = "(" if self.min_exclusive else "["
-        unit = f" {self.unit}" if self.unit and self.unit != "1" else ""
-        return f"{lo}{self.minimum:g}, {self.maximum:g}]{unit}"
-
-
-def _p(default: Any, description: str, unit: str, lo: float | None = None,
-       hi: float | None = None, source: str = "", *, lo_open: bool = False,
-       choices: tuple[str, ...] = ()) -> Any:
-    spec = Spec(description, unit, lo, hi, source, choices, lo_open)
-    return field(default=default, metadata={"spec": spec})
+from .. import specs
+from ..errors import DefectModelError, ParameterError
+from ..specs import ParameterEntry
+from ..specs import param as _p
 
 
 TABLE1 = "paper Table 1 (SKF BB1B420204)"
@@ -164,132 +139,27 @@ class ModelParameters:
     contact: Contact = field(default_factory=Contact)
 
     def __post_init__(self) -> None:
-        for spec_entry in parameter_specs(type(self)):
-            _check_range(spec_entry, get_flat(self, spec_entry.name))
+        specs.validate_ranges(self)
         _check_consistency(self)
 
     # -- flat-name access -------------------------------------------------
     def to_flat(self) -> dict[str, Any]:
         """All parameters as ``{dotted_name: value}``."""
-        return {s.name: get_flat(self, s.name) for s in parameter_specs(type(self))}
+        return specs.to_flat(self)
 
     def with_updates(self, updates: Mapping[str, Any]) -> "ModelParameters":
         """A new validated instance with the given flat names changed."""
-        flat = self.to_flat()
-        for name, value in updates.items():
-            if name not in flat:
-                raise UnknownParameterError(name, sorted(flat))
-            flat[name] = value
-        return from_flat(flat, cls=type(self))
+        return specs.with_updates(self, updates)
 
 
-@dataclass(frozen=True)
-class ParameterEntry:
-    """One parameter as seen from outside: flat name, default, type and spec."""
-
-    name: str
-    default: Any
-    type: type
-    spec: Spec
+def parameter_specs(cls: type | None = None) -> list[ParameterEntry]:
+    """Every model parameter (flat dotted name, default, type, spec)."""
+    return specs.parameter_specs(cls or ModelParameters)
 
 
-_TYPES = {"float": float, "int": int, "bool": bool, "str": str}
-
-
-def parameter_specs(cls: type = ModelParameters, prefix: str = "") -> list[ParameterEntry]:
-    """Every leaf parameter of ``cls``, depth first, with dotted names."""
-    out: list[ParameterEntry] = []
-    for f in dataclasses.fields(cls):
-        if "spec" in f.metadata:
-            typ = _TYPES[f.type] if isinstance(f.type, str) else f.type
-            out.append(ParameterEntry(prefix + f.name, f.default, typ, f.metadata["spec"]))
-        else:
-            sub = f.default_factory  # type: ignore[misc]
-            out.extend(parameter_specs(sub, prefix + f.name + "."))
-    return out
-
-
-def get_flat(obj: Any, name: str) -> Any:
-    for part in name.split("."):
-        obj = getattr(obj, part)
-    return obj
-
-
-def coerce(entry: ParameterEntry, value: Any) -> Any:
-    """Convert ``value`` to the entry's type, or raise a ParameterError."""
-    typ = entry.type
-    if typ is bool:
-        if isinstance(value, bool):
-            return value
-        if isinstance(value, str) and value.lower() in ("true", "false", "1", "0", "yes", "no"):
-            return value.lower() in ("true", "1", "yes")
-        if isinstance(value, int) and value in (0, 1):
-            return bool(value)
-        raise ParameterError(entry.name, value, "true or false")
-    if typ is str:
-        if not isinstance(value, str):
-            raise ParameterError(entry.name, value, entry.spec.describe_range())
-        return value
-    if isinstance(value, bool):
-        raise ParameterError(entry.name, value, f"a number in {entry.spec.describe_range()}")
-    try:
-        if typ is int:
-            f = float(value)
-            if not f.is_integer():
-                raise ValueError
-            return int(f)
-        return float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(entry.name, value,
-                             f"a number in {entry.spec.describe_range()}") from None
-
-
-def from_flat(values: Mapping[str, Any], cls: type = ModelParameters) -> ModelParameters:
-    """Build a validated instance from ``{dotted_name: value}``; missing names keep defaults."""
-    entries = {e.name: e for e in parameter_specs(cls)}
-    for name in values:
-        if name not in entries:
-            raise UnknownParameterError(name, sorted(entries))
-    return _build(cls, "", {k: coerce(entries[k], v) for k, v in values.items()})
-
-
-def _build(cls: type, prefix: str, values: Mapping[str, Any]) -> Any:
-    kwargs: dict[str, Any] = {}
-    for f in dataclasses.fields(cls):
-        name = prefix + f.name
-        if "spec" in f.metadata:
-            if name in values:
-                kwargs[f.name] = values[name]
-        else:
-            sub = _build_group(f.default_factory, name + ".", values)  # type: ignore[misc]
-            kwargs[f.name] = sub
-    return cls(**kwargs)
-
-
-def _build_group(cls: type, prefix: str, values: Mapping[str, Any]) -> Any:
-    kwargs = {f.name: values[prefix + f.name] for f in dataclasses.fields(cls)
-              if prefix + f.name in values}
-    return cls(**kwargs)
-
-
-def _check_range(entry: ParameterEntry, value: Any) -> None:
-    spec = entry.spec
-    expected = entry.type
-    if expected is float and isinstance(value, int) and not isinstance(value, bool):
-        value = float(value)
-    if not isinstance(value, expected) or (expected is not bool and isinstance(value, bool)):
-        raise ParameterError(entry.name, value, f"a value of type {expected.__name__}")
-    if spec.choices:
-        if value not in spec.choices:
-            raise ParameterError(entry.name, value, spec.describe_range())
-        return
-    if spec.minimum is None or isinstance(value, bool):
-        return
-    if isinstance(value, float) and not math.isfinite(value):
-        raise ParameterError(entry.name, value, spec.describe_range())
-    too_low = value <= spec.minimum if spec.min_exclusive else value < spec.minimum
-    if too_low or value > spec.maximum:
-        raise ParameterError(entry.name, value, spec.describe_range())
+def from_flat(values: Mapping[str, Any]) -> ModelParameters:
+    """Validated ModelParameters from ``{dotted_name: value}``; missing names keep defaults."""
+    return specs.from_flat(values, ModelParameters)
 
 
 def critical_depth(ball_diameter: float, length: float, edge_radius: float) -> float:

@@ -1,0 +1,93 @@
+"""The virtual DAQ: simulator chunks in, DAQ-rate blocks out.
+
+Channels: housing acceleration (the accelerometer), shaft acceleration (a second
+channel), both anti-aliased by :class:`Resampler`; N_LZ sampled (not filtered: it is a
+count) at the same instants, so every block of the three is sample-aligned. Sample k
+of every channel is the acquisition at t_k = k / daq_rate.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+
+from ..errors import ParameterError
+from .parameters import DaqParameters
+from .resampler import Resampler
+from .sensor import SensorConfig, SensorModel
+
+
+@dataclass(frozen=True)
+class DaqBlock:
+    """Consecutive DAQ samples k0 .. k0 + n - 1 of every channel."""
+
+    k0: int
+    rate: Fraction
+    housing_accel: np.ndarray   # m/s^2 (float64)
+    shaft_accel: np.ndarray     # m/s^2
+    n_lz: np.ndarray            # balls in the load zone (int8)
+    clipped: np.ndarray         # housing channel clipped by the ADC (bool)
+
+    def __len__(self) -> int:
+        return int(self.housing_accel.shape[0])
+
+    @property
+    def t0(self) -> float:
+        """Acquisition time of the first sample (s)."""
+        return float(Fraction(self.k0) / self.rate)
+
+    def times(self) -> np.ndarray:
+        return (self.k0 + np.arange(len(self))) / float(self.rate)
+
+
+class VirtualDaq:
+    """Stateful: feed every simulator chunk in order with :meth:`process`."""
+
+    def __init__(self, params: DaqParameters, dt: float) -> None:
+        fin = 1 / Fraction(str(dt))
+        if Fraction(str(params.daq_rate)) > fin:
+            raise ParameterError("daq_rate", params.daq_rate,
+                                 f"<= the simulation rate 1/dt = {float(fin):g} Hz")
+        self.params = params
+        self.rate = Fraction(str(params.daq_rate))
+        self._housing = Resampler(fin, self.rate)
+        self._shaft = Resampler(fin, self.rate)
+        s = params.sensor
+        cfg = SensorConfig(s.enabled, s.sensitivity, s.noise_density, s.bias, s.adc_range,
+                           s.adc_bits, s.seed)
+        self._sensor_h = SensorModel(cfg, float(self.rate), stream=0)
+        self._sensor_s = SensorModel(cfg, float(self.rate), stream=1)
+        self._nlz_buf = np.zeros(0, dtype=np.int8)
+        self._nlz_start = 0
+        self.n_out = 0
+
+    @property
+    def lookahead_steps(self) -> int:
+        """Simulator steps needed past a sample's instant before it comes out."""
+        return self._housing.lookahead
+
+    def outputs_available(self, n_in: int) -> int:
+        return self._housing.outputs_available(n_in)
+
+    def process(self, housing_accel: np.ndarray, shaft_accel: np.ndarray,
+                n_lz: np.ndarray) -> DaqBlock:
+        """One simulator chunk (the next steps of the run) -> the samples it completes."""
+        k0 = self.n_out
+        h = self._housing.process(housing_accel)
+        s = self._shaft.process(shaft_accel)
+        n = h.shape[0]
+        # N_LZ at the step nearest to each sample instant
+        buf = np.concatenate([self._nlz_buf, np.asarray(n_lz, dtype=np.int8)])
+        idx = np.floor((k0 + np.arange(n)) * (self._housing.down / self._housing.up) + 0.5)
+        idx = idx.astype(np.int64) - self._nlz_start
+        nlz = buf[np.clip(idx, 0, buf.size - 1)] if n else np.zeros(0, dtype=np.int8)
+        keep = int(np.floor((k0 + n) * self._housing.down / self._housing.up)) - self._nlz_start
+        keep = max(0, min(keep, buf.size))
+        self._nlz_buf = buf[keep:].copy()
+        self._nlz_start += keep
+        h, clipped = self._sensor_h.apply(h)
+        s, _ = self._sensor_s.apply(s)
+        self.n_out += n
+        return DaqBlock(k0, self.rate, h, s, nlz, clipped)
