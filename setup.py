@@ -24,10 +24,10 @@ setup(
     maintainer_email="bearing-sim@example.com",
     description="Virtual accelerometer for a ball bearing with a localized outer-race defect",
     license="Apache-2.0",
-    tests_require=["pytest"],
     entry_points={
         "console_scripts": [
             "bearing-sim = bearing_sim_ros.cli:main",
+            "bearing_sim_node = bearing_sim_ros.ros.node:main",
         ],
     },
 )

@@ -1,5 +1,7 @@
-"""Shared test settings: ROS traffic stays on this machine."""
+"""Shared test settings: ROS traffic stays on this machine, in a domain of its own."""
 
 import os
 
-os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+# unique to this test run (Fast DDS accepts 0..232); override with ROS_DOMAIN_ID=...
+os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))

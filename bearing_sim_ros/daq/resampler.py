@@ -44,7 +44,7 @@ def design_phases(up: int, down: int, phases: int) -> tuple[np.ndarray, int]:
     return np.ascontiguousarray(w), half
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True)
 def _resample(buf, buf_start, n_in, pos_i, pos_r, q, rem, up, table, n_phase, half, out):
     """Write outputs while their window lies inside the input; return the count and the
     position (pos_i, pos_r) of the next output: input index pos_i + pos_r / up."""
@@ -62,11 +62,15 @@ def _resample(buf, buf_start, n_in, pos_i, pos_r, q, rem, up, table, n_phase, ha
         if i + half >= n_in:
             break
         lo = i - half + 1 - buf_start
+        w = table[ph]
         acc = 0.0
-        for m in range(width):
-            idx = lo + m
-            if idx >= 0:
-                acc += buf[idx] * table[ph, m]
+        if lo >= 0:
+            seg = buf[lo:lo + width]
+            for m in range(width):
+                acc += seg[m] * w[m]
+        else:  # the window starts before t = 0: the signal is zero there
+            for m in range(-lo, width):
+                acc += buf[lo + m] * w[m]
         out[count] = acc
         count += 1
         pos_i += q
@@ -110,8 +114,9 @@ class Resampler:
         return self.half
 
     def reset(self) -> None:
-        self._buf = np.zeros(0)
-        self._buf_start = 0      # absolute input index of _buf[0]
+        self._store = np.zeros(0)  # input history; valid part is _store[:_fill]
+        self._fill = 0
+        self._buf_start = 0      # absolute input index of _store[0]
         self._n_in = 0           # input samples received
         self._pos_i, self._pos_r = 0, 0
         self.n_out = 0
@@ -135,7 +140,13 @@ class Resampler:
             self._n_in += x.size
             self.n_out += x.size
             return x.copy()
-        buf = np.concatenate([self._buf, x]) if self._buf.size else x
+        if self._fill + x.size > self._store.size:
+            grown = np.empty(max(2 * self._store.size, self._fill + x.size))
+            grown[:self._fill] = self._store[:self._fill]
+            self._store = grown
+        self._store[self._fill:self._fill + x.size] = x
+        self._fill += x.size
+        buf = self._store[:self._fill]
         n_in = self._n_in + x.size
         expected = self.outputs_available(n_in) - self.n_out + 2
         out = np.empty(max(expected, 0))
@@ -144,10 +155,12 @@ class Resampler:
             self.up, self._table, self.phases, self.half, out)
         self.n_out += count
         self._n_in = n_in
-        # keep what the next window can still reach
-        keep_from = max(self._pos_i - self.half, self._buf_start)
-        self._buf = buf[keep_from - self._buf_start:].copy()
-        self._buf_start = keep_from
+        # keep what the next window can still reach (moved down once it is half the store)
+        drop = max(self._pos_i - self.half, self._buf_start) - self._buf_start
+        if drop > self._fill // 2:
+            self._store[:self._fill - drop] = self._store[drop:self._fill]
+            self._fill -= drop
+            self._buf_start += drop
         return out[:count]
 
     def input_index(self, k: int) -> float:

@@ -1,0 +1,302 @@
+"""The ``bearing_sim`` node: the simulator, paced to the node's clock, behind a virtual DAQ.
+
+    bearing_sim_node --ros-args --params-file config/default.yaml -p daq_rate:=2000000.0
+
+Publishes (relative to the node's namespace and name, /bearing_sim/...):
+  ~/accel        sensor_msgs/PointCloud2  blocks of DAQ samples: housing_accel, shaft_accel
+                                          (float32, m/s^2), n_lz, clipped (uint8)
+  ~/impacts      sensor_msgs/PointCloud2  one row per ball/trailing-edge impact, stamped at
+                                          the impact (ball, force N, x_cmax m, velocity m/s,
+                                          duration s)
+  ~/stream_info  std_msgs/String (latched) JSON: exact sample rate, channels, units, the
+                                          stamp rule of the current segment
+  /diagnostics   diagnostic_msgs/DiagnosticArray, 1 Hz: real-time factor, lag, overruns, ...
+  /clock         rosgraph_msgs/Clock     only in time_mode 'fast'
+Subscribes: ~/speed_rpm_cmd, ~/radial_load_cmd (std_msgs/Float64) for hardware in the loop.
+Services: ~/pause (std_srvs/SetBool: true pauses, false resumes), ~/reset (std_srvs/Trigger).
+docs/interfaces.md has the details and a consumer example.
+"""
+
+from __future__ import annotations
+
+import math
+import signal
+import sys
+import time
+from fractions import Fraction
+from typing import Any
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy,
+                       qos_profile_sensor_data)
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import PointCloud2
+from std_msgs.msg import Float64, String
+from std_srvs.srv import SetBool, Trigger
+
+from ..daq.virtual_daq import VirtualDaq
+from ..errors import BearingSimError
+from ..physics.simulator import Simulator
+from . import messages, params
+
+NODE_NAME = "bearing_sim"
+
+
+class BearingSimNode(Node):
+    """Runs the model chunk by chunk; see the module docstring for the interface."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__(NODE_NAME, **kwargs)
+        params.declare_all(self)
+        self.model_params, self.daq_params, self.node_params = params.read_groups(
+            params.current_values(self))
+        np_ = self.node_params
+        self.sim = Simulator(self.model_params, record="accel")
+        self.daq = VirtualDaq(self.daq_params, self.model_params.dt)
+        self.rate: Fraction = self.daq.rate
+        self._chunk_steps = max(1, int(round(np_.chunk_period / self.model_params.dt)))
+        self._pending: dict[str, Any] = {}
+        self._paused = False
+        self._segment = 0
+        self._stats = {"samples": 0, "blocks": 0, "impacts": 0, "overruns": 0,
+                       "max_lag": 0.0, "lag": 0.0, "busy": 0.0, "simulated": 0.0}
+        self._fast = np_.time_mode == "fast"
+
+        block_dt = min(np_.max_block_samples, max(1, int(float(self.rate) * np_.chunk_period))) \
+            / float(self.rate)
+        depth = np_.qos_depth or max(10, int(math.ceil(2.0 / block_dt)))
+        if np_.reliable:
+            qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
+                             reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.VOLATILE)
+        else:
+            qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
+                             reliability=qos_profile_sensor_data.reliability,
+                             durability=DurabilityPolicy.VOLATILE)
+        self.block_qos = qos
+        latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                             reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self._pub_accel = self.create_publisher(PointCloud2, "~/accel", qos)
+        self._pub_impacts = self.create_publisher(
+            PointCloud2, "~/impacts", QoSProfile(depth=1000, reliability=qos.reliability))
+        self._pub_info = self.create_publisher(String, "~/stream_info", latched)
+        self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self._pub_clock = self.create_publisher(Clock, "/clock", 10) if self._fast else None
+        self.create_subscription(Float64, "~/speed_rpm_cmd",
+                                 lambda m: self._command("speed_rpm", m.data), 10)
+        self.create_subscription(Float64, "~/radial_load_cmd",
+                                 lambda m: self._command("radial_load", m.data), 10)
+        self.create_service(SetBool, "~/pause", self._on_pause)
+        self.create_service(Trigger, "~/reset", self._on_reset)
+        self.add_on_set_parameters_callback(self._on_parameters)
+
+        self._start_segment()
+        period = 0.001 if self._fast else np_.chunk_period
+        self._timer = self.create_timer(period, self._tick)
+        self._diag_timer = self.create_timer(1.0, self._publish_diagnostics)
+        self._wall0 = time.monotonic()
+        self.get_logger().info(
+            f"bearing_sim: {self.model_params.speed_rpm:g} rpm, {self.model_params.radial_load:g}"
+            f" N, defect {'on' if self.model_params.defect.enabled else 'off'}, DAQ "
+            f"{float(self.rate):g} Hz, chunks of {np_.chunk_period * 1e3:g} ms, "
+            f"{'fast (simulated time, /clock)' if self._fast else 'real time'}")
+
+    # -- time -----------------------------------------------------------------
+    def _now_ns(self) -> int:
+        return self.get_clock().now().nanoseconds
+
+    def _start_segment(self) -> None:
+        """New stamp origin: sample k0 of the DAQ is stamped now (or at 0 in fast mode)."""
+        self._segment += 1
+        self._seg_k0 = self.daq.n_out
+        self._seg_step0 = self.sim.step_index
+        self._seg_t_sim = self.sim.time
+        self._origin_ns = int(round(self._seg_t_sim * 1e9)) if self._fast else self._now_ns()
+        self._publish_info()
+
+    def _stamp_ns(self, k: int) -> int:
+        return self._origin_ns + messages.sample_offset_ns(k - self._seg_k0, self.rate)
+
+    def _publish_info(self) -> None:
+        extra = {"scenario": self.node_params.scenario, "time_mode": self.node_params.time_mode,
+                 "segment_first_sample": self._seg_k0,
+                 "parameters": self.model_params.to_flat(), "daq": self.daq_params.to_flat()}
+        self._pub_info.publish(String(data=messages.stream_info(
+            self.rate, self._origin_ns, self._segment, self.node_params.max_block_samples,
+            self.node_params.frame_id, extra)))
+
+    # -- the loop -------------------------------------------------------------
+    def _tick(self) -> None:
+        if self._paused:
+            return
+        t0 = time.perf_counter()
+        if self._fast:
+            due = self.sim.step_index + self._chunk_steps
+        else:
+            elapsed = (self._now_ns() - self._origin_ns) * 1e-9
+            due = self._seg_step0 + int(elapsed / self.model_params.dt) + self.daq.lookahead_steps
+        todo = due - self.sim.step_index
+        if todo > 2 * self._chunk_steps:
+            self._stats["overruns"] += 1
+        while todo > 0:
+            n = min(todo, self._chunk_steps)
+            self._run_chunk(n)
+            todo -= n
+        busy = time.perf_counter() - t0
+        self._stats["busy"] += busy
+        if not self._fast:
+            published = self._seg_t_sim + (self.daq.n_out - self._seg_k0) / float(self.rate)
+            now_sim = self._seg_t_sim + (self._now_ns() - self._origin_ns) * 1e-9
+            lag = max(0.0, now_sim - published)
+            self._stats["lag"] = lag
+            if lag > self._stats["max_lag"]:
+                self._stats["max_lag"] = lag
+                if lag > 2 * self.node_params.chunk_period:
+                    self.get_logger().warn(
+                        f"behind the clock by {lag * 1e3:.1f} ms; catching up, no sample dropped")
+
+    def _run_chunk(self, n: int) -> None:
+        self._apply_pending()
+        chunk = self.sim.step(n)
+        self._stats["simulated"] += n * self.model_params.dt
+        block = self.daq.process(chunk.housing_accel, chunk.shaft_accel, chunk.n_lz)
+        limit = self.node_params.max_block_samples
+        for start in range(0, len(block), limit):
+            stop = min(len(block), start + limit)
+            k = block.k0 + start
+            self._pub_accel.publish(messages.block_message(
+                self._stamp_ns(k), self.node_params.frame_id,
+                block.housing_accel[start:stop], block.shaft_accel[start:stop],
+                block.n_lz[start:stop], block.clipped[start:stop]))
+            self._stats["blocks"] += 1
+        self._stats["samples"] += len(block)
+        imp = chunk.impacts
+        for i in range(len(imp)):
+            t_ns = self._origin_ns + int(round((imp.t[i] - self._seg_t_sim) * 1e9))
+            self._pub_impacts.publish(messages.impact_message(
+                t_ns, self.node_params.frame_id, int(imp.ball[i]), float(imp.force[i]),
+                float(imp.x_cmax[i]), float(imp.velocity[i]), float(imp.duration[i])))
+        self._stats["impacts"] += len(imp)
+        if self._pub_clock is not None and len(block):
+            end_ns = self._stamp_ns(block.k0 + len(block))
+            self._pub_clock.publish(Clock(clock=messages.ns_to_time(end_ns)))
+
+    # -- parameters -----------------------------------------------------------
+    def _on_parameters(self, changes: list[Parameter]) -> SetParametersResult:
+        updates = {}
+        for p in changes:
+            if p.name in params.READ_ONLY:
+                return SetParametersResult(successful=False,
+                                           reason=f"{p.name}: {params.READ_ONLY[p.name]}")
+            updates[p.name] = p.value
+        model_names = set(self.model_params.to_flat())
+        other = [n for n in updates if n not in model_names]
+        if other:
+            return SetParametersResult(successful=False, reason=(
+                f"{', '.join(other)}: cannot change while running (restart the node)"))
+        try:
+            merged = {**self._pending, **updates}
+            self.model_params.with_updates(merged)  # validate the whole change
+        except BearingSimError as e:
+            self.get_logger().warn(f"rejected parameter change: {e}")
+            return SetParametersResult(successful=False, reason=str(e))
+        self._pending = merged
+        return SetParametersResult(successful=True)
+
+    def _apply_pending(self) -> None:
+        if not self._pending:
+            return
+        updates, self._pending = self._pending, {}
+        self.model_params = self.model_params.with_updates(updates)
+        self.sim.update(self.model_params)
+        self.get_logger().info("applied " + ", ".join(f"{k}={v}" for k, v in updates.items()))
+        self._publish_info()
+
+    def _command(self, name: str, value: float) -> None:
+        result = self.set_parameters([Parameter(name, Parameter.Type.DOUBLE, float(value))])[0]
+        if not result.successful:
+            self.get_logger().warn(f"~/{name}_cmd {value}: {result.reason}")
+
+    # -- services -------------------------------------------------------------
+    def _on_pause(self, req: SetBool.Request, res: SetBool.Response) -> SetBool.Response:
+        if req.data and not self._paused:
+            self._paused = True
+            res.message = f"paused at simulated t = {self.sim.time:.6f} s"
+        elif not req.data and self._paused:
+            self._paused = False
+            self._start_segment()
+            res.message = f"resumed; stamps continue from now (segment {self._segment})"
+        else:
+            res.message = "already " + ("paused" if self._paused else "running")
+        res.success = True
+        return res
+
+    def _on_reset(self, req: Trigger.Request, res: Trigger.Response) -> Trigger.Response:
+        self._apply_pending()
+        self.sim.reset()
+        self.daq = VirtualDaq(self.daq_params, self.model_params.dt)
+        self._start_segment()
+        res.success, res.message = True, f"reset: t = 0, segment {self._segment}"
+        return res
+
+    # -- diagnostics ----------------------------------------------------------
+    def _publish_diagnostics(self) -> None:
+        s = self._stats
+        rtf = s["simulated"] / s["busy"] if s["busy"] > 0 else 0.0
+        level = DiagnosticStatus.OK
+        message = "running" if not self._paused else "paused"
+        if s["lag"] > 1.0:
+            level, message = DiagnosticStatus.ERROR, f"{s['lag']:.2f} s behind the clock"
+        elif s["lag"] > 2 * self.node_params.chunk_period:
+            level, message = DiagnosticStatus.WARN, f"{s['lag'] * 1e3:.0f} ms behind the clock"
+        values = {"real_time_factor": f"{rtf:.2f}", "lag_s": f"{s['lag']:.6f}",
+                  "max_lag_s": f"{s['max_lag']:.6f}", "overruns": str(s["overruns"]),
+                  "samples_published": str(s["samples"]), "blocks_published": str(s["blocks"]),
+                  "impacts_published": str(s["impacts"]), "daq_rate_hz": f"{float(self.rate):g}",
+                  "simulated_s": f"{self.sim.time:.6f}", "speed_rpm": f"{self.model_params.speed_rpm:g}",
+                  "radial_load_n": f"{self.model_params.radial_load:g}",
+                  "scenario": self.node_params.scenario}
+        status = DiagnosticStatus(level=level, name=f"{self.get_name()}: simulator",
+                                  message=message, hardware_id="virtual_bearing",
+                                  values=[KeyValue(key=k, value=v) for k, v in values.items()])
+        arr = DiagnosticArray(status=[status])
+        arr.header.stamp = self.get_clock().now().to_msg()
+        self._pub_diag.publish(arr)
+
+
+def main(args: list[str] | None = None) -> int:
+    """Entry point of ``bearing_sim_node``; exits 1 with a message on bad parameters."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = BearingSimNode()
+    except (BearingSimError, rclpy.exceptions.ParameterException) as e:
+        print(f"bearing_sim_node: error: {e}", file=sys.stderr)
+        rclpy.try_shutdown()
+        return 1
+    stop = {"flag": False}
+
+    def _stop(signum, frame):  # noqa: ARG001
+        stop["flag"] = True
+
+    signal.signal(signal.SIGTERM, _stop)
+    signal.signal(signal.SIGINT, _stop)
+    try:
+        while rclpy.ok() and not stop["flag"]:
+            rclpy.spin_once(node, timeout_sec=0.05)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        node.get_logger().info(f"stopping: {node._stats['samples']} samples published")
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,175 @@
+"""The bearing_sim node in its own process, against subscribers in other processes."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bearing_sim_ros.physics.kinematics import kinematics
+
+ROOT = Path(__file__).resolve().parents[2]
+LISTENER = Path(__file__).with_name("listener.py")
+PERIOD = kinematics(1500.0, 32.94e-3, 8.7e-3, 7).ball_pass_period
+FIRST_IMPACT = (np.radians(30.0)) / (2 * np.pi * kinematics(1500.0, 32.94e-3, 8.7e-3, 7).ftf)
+
+
+def start_node(*args):
+    cmd = [sys.executable, "-m", "bearing_sim_ros.ros.node", "--ros-args", *args]
+    return subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+
+
+def stop(proc, timeout=10.0):
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGTERM)
+    try:
+        out, err = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        out, err = proc.communicate()
+        raise AssertionError("node did not stop on SIGTERM: " + err)
+    return proc.returncode, out, err
+
+
+def listen(tmp_path, seconds):
+    out = tmp_path / "listen.npz"
+    subprocess.run([sys.executable, str(LISTENER), str(out), str(seconds)], cwd=ROOT,
+                   check=True, timeout=seconds + 60, capture_output=True)
+    z = np.load(out)
+    return {k: z[k] for k in z.files}
+
+
+def check_stream(rec, rate):
+    stamps, widths = rec["stamps"], rec["widths"]
+    assert len(stamps) > 10
+    # every sample once and in order: each block starts where the previous ended
+    step = np.round(widths[:-1] * 1e9 / rate).astype(np.int64)  # int64: stamps are ~1.8e18
+    assert np.max(np.abs(np.diff(stamps) - step)) <= 1, "gap, overlap or reordering"
+    # the stamps are the exact rational sample times k / fs (to the nanosecond)
+    info = json.loads(json.loads(str(rec["info"]))[-1])
+    origin = info["segment_origin_ns"]
+    rel = stamps - origin
+    k0 = np.round(rel * rate / 1e9)
+    assert np.all(np.abs(np.round(k0 * 1e9 / rate).astype(np.int64) - rel) <= 1)
+    assert info["sample_rate_hz"] == rate
+    assert info["channels"]["housing_accel"]["unit"] == "m/s^2"
+    return info
+
+
+@pytest.mark.parametrize("rate,seconds", [(51200.0, 4.0), (2e6, 4.0)])
+def test_stream_is_complete_and_aligned(tmp_path, rate, seconds):
+    node = start_node("-p", f"daq_rate:={rate}")
+    try:
+        time.sleep(1.0)
+        rec = listen(tmp_path, seconds)
+    finally:
+        code, _, err = stop(node)
+    assert code == 0, err
+    info = check_stream(rec, rate)
+    n = rec["widths"].sum()
+    assert n == rec["housing"].size == rec["n_lz"].size  # N_LZ travels in the same rows
+    assert n > 0.8 * seconds * rate
+    assert set(np.unique(rec["n_lz"])) <= {1, 2, 3}
+    # impacts at BPFO, stamped where the physics puts them
+    t = (rec["impact_t"] - info["segment_origin_ns"]) * 1e-9
+    assert len(t) > 0.8 * seconds / PERIOD
+    np.testing.assert_allclose(np.diff(t), PERIOD, atol=2e-9)
+    phase = (t - FIRST_IMPACT) / PERIOD
+    np.testing.assert_allclose(phase, np.round(phase), atol=1e-6)
+    # and the waveform shows them: the largest sample of each ball pass is near its impact
+    start_t = (rec["stamps"][0] - info["segment_origin_ns"]) * 1e-9
+    ts = start_t + np.arange(n) / rate
+    a = np.abs(rec["housing"])
+    for ti in t[1:-1]:
+        sel = (ts > ti - PERIOD / 2) & (ts < ti + PERIOD / 2)
+        if sel.sum() > 100:
+            assert 0 <= ts[sel][np.argmax(a[sel])] - ti < 1e-3
+
+
+def test_bad_and_good_runtime_parameters(tmp_path):
+    import rclpy
+    from rcl_interfaces.msg import Parameter as ParamMsg
+    from rcl_interfaces.msg import ParameterType, ParameterValue
+    from rcl_interfaces.srv import SetParameters
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from sensor_msgs.msg import PointCloud2
+
+    from bearing_sim_ros.ros.messages import decode_table, time_to_ns
+
+    node = start_node("-p", "daq_rate:=12000.0")
+    rclpy.init()
+    me = rclpy.create_node("test_param_client")
+    try:
+        blocks, forces = [], []
+        qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+        me.create_subscription(PointCloud2, "/bearing_sim/accel",
+                               lambda m: blocks.append((time_to_ns(m.header.stamp), m.width)), qos)
+        me.create_subscription(PointCloud2, "/bearing_sim/impacts",
+                               lambda m: forces.append(float(decode_table(m)["force"][0])), qos)
+        cli = me.create_client(SetParameters, "/bearing_sim/set_parameters")
+        assert cli.wait_for_service(timeout_sec=20.0)
+
+        def set_param(name, value):
+            req = SetParameters.Request(parameters=[ParamMsg(name=name, value=ParameterValue(
+                type=ParameterType.PARAMETER_DOUBLE, double_value=value))])
+            fut = cli.call_async(req)
+            rclpy.spin_until_future_complete(me, fut, timeout_sec=10.0)
+            return fut.result().results[0]
+
+        def spin(seconds):
+            end = time.monotonic() + seconds
+            while time.monotonic() < end:
+                rclpy.spin_once(me, timeout_sec=0.05)
+
+        spin(1.5)
+        bad = set_param("radial_load", -5.0)
+        assert not bad.successful and "radial_load" in bad.reason
+        bad = set_param("defect.depth", 1e-5)
+        assert not bad.successful and "critical depth" in bad.reason
+        spin(1.0)
+        n_before = len(forces)
+        assert n_before > 20 and len(set(forces)) == 1  # unchanged: still 100 N
+        good = set_param("radial_load", 1000.0)
+        assert good.successful, good.reason
+        spin(1.5)
+    finally:
+        me.destroy_node()
+        rclpy.shutdown()
+        code, _, err = stop(node)
+    assert code == 0, err
+    after = forces[n_before + 3:]
+    assert after and min(after) > 2 * forces[0]  # the heavier load hits harder
+    stamps = np.array([b[0] for b in blocks])
+    widths = np.array([b[1] for b in blocks])
+    step = np.round(widths[:-1] * 1e9 / 12000).astype(np.int64)
+    assert np.max(np.abs(np.diff(stamps) - step)) <= 1
+
+
+@pytest.mark.parametrize("args,message", [
+    (("-p", "radial_load:=-1.0"), "radial_load"),
+    (("-p", "defect.depth:=0.00001"), "critical depth"),
+    (("-p", "daq_rate:=100.0"), "daq_rate"),
+    (("-p", "contact.calibration:=magic"), "contact.calibration"),
+])
+def test_bad_startup_parameters_exit_nonzero(args, message):
+    node = start_node(*args)
+    _, err = node.communicate(timeout=60)
+    code = node.returncode
+    assert code == 1
+    assert message in err
+
+
+def test_sigterm_and_sigint_stop_cleanly():
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        node = start_node()
+        time.sleep(2.0)
+        node.send_signal(sig)
+        code, _, err = stop(node)
+        assert code == 0, err
+        assert "stopping" in err
