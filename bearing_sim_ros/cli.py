@@ -22,21 +22,33 @@ from .errors import BearingSimError
 from .params_file import parse_assignment, read_parameter_files
 
 
-def load_model_parameters(files: Sequence[str], assignments: Sequence[str]):
-    """Parameter files, then ``--set`` overrides, validated into ModelParameters."""
-    from .physics.parameters import from_flat
+def load_parameters(files: Sequence[str], assignments: Sequence[str]):
+    """Parameter files, then ``--set`` overrides: (ModelParameters, DaqParameters, rest).
+
+    The files are the node's, so DAQ and node settings are accepted alongside the
+    model's; ``rest`` holds the node settings, which offline commands do not use.
+    """
+    from .daq.parameters import DaqParameters
+    from .physics.parameters import ModelParameters
+    from .ros.settings import node_parameter_names
+    from .specs import from_flat, parameter_specs
 
     flat: dict[str, Any] = read_parameter_files(files)
     for text in assignments:
         name, value = parse_assignment(text)
         flat[name] = value
-    return from_flat(flat)
+    daq_names = {e.name for e in parameter_specs(DaqParameters)}
+    node_names = node_parameter_names() - daq_names
+    model = {k: v for k, v in flat.items() if k not in daq_names | node_names}
+    daq = {k: v for k, v in flat.items() if k in daq_names}
+    rest = {k: v for k, v in flat.items() if k in node_names}
+    return from_flat(model, ModelParameters), from_flat(daq, DaqParameters), rest
 
 
 def _simulate(args: argparse.Namespace) -> int:
     from .physics.simulator import Chunk, Simulator
 
-    params = load_model_parameters(args.params, args.set)
+    params, _, _ = load_parameters(args.params, args.set)
     if not (args.duration > 0 and math.isfinite(args.duration)):
         raise BearingSimError(f"--duration must be a positive number of seconds, got "
                               f"{args.duration}")

@@ -1,6 +1,7 @@
 # Default scenario: the paper's Table 1 bearing (SKF BB1B420204) at 1500 rpm and 100 N with the
 # Table 2 outer-race defect (30 deg, a_d = 1 mm, r_d = 0.01 mm, depth 0.5 mm), contact constants
-# computed from the geometry (Hertz). Every name: `bearing-sim params`.
+# computed from the geometry (Hertz), acquired at 51.2 kHz. Every model name: `bearing-sim params`;
+# DAQ and node settings: docs/interfaces.md.
 bearing_sim:
   ros__parameters:
     speed_rpm: 1500.0
@@ -14,3 +15,8 @@ bearing_sim:
       edge_radius: 1.0e-5
     contact:
       calibration: hertz
+    daq_rate: 51200.0
+    sensor:
+      enabled: false
+    chunk_period: 0.02
+    scenario: default

@@ -13,3 +13,5 @@ bearing_sim:
       edge_radius: 1.0e-5
     contact:
       calibration: paper
+    daq_rate: 51200.0
+    scenario: fig12b_healthy_500N

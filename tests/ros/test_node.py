@@ -173,3 +173,117 @@ def test_sigterm_and_sigint_stop_cleanly():
         code, _, err = stop(node)
         assert code == 0, err
         assert "stopping" in err
+
+
+def _client_node(name):
+    import rclpy
+    rclpy.init()
+    return rclpy, rclpy.create_node(name)
+
+
+def _spin(rclpy, me, seconds, until=None):
+    end = time.monotonic() + seconds
+    while time.monotonic() < end and not (until and until()):
+        rclpy.spin_once(me, timeout_sec=0.05)
+
+
+def test_fast_mode_publishes_clock_and_params_file_scenario():
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from rosgraph_msgs.msg import Clock
+    from sensor_msgs.msg import PointCloud2
+    from std_msgs.msg import String
+
+    from bearing_sim_ros.ros.messages import time_to_ns
+
+    node = start_node("--params-file", str(ROOT / "config/fig19_defect_1p9deg.yaml"),
+                      "-p", "time_mode:=fast", "-p", "daq_rate:=12000.0")
+    rclpy, me = _client_node("test_fast")
+    clocks, stamps, info = [], [], []
+    try:
+        me.create_subscription(Clock, "/clock", lambda m: clocks.append(time_to_ns(m.clock)), 100)
+        me.create_subscription(PointCloud2, "/bearing_sim/accel",
+                               lambda m: stamps.append(time_to_ns(m.header.stamp)),
+                               QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE))
+        me.create_subscription(String, "/bearing_sim/stream_info", lambda m: info.append(m.data),
+                               QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                                          durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        _spin(rclpy, me, 30.0, until=lambda: len(clocks) > 5)
+        t0 = time.monotonic()
+        c0 = clocks[-1]
+        _spin(rclpy, me, 2.0)
+        wall = time.monotonic() - t0
+        simulated = (clocks[-1] - c0) * 1e-9
+    finally:
+        me.destroy_node()
+        rclpy.shutdown()
+        code, _, err = stop(node)
+    assert code == 0, err
+    assert simulated > 1.5 * wall  # faster than real time on the simulated timeline
+    assert np.all(np.diff(clocks) > 0)
+    assert stamps[0] < 10**9  # stamps start at simulated t = 0, not the wall clock
+    meta = json.loads(info[-1])
+    assert meta["scenario"] == "fig19_defect_1p9deg" and meta["time_mode"] == "fast"
+    assert meta["parameters"]["defect.angle_deg"] == 1.9
+
+
+def test_hardware_in_the_loop_inputs_and_services():
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from sensor_msgs.msg import PointCloud2
+    from std_msgs.msg import Float64
+    from std_srvs.srv import SetBool, Trigger
+
+    from bearing_sim_ros.ros.messages import decode_table, time_to_ns
+
+    node = start_node("-p", "daq_rate:=12000.0", "-p", "defect.enabled:=false")
+    rclpy, me = _client_node("test_hil")
+    blocks, impacts = [], []
+    try:
+        qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+        me.create_subscription(PointCloud2, "/bearing_sim/accel",
+                               lambda m: blocks.append(time_to_ns(m.header.stamp)), qos)
+        me.create_subscription(PointCloud2, "/bearing_sim/impacts", lambda m: impacts.append(
+            (time_to_ns(m.header.stamp), float(decode_table(m)["force"][0]))), qos)
+        load = me.create_publisher(Float64, "/bearing_sim/radial_load_cmd", 10)
+        pause = me.create_client(SetBool, "/bearing_sim/pause")
+        reset = me.create_client(Trigger, "/bearing_sim/reset")
+        assert pause.wait_for_service(timeout_sec=20.0)
+
+        def call(cli, req):
+            fut = cli.call_async(req)
+            rclpy.spin_until_future_complete(me, fut, timeout_sec=10.0)
+            return fut.result()
+
+        _spin(rclpy, me, 20.0, until=lambda: len(blocks) > 20)
+        assert impacts == []  # healthy
+        # defect onset through its parameter
+        from rcl_interfaces.msg import Parameter as P
+        from rcl_interfaces.msg import ParameterType, ParameterValue
+        from rcl_interfaces.srv import SetParameters
+        setp = me.create_client(SetParameters, "/bearing_sim/set_parameters")
+        assert setp.wait_for_service(timeout_sec=10.0)
+        res = call(setp, SetParameters.Request(parameters=[P(name="defect.enabled", value=ParameterValue(
+            type=ParameterType.PARAMETER_BOOL, bool_value=True))]))
+        assert res.results[0].successful
+        _spin(rclpy, me, 1.0)
+        assert len(impacts) > 30
+        light = impacts[-1][1]
+        # a load cell drives the radial load
+        load.publish(Float64(data=800.0))
+        _spin(rclpy, me, 1.0)
+        assert impacts[-1][1] > 2 * light
+        # pause: the stream stops; resume: it continues in a new segment
+        assert call(pause, SetBool.Request(data=True)).success
+        _spin(rclpy, me, 0.3)
+        n_paused = len(blocks)
+        _spin(rclpy, me, 0.7)
+        assert len(blocks) == n_paused
+        assert call(pause, SetBool.Request(data=False)).success
+        _spin(rclpy, me, 0.5)
+        assert len(blocks) > n_paused
+        assert "segment" in call(reset, Trigger.Request()).message
+        _spin(rclpy, me, 0.5)
+    finally:
+        me.destroy_node()
+        rclpy.shutdown()
+        code, _, err = stop(node)
+    assert code == 0, err
