@@ -2,7 +2,7 @@
 
     .venv/bin/python benchmarks/daq_response.py
 
-For each rate: the worst gain deviation over 0..0.45 fs, the gain at 0.5 fs, and the
+For each rate: the worst gain deviation over 0..0.45 fs, the gain at 0.49 fs (transition band), and the
 worst leakage of an input above 0.55 fs (up to the simulator's Nyquist, 1 MHz).
 """
 
@@ -34,10 +34,10 @@ def gain(rate: float, f: float) -> float:
 
 def main() -> None:
     print(f"# daq_response  {time.strftime('%Y-%m-%d %H:%M')}")
-    print(f"{'rate Hz':>10} {'passband dev dB':>16} {'gain 0.5fs dB':>14} {'alias dB':>9}")
+    print(f"{'rate Hz':>10} {'passband dev dB':>16} {'gain 0.49fs dB':>14} {'alias dB':>9}")
     for rate in (640.0, 12e3, 25.6e3, 48e3, 51.2e3, 102.4e3):
         pb = [20 * math.log10(gain(rate, x * rate)) for x in np.linspace(0.01, 0.45, 12)]
-        mid = 20 * math.log10(gain(rate, 0.5 * rate))
+        mid = 20 * math.log10(gain(rate, 0.49 * rate))
         stop = [x for x in (0.55, 0.6, 0.75, 1.0, 1.45, 2.7, 7.3) if x * rate < FIN / 2]
         sb = max(20 * math.log10(gain(rate, x * rate) + 1e-12) for x in stop)
         print(f"{rate:10g} {max(abs(v) for v in pb):16.2e} {mid:14.2f} {sb:9.1f}")
