@@ -38,9 +38,8 @@ from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import Float64, String
 from std_srvs.srv import SetBool, Trigger
 
-from ..daq.virtual_daq import VirtualDaq
 from ..errors import BearingSimError
-from ..physics.simulator import Simulator
+from ..stream import SampleStream
 from . import messages, params
 
 NODE_NAME = "bearing_sim"
@@ -55,16 +54,16 @@ class BearingSimNode(Node):
         self.model_params, self.daq_params, self.node_params = params.read_groups(
             params.current_values(self))
         np_ = self.node_params
-        self.sim = Simulator(self.model_params, record="accel")
-        self.daq = VirtualDaq(self.daq_params, self.model_params.dt)
-        self.rate: Fraction = self.daq.rate
+        self._fast = np_.time_mode == "fast"
+        self.stream = SampleStream(self.model_params, self.daq_params,
+                                   max_block_samples=np_.max_block_samples,
+                                   origin_ns=0 if self._fast else self._now_ns())
+        self.rate: Fraction = self.stream.rate
         self._chunk_steps = max(1, int(round(np_.chunk_period / self.model_params.dt)))
         self._pending: dict[str, Any] = {}
         self._paused = False
-        self._segment = 0
         self._stats = {"samples": 0, "blocks": 0, "impacts": 0, "overruns": 0,
                        "max_lag": 0.0, "lag": 0.0, "busy": 0.0, "simulated": 0.0}
-        self._fast = np_.time_mode == "fast"
 
         block_dt = min(np_.max_block_samples, max(1, int(float(self.rate) * np_.chunk_period))) \
             / float(self.rate)
@@ -95,7 +94,7 @@ class BearingSimNode(Node):
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.add_on_set_parameters_callback(self._on_parameters)
 
-        self._start_segment()
+        self._publish_info()
         period = 0.001 if self._fast else np_.chunk_period
         self._timer = self.create_timer(period, self._tick)
         self._diag_timer = self.create_timer(1.0, self._publish_diagnostics)
@@ -110,37 +109,32 @@ class BearingSimNode(Node):
     def _now_ns(self) -> int:
         return self.get_clock().now().nanoseconds
 
-    def _start_segment(self) -> None:
-        """New stamp origin: sample k0 of the DAQ is stamped now (or at 0 in fast mode)."""
-        self._segment += 1
-        self._seg_k0 = self.daq.n_out
-        self._seg_step0 = self.sim.step_index
-        self._seg_t_sim = self.sim.time
-        self._origin_ns = int(round(self._seg_t_sim * 1e9)) if self._fast else self._now_ns()
+    def _start_segment(self, reset: bool = False) -> None:
+        """New stamp origin: the next DAQ sample is stamped now (its simulated time in fast
+        mode)."""
+        origin = int(round(self.stream.sim.time * 1e9)) if self._fast else self._now_ns()
+        if reset:
+            self.stream.reset(0 if self._fast else origin)
+        else:
+            self.stream.start_segment(origin)
         self._publish_info()
 
-    def _stamp_ns(self, k: int) -> int:
-        return self._origin_ns + messages.sample_offset_ns(k - self._seg_k0, self.rate)
-
     def _publish_info(self) -> None:
-        extra = {"scenario": self.node_params.scenario, "time_mode": self.node_params.time_mode,
-                 "segment_first_sample": self._seg_k0,
-                 "parameters": self.model_params.to_flat(), "daq": self.daq_params.to_flat()}
-        self._pub_info.publish(String(data=messages.stream_info(
-            self.rate, self._origin_ns, self._segment, self.node_params.max_block_samples,
-            self.node_params.frame_id, extra)))
+        extra = {"scenario": self.node_params.scenario, "time_mode": self.node_params.time_mode}
+        self._pub_info.publish(String(data=self.stream.info(self.node_params.frame_id, extra)))
 
     # -- the loop -------------------------------------------------------------
     def _tick(self) -> None:
         if self._paused:
             return
         t0 = time.perf_counter()
+        st = self.stream
         if self._fast:
-            due = self.sim.step_index + self._chunk_steps
+            due = st.sim.step_index + self._chunk_steps
         else:
-            elapsed = (self._now_ns() - self._origin_ns) * 1e-9
-            due = self._seg_step0 + int(elapsed / self.model_params.dt) + self.daq.lookahead_steps
-        todo = due - self.sim.step_index
+            elapsed = (self._now_ns() - st.origin_ns) * 1e-9
+            due = st.seg_step0 + int(elapsed / self.model_params.dt) + st.lookahead_steps
+        todo = due - st.sim.step_index
         if todo > 2 * self._chunk_steps:
             self._stats["overruns"] += 1
         while todo > 0:
@@ -150,8 +144,8 @@ class BearingSimNode(Node):
         busy = time.perf_counter() - t0
         self._stats["busy"] += busy
         if not self._fast:
-            published = self._seg_t_sim + (self.daq.n_out - self._seg_k0) / float(self.rate)
-            now_sim = self._seg_t_sim + (self._now_ns() - self._origin_ns) * 1e-9
+            published = st.published_time()
+            now_sim = st.seg_t_sim + (self._now_ns() - st.origin_ns) * 1e-9
             lag = max(0.0, now_sim - published)
             self._stats["lag"] = lag
             if lag > self._stats["max_lag"]:
@@ -162,28 +156,18 @@ class BearingSimNode(Node):
 
     def _run_chunk(self, n: int) -> None:
         self._apply_pending()
-        chunk = self.sim.step(n)
+        blocks, impacts = self.stream.step(n)
         self._stats["simulated"] += n * self.model_params.dt
-        block = self.daq.process(chunk.housing_accel, chunk.shaft_accel, chunk.n_lz)
-        limit = self.node_params.max_block_samples
-        for start in range(0, len(block), limit):
-            stop = min(len(block), start + limit)
-            k = block.k0 + start
-            self._pub_accel.publish(messages.block_message(
-                self._stamp_ns(k), self.node_params.frame_id,
-                block.housing_accel[start:stop], block.shaft_accel[start:stop],
-                block.n_lz[start:stop], block.clipped[start:stop]))
-            self._stats["blocks"] += 1
-        self._stats["samples"] += len(block)
-        imp = chunk.impacts
-        for i in range(len(imp)):
-            t_ns = self._origin_ns + int(round((imp.t[i] - self._seg_t_sim) * 1e9))
-            self._pub_impacts.publish(messages.impact_message(
-                t_ns, self.node_params.frame_id, int(imp.ball[i]), float(imp.force[i]),
-                float(imp.x_cmax[i]), float(imp.velocity[i]), float(imp.duration[i])))
-        self._stats["impacts"] += len(imp)
-        if self._pub_clock is not None and len(block):
-            end_ns = self._stamp_ns(block.k0 + len(block))
+        frame = self.node_params.frame_id
+        for b in blocks:
+            self._pub_accel.publish(messages.table_message(b.stamp_ns, frame, b.rows))
+            self._stats["samples"] += len(b.rows)
+        self._stats["blocks"] += len(blocks)
+        for i in impacts:
+            self._pub_impacts.publish(messages.table_message(i.stamp_ns, frame, i.rows))
+        self._stats["impacts"] += len(impacts)
+        if self._pub_clock is not None and blocks:
+            end_ns = self.stream.stamp_ns(self.stream.daq.n_out)
             self._pub_clock.publish(Clock(clock=messages.ns_to_time(end_ns)))
 
     # -- parameters -----------------------------------------------------------
@@ -213,7 +197,7 @@ class BearingSimNode(Node):
             return
         updates, self._pending = self._pending, {}
         self.model_params = self.model_params.with_updates(updates)
-        self.sim.update(self.model_params)
+        self.stream.update(self.model_params)
         self.get_logger().info("applied " + ", ".join(f"{k}={v}" for k, v in updates.items()))
         self._publish_info()
 
@@ -226,11 +210,11 @@ class BearingSimNode(Node):
     def _on_pause(self, req: SetBool.Request, res: SetBool.Response) -> SetBool.Response:
         if req.data and not self._paused:
             self._paused = True
-            res.message = f"paused at simulated t = {self.sim.time:.6f} s"
+            res.message = f"paused at simulated t = {self.stream.sim.time:.6f} s"
         elif not req.data and self._paused:
             self._paused = False
             self._start_segment()
-            res.message = f"resumed; stamps continue from now (segment {self._segment})"
+            res.message = f"resumed; stamps continue from now (segment {self.stream.segment})"
         else:
             res.message = "already " + ("paused" if self._paused else "running")
         res.success = True
@@ -238,10 +222,8 @@ class BearingSimNode(Node):
 
     def _on_reset(self, req: Trigger.Request, res: Trigger.Response) -> Trigger.Response:
         self._apply_pending()
-        self.sim.reset()
-        self.daq = VirtualDaq(self.daq_params, self.model_params.dt)
-        self._start_segment()
-        res.success, res.message = True, f"reset: t = 0, segment {self._segment}"
+        self._start_segment(reset=True)
+        res.success, res.message = True, f"reset: t = 0, segment {self.stream.segment}"
         return res
 
     # -- diagnostics ----------------------------------------------------------
@@ -258,7 +240,7 @@ class BearingSimNode(Node):
                   "max_lag_s": f"{s['max_lag']:.6f}", "overruns": str(s["overruns"]),
                   "samples_published": str(s["samples"]), "blocks_published": str(s["blocks"]),
                   "impacts_published": str(s["impacts"]), "daq_rate_hz": f"{float(self.rate):g}",
-                  "simulated_s": f"{self.sim.time:.6f}", "speed_rpm": f"{self.model_params.speed_rpm:g}",
+                  "simulated_s": f"{self.stream.sim.time:.6f}", "speed_rpm": f"{self.model_params.speed_rpm:g}",
                   "radial_load_n": f"{self.model_params.radial_load:g}",
                   "scenario": self.node_params.scenario}
         status = DiagnosticStatus(level=level, name=f"{self.get_name()}: simulator",
