@@ -28,6 +28,7 @@ setup(
         "console_scripts": [
             "bearing-sim = bearing_sim_ros.cli:main",
             "bearing_sim_node = bearing_sim_ros.ros.node:main",
+            "bearing_sim_recorder = bearing_sim_ros.ros.recorder_node:main",
         ],
     },
 )

@@ -3,6 +3,8 @@
     bearing-sim simulate --params config/default.yaml --duration 1.0 --out run.npz
     bearing-sim simulate --set radial_load=500 --set defect.angle_deg=1.9 --duration 0.5 \\
         --out run.npz
+    bearing-sim record --params config/default.yaml --duration 10 [--out bags/NAME]
+    bearing-sim bag reindex bags/NAME   # after a crash: repair, rebuild metadata.yaml
     bearing-sim params            # every parameter with unit, range and source
 """
 
@@ -98,6 +100,54 @@ def _simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def default_bag_path(scenario: str) -> Path:
+    return Path("bags") / f"{scenario}_{time.strftime('%Y%m%d_%H%M%S')}"
+
+
+def bag_options(args: argparse.Namespace, custom: dict[str, str]):
+    from .recorder.bag import BagOptions
+    return BagOptions(compression=args.compression, chunk_size=int(args.chunk_size * 1024),
+                      split_size=int(args.split_size * 1024 * 1024),
+                      split_duration=args.split_duration, custom_data=custom)
+
+
+def _record(args: argparse.Namespace) -> int:
+    from .recorder.generate import generate, progress_bar
+
+    model, daq, rest = load_parameters(args.params, args.set)
+    if not (args.duration > 0 and math.isfinite(args.duration)):
+        raise BearingSimError(f"--duration must be a positive number of seconds, got "
+                              f"{args.duration}")
+    scenario = str(rest.get("scenario", "default"))
+    out = Path(args.out) if args.out else default_bag_path(scenario)
+    options = bag_options(args, {"scenario": scenario})
+    show = progress_bar() if (args.duration >= 2.0 and sys.stderr.isatty()) else None
+    r = generate(out, model, daq, args.duration,
+                 chunk_period=float(rest.get("chunk_period", 0.02)),
+                 max_block_samples=int(rest.get("max_block_samples", 20000)),
+                 frame_id=str(rest.get("frame_id", "bearing_housing")), scenario=scenario,
+                 options=options, progress=show)
+    print(f"recorded {r.simulated:g} s at {daq.daq_rate:g} Hz in {r.elapsed:.2f} s "
+          f"({r.simulated / r.elapsed:.1f}x real time): {r.samples} samples in {r.blocks} "
+          f"blocks, {r.impacts} impacts")
+    print(f"  wrote {r.path} (open it with rosbags, Foxglove or `ros2 bag info`)")
+    return 0
+
+
+def _bag(args: argparse.Namespace) -> int:
+    from .recorder.reindex import reindex
+
+    meta = reindex(args.bag)["rosbag2_bagfile_information"]
+    print(f"{args.bag}: {meta['message_count']} messages, "
+          f"{meta['duration']['nanoseconds'] * 1e-9:.3f} s, files "
+          f"{', '.join(meta['relative_file_paths'])}")
+    for t in meta["topics_with_message_count"]:
+        print(f"  {t['topic_metadata']['name']:32s} {t['topic_metadata']['type']:30s} "
+              f"{t['message_count']}")
+    print(f"  rebuilt {Path(args.bag) / 'metadata.yaml'}")
+    return 0
+
+
 def _params(args: argparse.Namespace) -> int:
     from .physics.parameters import parameter_specs
 
@@ -106,6 +156,17 @@ def _params(args: argparse.Namespace) -> int:
         print(f"{e.name:40s} {e.default!s:>12} {e.spec.unit:8s} {rng}")
         print(f"{'':40s} {e.spec.description}" + (f" [{e.spec.source}]" if e.spec.source else ""))
     return 0
+
+
+def add_bag_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--compression", choices=("zstd", "lz4", "none"), default="zstd",
+                   help="MCAP chunk compression (default zstd)")
+    p.add_argument("--chunk-size", type=float, default=4096, metavar="KIB",
+                   help="MCAP chunk size in KiB (default 4096)")
+    p.add_argument("--split-size", type=float, default=0, metavar="MIB",
+                   help="start a new file after this many MiB (default: no split)")
+    p.add_argument("--split-duration", type=float, default=0, metavar="S",
+                   help="start a new file after this many seconds (default: no split)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -121,6 +182,22 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--out", required=True, help="output .npz file")
     sim.add_argument("--force", action="store_true", help="overwrite --out if it exists")
     sim.set_defaults(func=_simulate)
+    rec = sub.add_parser("record", help="write the node's topics into a bag, offline")
+    rec.add_argument("--params", action="append", default=[], metavar="FILE",
+                     help="ROS parameter YAML, as for simulate; repeatable")
+    rec.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                     help="override one parameter, e.g. --set daq_rate=2000000")
+    rec.add_argument("--duration", type=float, required=True, help="simulated seconds")
+    rec.add_argument("--out", help="bag directory (default bags/<scenario>_<timestamp>); "
+                                   "never overwritten")
+    add_bag_options(rec)
+    rec.set_defaults(func=_record)
+    bag = sub.add_parser("bag", help="bag tools")
+    bag_sub = bag.add_subparsers(dest="bag_command", required=True)
+    rei = bag_sub.add_parser("reindex", help="repair truncated MCAP files and rebuild "
+                                             "metadata.yaml (after a crash)")
+    rei.add_argument("bag", help="bag directory")
+    rei.set_defaults(func=_bag)
     par = sub.add_parser("params", help="list every model parameter")
     par.set_defaults(func=_params)
     return parser

@@ -8,7 +8,9 @@ line of 80 '=' and ``MSG: pkg/Type``. Dependencies are the non-primitive field t
 
 from __future__ import annotations
 
+import os
 import re
+import sys
 from functools import lru_cache
 from pathlib import Path
 
@@ -25,13 +27,19 @@ class DefinitionNotFound(BearingSimError):
     pass
 
 
+def _prefixes() -> list[Path]:
+    """AMENT_PREFIX_PATH (a sourced workspace), then this Python's prefix (the venv, where
+    the ROS wheels install their ament index)."""
+    env = [Path(p) for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
+    return env + [Path(sys.prefix)]
+
+
 def _share_dir(package: str) -> Path:
-    from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
-    try:
-        return Path(get_package_share_directory(package))
-    except PackageNotFoundError:
-        raise DefinitionNotFound(f"package '{package}' is not in the ament index "
-                                 "(is the ROS environment installed?)") from None
+    for prefix in _prefixes():
+        if (prefix / "share/ament_index/resource_index/packages" / package).is_file():
+            return prefix / "share" / package
+    raise DefinitionNotFound(f"package '{package}' is not in the ament index under "
+                             f"{', '.join(map(str, _prefixes()))}")
 
 
 @lru_cache(maxsize=None)

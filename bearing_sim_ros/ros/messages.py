@@ -11,20 +11,7 @@ import numpy as np
 from builtin_interfaces.msg import Time
 from sensor_msgs.msg import PointCloud2, PointField
 
-from ..stream import BLOCK_DTYPE, IMPACT_DTYPE
-
-_DATATYPE = {"<f4": PointField.FLOAT32, "<f8": PointField.FLOAT64, "|u1": PointField.UINT8}
-_NP = {PointField.FLOAT32: "<f4", PointField.FLOAT64: "<f8", PointField.UINT8: "u1"}
-
-
-def point_fields(dtype: np.dtype) -> list[tuple[str, int, int, int]]:
-    """(name, offset, datatype, count) of every column of a table dtype."""
-    return [(name, dtype.fields[name][1], _DATATYPE[dtype.fields[name][0].str], 1)
-            for name in dtype.names]
-
-
-BLOCK_POINTFIELDS = point_fields(BLOCK_DTYPE)
-IMPACT_POINTFIELDS = point_fields(IMPACT_DTYPE)
+from ..recorder.pointfields import point_fields, table_dtype
 
 
 def ns_to_time(ns: int) -> Time:
@@ -53,8 +40,6 @@ def table_message(stamp_ns: int, frame_id: str, rows: np.ndarray) -> PointCloud2
 
 def decode_table(msg: PointCloud2) -> np.ndarray:
     """The rows of a PointCloud2 table as a numpy structured array."""
-    dtype = np.dtype({"names": [f.name for f in msg.fields],
-                      "formats": [_NP[f.datatype] for f in msg.fields],
-                      "offsets": [f.offset for f in msg.fields],
-                      "itemsize": msg.point_step})
+    dtype = table_dtype([(f.name, f.offset, f.datatype, f.count) for f in msg.fields],
+                        msg.point_step)
     return np.frombuffer(bytes(msg.data), dtype=dtype, count=msg.width)

@@ -20,13 +20,11 @@ docs/interfaces.md has the details and a consumer example.
 from __future__ import annotations
 
 import math
-import signal
 import sys
 import time
 from fractions import Fraction
 from typing import Any
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
@@ -41,6 +39,7 @@ from std_srvs.srv import SetBool, Trigger
 from ..errors import BearingSimError
 from ..stream import SampleStream
 from . import messages, params
+from .runner import run
 
 NODE_NAME = "bearing_sim"
 
@@ -251,33 +250,14 @@ class BearingSimNode(Node):
         self._pub_diag.publish(arr)
 
 
+def _close(node: BearingSimNode) -> int:
+    node.get_logger().info(f"stopping: {node._stats['samples']} samples published")
+    return 0
+
+
 def main(args: list[str] | None = None) -> int:
     """Entry point of ``bearing_sim_node``; exits 1 with a message on bad parameters."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = BearingSimNode()
-    except (BearingSimError, rclpy.exceptions.ParameterException) as e:
-        print(f"bearing_sim_node: error: {e}", file=sys.stderr)
-        rclpy.try_shutdown()
-        return 1
-    stop = {"flag": False}
-
-    def _stop(signum, frame):  # noqa: ARG001
-        stop["flag"] = True
-
-    signal.signal(signal.SIGTERM, _stop)
-    signal.signal(signal.SIGINT, _stop)
-    try:
-        while rclpy.ok() and not stop["flag"]:
-            rclpy.spin_once(node, timeout_sec=0.05)
-    except KeyboardInterrupt:
-        pass
-    finally:
-        node.get_logger().info(f"stopping: {node._stats['samples']} samples published")
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run("bearing_sim_node", BearingSimNode, args, close=_close)
 
 
 if __name__ == "__main__":

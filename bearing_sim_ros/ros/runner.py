@@ -1,0 +1,44 @@
+"""The life cycle shared by the package's nodes: create, spin until a signal, close."""
+
+from __future__ import annotations
+
+import signal
+import sys
+from typing import Callable
+
+import rclpy
+from rclpy.node import Node
+
+from ..errors import BearingSimError
+
+
+def run(prog: str, factory: Callable[[], Node], args: list[str] | None,
+        done: Callable[[Node], bool] = lambda n: False,
+        close: Callable[[Node], int] = lambda n: 0) -> int:
+    """Create the node (a bad parameter: message on stderr, status 1), spin it until
+    SIGINT/SIGTERM or ``done(node)``, then ``close(node)`` gives the exit status."""
+    rclpy.init(args=args)
+    try:
+        node = factory()
+    except (BearingSimError, rclpy.exceptions.ParameterException) as e:
+        print(f"{prog}: error: {e}", file=sys.stderr)
+        rclpy.try_shutdown()
+        return 1
+    stop = {"flag": False}
+
+    def on_signal(signum, frame):  # noqa: ARG001
+        stop["flag"] = True
+
+    signal.signal(signal.SIGTERM, on_signal)
+    signal.signal(signal.SIGINT, on_signal)
+    code = 0
+    try:
+        while rclpy.ok() and not stop["flag"] and not done(node):
+            rclpy.spin_once(node, timeout_sec=0.05)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        code = close(node)
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return code

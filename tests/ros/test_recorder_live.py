@@ -1,0 +1,92 @@
+"""The live path: bearing_sim node and bearing_sim_recorder in separate processes."""
+
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from bearing_sim_ros.daq.parameters import DaqParameters
+from bearing_sim_ros.physics.parameters import ModelParameters
+from bearing_sim_ros.recorder.generate import ACCEL, IMPACTS, INFO, generate
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "recorder"))
+from test_bag import read_mcap, rows_of, stamp  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def start(module, *args):
+    return subprocess.Popen([sys.executable, "-m", module, "--ros-args", *args], cwd=ROOT,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def stop(proc, sig=signal.SIGINT):
+    proc.send_signal(sig)
+    out, err = proc.communicate(timeout=30)
+    return proc.returncode, err
+
+
+def wait_for_file(path, timeout=30.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end and not path.exists():
+        time.sleep(0.1)
+
+
+def test_live_recording_at_2mhz_is_continuous(tmp_path):
+    out = tmp_path / "live"
+    node = start("bearing_sim_ros.ros.node", "-p", "daq_rate:=2000000.0")
+    rec = start("bearing_sim_ros.ros.recorder_node", "-p", f"out:={out}")
+    try:
+        wait_for_file(out / "live_0.mcap")
+        time.sleep(5.0)
+    finally:
+        rcode, rerr = stop(rec)
+        ncode, nerr = stop(node, signal.SIGTERM)
+    assert rcode == 0, rerr
+    assert ncode == 0, nerr
+    got, meta = read_mcap(out)
+    blocks = got[ACCEL]
+    stamps = np.array([stamp(m) for _, _, m in blocks], dtype=np.int64)
+    widths = np.array([m.width for _, _, m in blocks])
+    # complete and continuous from the first recorded block to the last
+    assert np.all(np.abs(np.diff(stamps) - np.round(widths[:-1] * 1e9 / 2e6)) <= 1)
+    assert widths.sum() > 3.0 * 2e6
+    assert meta["topics_with_message_count"][0]["message_count"] == len(blocks)
+    # log time is the receive time, publish time the sender's, which comes first
+    assert all(log >= pub for log, pub, _ in blocks)
+    assert len(got[IMPACTS]) > 3.0 * 64 and INFO in got and "/diagnostics" in got
+
+
+def test_live_and_offline_paths_give_identical_payloads(tmp_path):
+    out = tmp_path / "fast"
+    node = start("bearing_sim_ros.ros.node", "-p", "time_mode:=fast", "-p", "daq_rate:=12000.0",
+                 "-p", "radial_load:=500.0")
+    rec = start("bearing_sim_ros.ros.recorder_node", "-p", f"out:={out}")
+    try:
+        wait_for_file(out / "fast_0.mcap")
+        time.sleep(3.0)
+    finally:
+        rcode, rerr = stop(rec)
+        stop(node, signal.SIGTERM)
+    assert rcode == 0, rerr
+    live, _ = read_mcap(out)
+    last = max(stamp(m) for _, _, m in live[ACCEL]) * 1e-9
+    offline = tmp_path / "offline"
+    generate(offline, ModelParameters().with_updates({"radial_load": 500.0}),
+             DaqParameters(daq_rate=12000.0), last + 0.1)
+    off, _ = read_mcap(offline)
+    by_stamp = {stamp(m): m for _, _, m in off[ACCEL]}
+    assert len(live[ACCEL]) > 20
+    for _, _, m in live[ACCEL]:
+        ref = by_stamp[stamp(m)]
+        assert (m.width, m.point_step, m.header.frame_id) == (ref.width, ref.point_step,
+                                                              ref.header.frame_id)
+        assert [(f.name, f.offset, f.datatype) for f in m.fields] == \
+            [(f.name, f.offset, f.datatype) for f in ref.fields]
+        np.testing.assert_array_equal(rows_of(m), rows_of(ref))
+    imp = {stamp(m): bytes(m.data) for _, _, m in off[IMPACTS]}
+    for _, _, m in live[IMPACTS]:
+        assert bytes(m.data) == imp[stamp(m)]
