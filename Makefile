@@ -6,7 +6,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 PIP    := $(VENV)/bin/pip --disable-pip-version-check -q
 STAMP  := $(VENV)/.installed
-DURATION ?= 0.5
+DURATION ?= 5
 SCENARIO ?= config/default.yaml
 
 .PHONY: venv run test bench clean
@@ -23,14 +23,15 @@ $(STAMP): requirements.txt setup.py
 
 run: $(STAMP)
 	mkdir -p bags
-	$(VENV)/bin/bearing-sim simulate --params $(SCENARIO) --duration $(DURATION) \
-		--out bags/default_$$(date +%Y%m%d_%H%M%S).npz
+	$(VENV)/bin/bearing-sim run --params $(SCENARIO) --duration $(DURATION)
 
 test: $(STAMP)
 	ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST $(PY) -m pytest -q tests
 
 bench: $(STAMP)
 	$(PY) benchmarks/bench_physics.py
+	ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST $(PY) benchmarks/bench_node.py
+	ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST $(PY) benchmarks/bench_recorder.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

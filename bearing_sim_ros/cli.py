@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 import time
 from pathlib import Path
@@ -148,6 +149,85 @@ def _bag(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cpu_seconds(pid: int) -> float:
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (OSError, IndexError, ValueError):
+        return float("nan")
+
+
+def _run(args: argparse.Namespace) -> int:
+    """Node + recorder for a few seconds, then a summary of the bag."""
+    import signal
+    import subprocess
+
+    from .physics.model import derive
+    from .recorder.summary import read_stream, spectral_peaks
+
+    model, daq, rest = load_parameters(args.params, args.set)  # bad input stops us here
+    scenario = str(rest.get("scenario", "default"))
+    out = Path(args.out) if args.out else default_bag_path(scenario)
+    if out.exists():
+        raise BearingSimError(f"{out} exists; a bag is never overwritten: choose another --out")
+    env = dict(os.environ)
+    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    env.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
+    ros_args = [a for f in args.params for a in ("--params-file", f)]
+    for text in args.set:
+        name, value = parse_assignment(text)
+        ros_args += ["-p", f"{name}:={value}"]
+    py = [sys.executable, "-m"]
+    print(f"starting bearing_sim_node and bearing_sim_recorder for {args.duration:g} s "
+          f"(ROS_DOMAIN_ID {env['ROS_DOMAIN_ID']}, loopback only) ...", flush=True)
+    node = subprocess.Popen(py + ["bearing_sim_ros.ros.node", "--ros-args", *ros_args], env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    rec = subprocess.Popen(py + ["bearing_sim_ros.ros.recorder_node", "--ros-args", "-p",
+                                 f"out:={out}", "-p", f"scenario:={scenario}"], env=env,
+                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        first = out / f"{out.name}_0.mcap"
+        deadline = time.monotonic() + 60
+        while not first.exists() and time.monotonic() < deadline:
+            for proc, name in ((node, "bearing_sim_node"), (rec, "bearing_sim_recorder")):
+                if proc.poll() is not None:
+                    raise BearingSimError(f"{name} exited: {proc.stderr.read().strip()}")
+            time.sleep(0.1)
+        time.sleep(1.0)  # discovery of every topic
+        cpu0, t0 = _cpu_seconds(node.pid), time.monotonic()
+        time.sleep(args.duration)
+        cpu_share = (_cpu_seconds(node.pid) - cpu0) / (time.monotonic() - t0)
+    finally:
+        rec.send_signal(signal.SIGINT)
+        rec_err = rec.communicate(timeout=60)[1]
+        node.send_signal(signal.SIGTERM)
+        node.communicate(timeout=30)
+    if rec.returncode != 0:
+        raise BearingSimError(f"the recorder failed: {rec_err.strip()}")
+    s = read_stream(out)
+    m = derive(model)
+    bpfo = m.kin.bpfo
+    print(f"\nscenario {scenario}: {model.speed_rpm:g} rpm, {model.radial_load:g} N, defect "
+          + (f"at {model.defect.angle_deg:g} deg, a_d {model.defect.length * 1e3:g} mm"
+             if model.defect.enabled else "none")
+          + f"; BPFO {bpfo:.2f} Hz; contact constants '{model.contact.calibration}'")
+    print(f"DAQ {s.rate:g} Hz: recorded {s.span:.2f} s, {int(s.widths.sum()):,} samples in "
+          f"{len(s.widths)} blocks, {s.gaps} gaps; {len(s.impact_stamps)} impacts"
+          + (f" (F_imp {s.impact_force.mean():.0f} N)" if len(s.impact_force) else ""))
+    print(f"node: {cpu_share * 100:.0f} % of one core, i.e. {1 / max(cpu_share, 1e-9):.1f}x "
+          "faster than real time; housing acceleration rms "
+          f"{np.std(s.housing):.3g} m/s^2, peak {np.max(np.abs(s.housing)):.3g} m/s^2")
+    f_max = min(s.rate / 2, 10 * bpfo)
+    peaks = spectral_peaks(s.housing, s.rate, f_max, count=5)
+    print(f"strongest spectral peaks up to {f_max:.0f} Hz (10 x BPFO):")
+    for f, amp in peaks:
+        print(f"  {f:8.2f} Hz = {f / bpfo:5.2f} x BPFO   {amp:.4g} m/s^2")
+    size = sum(p.stat().st_size for p in out.glob("*.mcap"))
+    print(f"bag: {out} ({size / 1e6:.1f} MB, MCAP + metadata.yaml); open it with rosbags, "
+          "Foxglove or ros2 bag; docs/interfaces.md decodes a block into numpy")
+    return 0
+
+
 def _params(args: argparse.Namespace) -> int:
     from .physics.parameters import parameter_specs
 
@@ -182,6 +262,13 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--out", required=True, help="output .npz file")
     sim.add_argument("--force", action="store_true", help="overwrite --out if it exists")
     sim.set_defaults(func=_simulate)
+    run = sub.add_parser("run", help="run the node and the recorder for a while, then "
+                                     "summarize the bag (make run)")
+    run.add_argument("--params", action="append", default=[], metavar="FILE")
+    run.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
+    run.add_argument("--duration", type=float, default=5.0, help="seconds to record")
+    run.add_argument("--out", help="bag directory (default bags/<scenario>_<timestamp>)")
+    run.set_defaults(func=_run)
     rec = sub.add_parser("record", help="write the node's topics into a bag, offline")
     rec.add_argument("--params", action="append", default=[], metavar="FILE",
                      help="ROS parameter YAML, as for simulate; repeatable")

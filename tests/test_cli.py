@@ -69,3 +69,35 @@ def test_wrong_section_in_params_file(tmp_path, capsys):
     assert main(["simulate", "--params", str(f), "--duration", "0.001",
                  "--out", str(tmp_path / "x.npz")]) != 0
     assert "no section for node 'bearing_sim'" in capsys.readouterr().err
+
+
+def test_record_writes_a_bag_and_refuses_overwrite(tmp_path, capsys):
+    out = tmp_path / "bag"
+    assert main(["record", "--duration", "0.1", "--out", str(out), "--set", "daq_rate=12000",
+                 "--compression", "lz4"]) == 0
+    assert (out / "metadata.yaml").is_file() and (out / "bag_0.mcap").is_file()
+    assert "recorded 0.1 s at 12000 Hz" in capsys.readouterr().out
+    assert main(["record", "--duration", "0.1", "--out", str(out)]) == 2
+    assert "never overwritten" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv,message", [
+    (["--split-size", "0.1"], "split size"),
+    (["--chunk-size", "0.5"], "chunk size"),
+    (["--set", "daq_rate=10"], "daq_rate"),
+    (["--duration", "-1"], "--duration"),
+])
+def test_record_bad_options(tmp_path, capsys, argv, message):
+    args = ["record", "--duration", "0.1", "--out", str(tmp_path / "b"), *argv]
+    assert main(args) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_bag_reindex_cli(tmp_path, capsys):
+    out = tmp_path / "r"
+    assert main(["record", "--duration", "0.05", "--out", str(out)]) == 0
+    (out / "metadata.yaml").unlink()
+    assert main(["bag", "reindex", str(out)]) == 0
+    assert (out / "metadata.yaml").is_file()
+    assert "/bearing_sim/accel" in capsys.readouterr().out
+    assert main(["bag", "reindex", str(tmp_path)]) == 2

@@ -81,3 +81,68 @@ def encode_string(text: str) -> bytes:
     b = _Buffer()
     b.string(text)
     return b.bytes()
+
+
+class _Reader:
+    def __init__(self, data: bytes) -> None:
+        if data[:4] != HEADER:
+            raise ValueError("not a little-endian CDR payload")
+        self.data, self.off = data, 4
+
+    def align(self, n: int) -> None:
+        self.off += (-(self.off - 4)) % n
+
+    def u8(self) -> int:
+        v = self.data[self.off]
+        self.off += 1
+        return v
+
+    def u32(self) -> int:
+        self.align(4)
+        v = int.from_bytes(self.data[self.off:self.off + 4], "little")
+        self.off += 4
+        return v
+
+    def i32(self) -> int:
+        self.align(4)
+        v = int.from_bytes(self.data[self.off:self.off + 4], "little", signed=True)
+        self.off += 4
+        return v
+
+    def string(self) -> str:
+        n = self.u32()
+        s = self.data[self.off:self.off + n - 1].decode()
+        self.off += n
+        return s
+
+    def raw(self, n: int) -> bytes:
+        b = self.data[self.off:self.off + n]
+        self.off += n
+        return b
+
+
+def decode_pointcloud2(data: bytes):
+    """(stamp ns, frame_id, rows) of a PointCloud2 table, without ROS libraries."""
+    from .pointfields import table_dtype
+    import numpy as np
+
+    r = _Reader(data)
+    sec, nsec, frame = r.i32(), r.u32(), r.string()
+    _height, width = r.u32(), r.u32()
+    fields = []
+    for _ in range(r.u32()):
+        name = r.string()
+        offset = r.u32()
+        datatype = r.u8()
+        count = r.u32()
+        fields.append((name, offset, datatype, count))
+    r.u8()  # is_bigendian
+    point_step, _row_step = r.u32(), r.u32()
+    payload = r.raw(r.u32())
+    rows = np.frombuffer(payload, dtype=table_dtype(fields, point_step), count=width)
+    return sec * 1_000_000_000 + nsec, frame, rows
+
+
+def decode_string(data: bytes) -> str:
+    """The text of a std_msgs/String."""
+    return _Reader(data).string()

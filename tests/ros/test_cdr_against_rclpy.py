@@ -1,0 +1,31 @@
+"""Our CDR encoding deserializes with rclpy (Fast CDR) to the node's own messages."""
+
+import numpy as np
+from rclpy.serialization import deserialize_message, serialize_message
+from sensor_msgs.msg import PointCloud2
+from std_msgs.msg import String
+
+from bearing_sim_ros.recorder import cdr
+from bearing_sim_ros.recorder.generate import encode_table
+from bearing_sim_ros.ros.messages import decode_table, table_message
+from bearing_sim_ros.stream import BLOCK_DTYPE, Table
+
+
+def test_pointcloud2_matches_rclpy():
+    rows = np.zeros(5, dtype=BLOCK_DTYPE)
+    rows["housing_accel"] = [1.5, -2.0, 3.25, 0.0, 7.0]
+    rows["n_lz"] = [1, 2, 2, 3, 1]
+    stamp = 1_797_182_293_384_137_110
+    ours = deserialize_message(encode_table(Table(stamp, rows), "bearing_housing"), PointCloud2)
+    ref = table_message(stamp, "bearing_housing", rows)
+    assert ours == ref
+    np.testing.assert_array_equal(decode_table(ours), rows)
+    # and rclpy's bytes decode with ours (its padding bytes are not zeroed, so compare content)
+    _, frame, back = cdr.decode_pointcloud2(serialize_message(ref))
+    assert frame == "bearing_housing"
+    np.testing.assert_array_equal(back, rows)
+
+
+def test_string_matches_rclpy():
+    text = '{"sample_rate_hz": 51200.0}'
+    assert cdr.encode_string(text) == serialize_message(String(data=text))
