@@ -5,6 +5,8 @@
         --out run.npz
     bearing-sim record --params config/default.yaml --duration 10 [--out bags/NAME]
     bearing-sim bag reindex bags/NAME   # after a crash: repair, rebuild metadata.yaml
+    bearing-sim figures --out docs/figures   # the paper's simulated figures
+    bearing-sim plot bags/NAME --out run.png  # waveform, spectrum, envelope spectrum
     bearing-sim params            # every parameter with unit, range and source
 """
 
@@ -228,6 +230,25 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _figures(args: argparse.Namespace) -> int:
+    from .figures import make_all
+
+    paths, table = make_all(args.out)
+    for p in paths:
+        print(f"  wrote {p}")
+    print("BPFO harmonic amplitudes at 640 Hz sampling (m/s^2), 1X..4X:")
+    for label, amps in table.items():
+        print(f"  {label:14s} " + "  ".join(f"{a:.4f}" for a in amps))
+    return 0
+
+
+def _plot(args: argparse.Namespace) -> int:
+    from .figures import plot_recording
+
+    print(f"wrote {plot_recording(args.recording, args.out)}")
+    return 0
+
+
 def _params(args: argparse.Namespace) -> int:
     from .physics.parameters import parameter_specs
 
@@ -285,6 +306,14 @@ def build_parser() -> argparse.ArgumentParser:
                                              "metadata.yaml (after a crash)")
     rei.add_argument("bag", help="bag directory")
     rei.set_defaults(func=_bag)
+    fig = sub.add_parser("figures", help="regenerate the paper's simulated figures as PNG")
+    fig.add_argument("--out", default="docs/figures", help="directory (default docs/figures)")
+    fig.set_defaults(func=_figures)
+    plo = sub.add_parser("plot", help="waveform, spectrum and envelope spectrum of a bag or "
+                                      "a simulate .npz")
+    plo.add_argument("recording", help="bag directory or .npz")
+    plo.add_argument("--out", required=True, help="PNG file to write")
+    plo.set_defaults(func=_plot)
     par = sub.add_parser("params", help="list every model parameter")
     par.set_defaults(func=_params)
     return parser
