@@ -29,6 +29,7 @@ setup(
             "bearing-sim = bearing_sim_ros.cli:main",
             "bearing_sim_node = bearing_sim_ros.ros.node:main",
             "bearing_sim_recorder = bearing_sim_ros.ros.recorder_node:main",
+            "bearing_monitor = bearing_sim_ros.ros.monitor_node:main",
         ],
     },
 )

@@ -7,6 +7,7 @@
     bearing-sim bag reindex bags/NAME   # after a crash: repair, rebuild metadata.yaml
     bearing-sim figures --out docs/figures   # the paper's simulated figures
     bearing-sim plot bags/NAME --out run.png  # waveform, spectrum, envelope spectrum
+    bearing-sim analyze bags/NAME [--plot run.png]   # condition-monitoring indicators
     bearing-sim params            # every parameter with unit, range and source
 """
 
@@ -249,6 +250,18 @@ def _plot(args: argparse.Namespace) -> int:
     return 0
 
 
+def _analyze(args: argparse.Namespace) -> int:
+    from .monitor.offline import analyze_bag, format_report
+
+    band = tuple(args.band) if args.band else None
+    report, analyzer, _ = analyze_bag(args.bag, window=args.window, band=band)
+    print(format_report(report, analyzer))
+    if args.plot:
+        from .figures import plot_recording
+        print(f"wrote {plot_recording(args.bag, args.plot)}")
+    return 0
+
+
 def _params(args: argparse.Namespace) -> int:
     from .physics.parameters import parameter_specs
 
@@ -314,6 +327,15 @@ def build_parser() -> argparse.ArgumentParser:
     plo.add_argument("recording", help="bag directory or .npz")
     plo.add_argument("--out", required=True, help="PNG file to write")
     plo.set_defaults(func=_plot)
+    ana = sub.add_parser("analyze", help="condition-monitoring indicators of a bag (the "
+                                         "bearing_monitor analysis, offline)")
+    ana.add_argument("bag", help="bag directory")
+    ana.add_argument("--window", type=float, default=1.0, help="analysis window, s (the last "
+                                                              "WINDOW seconds of the bag)")
+    ana.add_argument("--band", type=float, nargs=2, metavar=("LOW", "HIGH"),
+                     help="envelope band in Hz (default: chosen by spectral kurtosis)")
+    ana.add_argument("--plot", metavar="FILE.png", help="also draw the recording")
+    ana.set_defaults(func=_analyze)
     par = sub.add_parser("params", help="list every model parameter")
     par.set_defaults(func=_params)
     return parser

@@ -1,0 +1,258 @@
+"""Condition-monitoring indicators over a sliding window of DAQ blocks.
+
+Block by block at any DAQ rate: RMS, peak, crest factor, kurtosis, the amplitude
+spectrum and its values at BPFO and harmonics, the envelope spectrum (band-pass
+around a structural resonance, chosen by spectral kurtosis unless given, then
+demodulation) and its BPFO harmonics. With the N_LZ channel and the impact events it
+attributes each impulse of the waveform to load redistribution (an N_LZ change just
+before it), to the defect (an impact just before it) or to neither: the separation
+the paper asks for. Gaps in the stamps are detected and reported; the window restarts
+after a gap rather than bridging it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+#: indicator names in the order of the numeric indicator topic
+INDICATORS = ("rms", "peak", "crest_factor", "kurtosis", "bpfo_1x", "bpfo_2x", "bpfo_3x",
+              "bpfo_4x", "env_bpfo_1x", "env_bpfo_2x", "env_bpfo_3x", "env_bpfo_4x",
+              "band_low_hz", "band_high_hz", "dominant_hz", "impulses_defect", "impulses_load_zone",
+              "impulses_unexplained", "gaps")
+
+
+@dataclass
+class Thresholds:
+    """(warn, error) levels; an indicator at or above a level raises the status."""
+
+    kurtosis: tuple[float, float] = (5.0, 10.0)
+    crest_factor: tuple[float, float] = (6.0, 10.0)
+    env_bpfo_1x: tuple[float, float] = (0.1, 0.5)   # envelope amplitude at 1X BPFO, m/s^2
+
+
+@dataclass
+class Gap:
+    at_ns: int          # stamp where the missing samples start
+    missing: int        # samples missing (negative: overlap / repeated samples)
+
+
+@dataclass
+class Report:
+    values: dict[str, float]
+    level: int = 0                       # 0 OK, 1 WARN, 2 ERROR (diagnostic_msgs levels)
+    reasons: list[str] = field(default_factory=list)
+    window_samples: int = 0
+
+
+def kurtosis(x: np.ndarray) -> float:
+    d = x - x.mean()
+    v = np.mean(d * d)
+    return float(np.mean(d ** 4) / (v * v)) if v > 0 else 0.0
+
+
+def amplitude_spectrum(x: np.ndarray, rate: float) -> tuple[np.ndarray, np.ndarray]:
+    w = np.hanning(x.size)
+    return (np.fft.rfftfreq(x.size, 1.0 / rate),
+            np.abs(np.fft.rfft((x - x.mean()) * w)) * 2.0 / w.sum())
+
+
+def harmonic_peaks(f: np.ndarray, spec: np.ndarray, f0: float, n: int = 4) -> list[float]:
+    """Largest amplitude within one bin (or 1 %) of k f0, k = 1..n."""
+    df = f[1] - f[0] if f.size > 1 else 1.0
+    out = []
+    for k in range(1, n + 1):
+        sel = np.abs(f - k * f0) <= max(df, 0.01 * k * f0)
+        out.append(float(spec[sel].max()) if sel.any() else float("nan"))
+    return out
+
+
+def dominant_line(f: np.ndarray, spec: np.ndarray, f_max: float, f_min: float = 5.0) -> float:
+    """Frequency of the strongest spectral line in [f_min, f_max] (Hz)."""
+    sel = (f >= f_min) & (f <= f_max)
+    return float(f[sel][np.argmax(spec[sel])]) if sel.any() else float("nan")
+
+
+def spectral_kurtosis_band(x: np.ndarray, rate: float, f_min: float, nperseg: int = 256
+                           ) -> tuple[float, float]:
+    """The band (Hz) around the frequency of largest spectral kurtosis above f_min.
+
+    SK(f) = <|X|^4> / <|X|^2>^2 - 2 over STFT frames (Antoni's estimator); the band is one
+    octave centred (geometrically) on the maximum, kept below 0.45 fs.
+    """
+    hop = nperseg // 2
+    frames = (x.size - nperseg) // hop + 1
+    if frames < 8:
+        return (max(f_min, 0.1 * rate), 0.45 * rate)
+    idx = np.arange(nperseg)[None, :] + hop * np.arange(frames)[:, None]
+    X = np.abs(np.fft.rfft(x[idx] * np.hanning(nperseg), axis=1)) ** 2
+    sk = np.mean(X * X, axis=0) / np.maximum(np.mean(X, axis=0) ** 2, 1e-300) - 2.0
+    f = np.fft.rfftfreq(nperseg, 1.0 / rate)
+    ok = (f >= f_min) & (f <= 0.45 * rate)
+    if not ok.any():
+        return (max(f_min, 0.1 * rate), 0.45 * rate)
+    fc = float(f[ok][np.argmax(sk[ok])])
+    return (max(f_min, fc / math.sqrt(2)), min(0.45 * rate, fc * math.sqrt(2)))
+
+
+def envelope(x: np.ndarray, rate: float, band: tuple[float, float]) -> np.ndarray:
+    """|analytic signal| of x band-passed to ``band`` (FFT mask)."""
+    X = np.fft.fft(x - x.mean())
+    f = np.fft.fftfreq(x.size, 1.0 / rate)
+    X[(np.abs(f) < band[0]) | (np.abs(f) > band[1])] = 0.0
+    X[f < 0] = 0.0
+    X[f > 0] *= 2.0
+    return np.abs(np.fft.ifft(X))
+
+
+def find_impulses(x: np.ndarray, rate: float, refractory: float, jump: float = 4.0,
+                  floor: float = 0.05) -> np.ndarray:
+    """Sample indices of impulse onsets: where the short-term RMS (0.25 ms) exceeds
+    ``jump`` times the RMS of the preceding 2 ms and ``floor`` times the largest
+    short-term RMS of the window; at most one onset per ``refractory`` seconds."""
+    short = max(2, int(round(2.5e-4 * rate)))
+    long = max(short + 1, int(round(2e-3 * rate)))
+    if x.size < long + short + 2:
+        return np.zeros(0, dtype=np.int64)
+    c = np.concatenate([[0.0], np.cumsum((x - np.mean(x)) ** 2)])
+    i = np.arange(long, x.size - short)
+    e_short = np.sqrt((c[i + short] - c[i]) / short)
+    e_before = np.sqrt((c[i] - c[i - long]) / long)
+    cand = i[(e_short > jump * e_before) & (e_short > floor * e_short.max())]
+    out, last = [], -np.inf
+    gap = refractory * rate
+    for j in cand:
+        if j - last > gap:
+            out.append(j)
+            last = j
+    return np.array(out, dtype=np.int64)
+
+
+class BlockAnalyzer:
+    """Feed blocks in arrival order; :meth:`report` computes the indicators."""
+
+    def __init__(self, rate: float, bpfo: float, window: float = 1.0,
+                 band: tuple[float, float] | None = None, spectral_kurtosis: bool = True,
+                 thresholds: Thresholds | None = None, attribution_window: float = 2e-3,
+                 defect_lead: float = 5e-4) -> None:
+        self.rate, self.bpfo = float(rate), float(bpfo)
+        self.window = int(round(window * rate))
+        self.band, self.use_sk = band, spectral_kurtosis
+        self.thresholds = thresholds or Thresholds()
+        self.attribution_window = attribution_window
+        self.defect_lead = defect_lead  # the ball's way from the defect entry to the impact
+        self.gaps: list[Gap] = []
+        self._x: list[np.ndarray] = []
+        self._n: list[np.ndarray] = []
+        self._t0: int | None = None      # stamp of the first sample in the window (ns)
+        self._next: int | None = None    # expected stamp of the next block
+        self._impacts: list[int] = []
+
+    # -- input ------------------------------------------------------------------
+    def add_block(self, stamp_ns: int, samples: np.ndarray, n_lz: np.ndarray | None = None
+                  ) -> None:
+        if self._next is not None and abs(stamp_ns - self._next) > 1:
+            missing = int(round((stamp_ns - self._next) * 1e-9 * self.rate))
+            self.gaps.append(Gap(self._next, missing))
+            self._x, self._n, self._t0 = [], [], None  # never bridge a gap
+        if self._t0 is None:
+            self._t0 = stamp_ns
+        self._x.append(np.asarray(samples, dtype=np.float64))
+        self._n.append(np.asarray(n_lz if n_lz is not None else np.zeros(len(samples)), np.int16))
+        self._next = stamp_ns + round(len(samples) * 1e9 / self.rate)
+        self._trim()
+
+    def add_impact(self, stamp_ns: int) -> None:
+        self._impacts.append(stamp_ns)
+
+    def _trim(self) -> None:
+        total = sum(a.size for a in self._x)
+        while self._x and total - self._x[0].size >= self.window:
+            drop = self._x.pop(0)
+            self._n.pop(0)
+            total -= drop.size
+            self._t0 += round(drop.size * 1e9 / self.rate)
+        if self._t0 is not None:
+            self._impacts = [t for t in self._impacts if t >= self._t0 - 10**9]
+
+    # -- output -----------------------------------------------------------------
+    def samples(self) -> tuple[np.ndarray, np.ndarray]:
+        if not self._x:
+            return np.zeros(0), np.zeros(0, np.int16)
+        return np.concatenate(self._x), np.concatenate(self._n)
+
+    def report(self) -> Report:
+        x, n = self.samples()
+        v: dict[str, float] = {k: float("nan") for k in INDICATORS}
+        v["gaps"] = float(len(self.gaps))
+        if x.size < 64:
+            return Report(v, 0, ["waiting for samples"], x.size)
+        rms = float(np.sqrt(np.mean(x * x)))
+        peak = float(np.max(np.abs(x)))
+        v.update(rms=rms, peak=peak, crest_factor=peak / rms if rms > 0 else 0.0,
+                 kurtosis=kurtosis(x))
+        f, spec = amplitude_spectrum(x, self.rate)
+        for k, a in enumerate(harmonic_peaks(f, spec, self.bpfo), 1):
+            v[f"bpfo_{k}x"] = a
+        v["dominant_hz"] = dominant_line(f, spec, 5.5 * self.bpfo)
+        band = self.band
+        if band is None and self.rate / 2 > 20 * self.bpfo:
+            band = (spectral_kurtosis_band(x, self.rate, 10 * self.bpfo) if self.use_sk
+                    else (10 * self.bpfo, 0.45 * self.rate))
+        if band is not None:
+            e = envelope(x, self.rate, band)
+            fe, se = amplitude_spectrum(e, self.rate)
+            env = harmonic_peaks(fe, se, self.bpfo)
+            for k, a in enumerate(env, 1):
+                v[f"env_bpfo_{k}x"] = a
+            v["band_low_hz"], v["band_high_hz"] = band
+            if np.nanmax(env) > 1e-3 * max(v["rms"], 1e-12):
+                v["dominant_hz"] = dominant_line(fe, se, 5.5 * self.bpfo)
+        counts = self.attribute(x, n)
+        v.update(impulses_defect=counts[0], impulses_load_zone=counts[1],
+                 impulses_unexplained=counts[2])
+        level, reasons = 0, []
+        th = self.thresholds
+        for name, value, (warn, err) in (("kurtosis", v["kurtosis"], th.kurtosis),
+                                          ("crest_factor", v["crest_factor"], th.crest_factor),
+                                          ("envelope 1X BPFO", v["env_bpfo_1x"], th.env_bpfo_1x)):
+            for lvl, limit in ((2, err), (1, warn)):
+                if value >= limit:
+                    level = max(level, lvl)
+                    reasons.append(f"{name} {value:.2f} >= {limit:g}")
+                    break
+        if self.gaps:
+            level = max(level, 1)
+            reasons.append(f"{len(self.gaps)} gap(s) in the input stream, last at "
+                           f"{self.gaps[-1].at_ns} ns: {self.gaps[-1].missing} samples missing")
+        return Report(v, level, reasons, x.size)
+
+    def attribute(self, x: np.ndarray, n: np.ndarray) -> tuple[int, int, int]:
+        """(defect, load redistribution, unexplained) impulse counts in the window.
+
+        An impulse whose onset lies between ``defect_lead`` (+ a quarter of the attribution
+        window) before an impact and the attribution window after it belongs to the defect:
+        the ball's sink, which unloads it and changes N_LZ, is part of the defect event. Else
+        an N_LZ change within the same window makes it load redistribution.
+        """
+        period = 1.0 / self.bpfo
+        idx = find_impulses(x, self.rate, refractory=period / 8)
+        if idx.size == 0:
+            return 0, 0, 0
+        t = self._t0 + np.round(idx * 1e9 / self.rate).astype(np.int64)
+        win = int(self.attribution_window * 1e9)
+        lead = int(self.defect_lead * 1e9) + win // 4
+        changes = self._t0 + np.round(
+            np.flatnonzero(np.diff(n.astype(int)) != 0) * 1e9 / self.rate).astype(np.int64)
+        impacts = np.array(self._impacts, dtype=np.int64)
+        defect = load = other = 0
+        for ti in t:
+            if impacts.size and np.any((ti - impacts >= -lead) & (ti - impacts <= win)):
+                defect += 1
+            elif changes.size and np.any((ti - changes >= -win // 4) & (ti - changes <= win)):
+                load += 1
+            else:
+                other += 1
+        return defect, load, other

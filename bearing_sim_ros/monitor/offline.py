@@ -1,0 +1,77 @@
+"""``bearing-sim analyze BAG``: the monitor's analysis run over a recorded bag."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import yaml
+from mcap.reader import make_reader
+
+from ..errors import BearingSimError
+from ..physics.model import derive
+from ..physics.parameters import from_flat
+from ..recorder.cdr import decode_pointcloud2, decode_string
+from ..recorder.generate import ACCEL, IMPACTS, INFO
+from .analysis import BlockAnalyzer, Report
+
+
+def analyzer_for(info: dict, **kwargs) -> BlockAnalyzer:
+    """An analyzer set up from a stream_info description (rate, BPFO, defect crossing)."""
+    m = derive(from_flat(info["parameters"]))
+    lead = m.geometry.theta_d / 2 / m.kin.cage_speed if m.geometry is not None else 5e-4
+    return BlockAnalyzer(info["sample_rate_hz"], m.kin.bpfo, defect_lead=lead, **kwargs)
+
+
+def analyze_bag(bag: str | Path, window: float | None = None,
+                band: tuple[float, float] | None = None) -> tuple[Report, BlockAnalyzer, dict]:
+    """Feed a bag's blocks and impacts, in file order, to a :class:`BlockAnalyzer`."""
+    bag = Path(bag)
+    meta_path = bag / "metadata.yaml"
+    if not meta_path.is_file():
+        raise BearingSimError(f"{bag} is not a bag (no metadata.yaml); "
+                              f"after a crash run `bearing-sim bag reindex {bag}`")
+    meta = yaml.safe_load(meta_path.read_text())["rosbag2_bagfile_information"]
+    analyzer, info = None, {}
+    pending: list = []
+    for name in meta["relative_file_paths"]:
+        with open(bag / name, "rb") as fh:
+            for _, channel, msg in make_reader(fh).iter_messages():
+                if channel.topic == INFO and not info:
+                    info = json.loads(decode_string(msg.data))
+                    analyzer = analyzer_for(info, window=window or 1.0, band=band)
+                elif channel.topic in (ACCEL, IMPACTS):
+                    pending.append((channel.topic, msg.data))
+                if analyzer is not None:
+                    for topic, data in pending:
+                        stamp, _, rows = decode_pointcloud2(data)
+                        if topic == ACCEL:
+                            analyzer.add_block(stamp, rows["housing_accel"], rows["n_lz"])
+                        else:
+                            analyzer.add_impact(stamp)
+                    pending = []
+    if analyzer is None:
+        raise BearingSimError(f"{bag} has no /bearing_sim/stream_info: not a bearing_sim bag")
+    return analyzer.report(), analyzer, info
+
+
+def format_report(report: Report, analyzer: BlockAnalyzer) -> str:
+    v = report.values
+    level = ("OK", "WARN", "ERROR")[report.level]
+    lines = [f"status {level}" + (": " + "; ".join(report.reasons) if report.reasons else ""),
+             f"window {report.window_samples} samples at {analyzer.rate:g} Hz, BPFO "
+             f"{analyzer.bpfo:.2f} Hz",
+             f"rms {v['rms']:.4g} m/s^2, peak {v['peak']:.4g}, crest factor "
+             f"{v['crest_factor']:.2f}, kurtosis {v['kurtosis']:.2f}",
+             "spectrum at 1X..4X BPFO (m/s^2): " + "  ".join(
+                 f"{v[f'bpfo_{k}x']:.4g}" for k in range(1, 5)),
+             f"envelope ({v['band_low_hz']:.0f}-{v['band_high_hz']:.0f} Hz) at 1X..4X BPFO: "
+             + "  ".join(f"{v[f'env_bpfo_{k}x']:.4g}" for k in range(1, 5)),
+             f"strongest line (envelope if computed) {v['dominant_hz']:.2f} Hz = "
+             f"{v['dominant_hz'] / analyzer.bpfo:.3f} x BPFO",
+             f"impulses: {int(v['impulses_defect'])} at defect impacts, "
+             f"{int(v['impulses_load_zone'])} at load-zone changes (varying compliance), "
+             f"{int(v['impulses_unexplained'])} unexplained",
+             f"gaps in the input: {len(analyzer.gaps)}"
+             + "".join(f"\n  at {g.at_ns} ns: {g.missing} samples missing" for g in analyzer.gaps)]
+    return "\n".join(lines)

@@ -1,0 +1,44 @@
+"""bearing_monitor in its own process against the live bearing_sim node."""
+
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_monitor_publishes_diagnostics_and_indicators():
+    import rclpy
+    from diagnostic_msgs.msg import DiagnosticArray
+    from std_msgs.msg import Float64MultiArray
+
+    procs = [subprocess.Popen([sys.executable, "-m", mod, "--ros-args", *args], cwd=ROOT,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+             for mod, args in (("bearing_sim_ros.ros.node", ["-p", "daq_rate:=25600.0"]),
+                               ("bearing_sim_ros.ros.monitor_node", ["-p", "window:=0.5"]))]
+    rclpy.init()
+    me = rclpy.create_node("test_monitor_listener")
+    statuses, indicators = [], []
+    try:
+        me.create_subscription(DiagnosticArray, "/diagnostics", lambda m: statuses.extend(
+            s for s in m.status if s.name.startswith("bearing_monitor")), 10)
+        me.create_subscription(Float64MultiArray, "/bearing_monitor/indicators",
+                               indicators.append, 10)
+        end = time.monotonic() + 40
+        while time.monotonic() < end and not (len(indicators) > 6 and len(statuses) > 6):
+            rclpy.spin_once(me, timeout_sec=0.1)
+    finally:
+        me.destroy_node()
+        rclpy.shutdown()
+        for p in procs:
+            p.send_signal(signal.SIGTERM)
+        codes = [p.wait(timeout=30) for p in procs]
+    assert codes == [0, 0]
+    last = statuses[-1]
+    values = {kv.key: float(kv.value) for kv in last.values}
+    assert last.level == b"\x02"  # the default scenario has the defect: ERROR
+    assert values["impulses_defect"] > 10 and values["kurtosis"] > 10
+    labels = [d.label for d in indicators[-1].layout.dim]
+    assert "env_bpfo_1x" in labels and len(indicators[-1].data) == len(labels)
