@@ -34,6 +34,32 @@ def real_time_factor(sim: Simulator, seconds: float, chunk: float) -> float:
     return n_chunks * chunk / (time.perf_counter() - t0)
 
 
+def kernel_ns_per_step(params: ModelParameters, steps: int = 1_000_000) -> tuple[float, float]:
+    """ns per step of the map loop and of the explicit RK4 loop on the same table, kernels
+    only (no Python, no allocation), interleaved three times; the best of each."""
+    from bearing_sim_ros.physics.kernels import integrate_map, integrate_table
+
+    sim = Simulator(params, record="accel")
+    m, (table, n_grid, mp, n_map) = sim.model, sim._table
+    z = np.zeros(0)
+    a_s, a_h, nlz = np.empty(steps), np.empty(steps), np.empty(steps, dtype=np.int8)
+    best = {"map": math.inf, "explicit": math.inf}
+    for _ in range(3):
+        for name in best:
+            state = sim._state.copy()
+            t0 = time.perf_counter()
+            if name == "map":
+                integrate_map(state, 0, steps, params.dt, 0, 0.0, m.kin.cage_speed, m.structure,
+                              m.constants, table, n_grid, mp, n_map, z, z, z, False,
+                              z, z, z, z, a_s, a_h, nlz, z)
+            else:
+                integrate_table(state, 0, steps, params.dt, 0, 0.0, m.kin.cage_speed,
+                                m.structure, m.constants, table, n_grid, z, z, z, False,
+                                z, z, z, z, a_s, a_h, nlz, z)
+            best[name] = min(best[name], (time.perf_counter() - t0) / steps * 1e9)
+    return best["map"], best["explicit"]
+
+
 def scipy_baseline(params: ModelParameters, span: float) -> tuple[float, int]:
     """The same model written the obvious way: returns (real-time factor, RHS calls)."""
     sim = Simulator(params)  # only for its derived constants and the initial state
@@ -109,10 +135,14 @@ def main() -> None:
     rtf_all = real_time_factor(Simulator(params), a.seconds, 0.05)
     rtf_direct = real_time_factor(Simulator(params, method="direct"), 0.2, 0.05)
     rtf_ivp, calls = scipy_baseline(params, a.baseline_ms * 1e-3)
+    ns_map, ns_explicit = kernel_ns_per_step(params)
     print(f"table path, 50 ms chunks, accelerations only : {rtf_accel:8.2f} x real time "
           f"({1e9 / (rtf_accel * 2e6):.1f} ns/step)")
     print(f"table path, 50 ms chunks, all outputs        : {rtf_all:8.2f} x real time")
     print(f"direct path (Eq. 22 at every RK4 stage)      : {rtf_direct:8.2f} x real time")
+    print(f"kernels alone: map {ns_map:.1f} ns/step ({500 / ns_map:.1f}x), explicit RK4 on the "
+          f"same table {ns_explicit:.1f} ns/step ({500 / ns_explicit:.1f}x): "
+          f"map {ns_explicit / ns_map:.2f}x faster")
     print(f"scipy solve_ivp RK45 baseline ({a.baseline_ms:g} ms, {calls} RHS calls): "
           f"{rtf_ivp:.5f} x real time")
     print(f"ratio table/baseline: {rtf_accel / rtf_ivp:,.0f}x   direct/baseline: "

@@ -242,6 +242,34 @@ def direct_coefficients(psi, table, n_grid, k, x_guess, cosv, offv, knv):
     return xq, kb, ce, np.int64(nlz)
 
 
+@njit(cache=True)
+def _rk4_linear(xs, vs, xh, vh, r1, rm, re, dt):
+    """One classical RK4 step of the linear equations with rows r1 (t), rm (t + dt/2), re
+    (t + dt); returns the next (x_s, v_s, x_h, v_h)."""
+    half = 0.5 * dt
+    a1s, a1h = _accel(r1, xs, vs, xh, vh)
+    x2s = xs + half * vs
+    v2s = vs + half * a1s
+    x2h = xh + half * vh
+    v2h = vh + half * a1h
+    a2s, a2h = _accel(rm, x2s, v2s, x2h, v2h)
+    x3s = xs + half * v2s
+    v3s = vs + half * a2s
+    x3h = xh + half * v2h
+    v3h = vh + half * a2h
+    a3s, a3h = _accel(rm, x3s, v3s, x3h, v3h)
+    x4s = xs + dt * v3s
+    v4s = vs + dt * a3s
+    x4h = xh + dt * v3h
+    v4h = vh + dt * a3h
+    a4s, a4h = _accel(re, x4s, v4s, x4h, v4h)
+    sixth = dt / 6.0
+    return (xs + sixth * (vs + 2.0 * v2s + 2.0 * v3s + v4s),
+            vs + sixth * (a1s + 2.0 * a2s + 2.0 * a3s + a4s),
+            xh + sixth * (vh + 2.0 * v2h + 2.0 * v3h + v4h),
+            vh + sixth * (a1h + 2.0 * a2h + 2.0 * a3h + a4h))
+
+
 BLOCK = 2048  # steps per block: coefficients of a block are filled before it is integrated
 
 
@@ -272,7 +300,6 @@ def _integrate(state, n0, n_steps, dt, n_ref, psi_ref, omega_c, st, k,
     xs, vs, xh, vh, xg = state[0], state[1], state[2], state[3], state[4]
     half_w = 0.5 * omega_c * dt
     half = 0.5 * dt
-    sixth = dt / 6.0
     p = 0
     base = 2 * (n0 - n_ref)  # half steps since the reference
     done = 0
@@ -304,27 +331,10 @@ def _integrate(state, n0, n_steps, dt, n_ref, psi_ref, omega_c, st, k,
                 out_ce[i] = cce[2 * b]
             fm, p = _pulse(t + half, p, p_t0, p_dur, p_peak)
             rm = _rows(cx[2 * b + 1], ckb[2 * b + 1], cce[2 * b + 1], fm, st)
-            x2s = xs + half * vs
-            v2s = vs + half * a1s
-            x2h = xh + half * vh
-            v2h = vh + half * a1h
-            a2s, a2h = _accel(rm, x2s, v2s, x2h, v2h)
-            x3s = xs + half * v2s
-            v3s = vs + half * a2s
-            x3h = xh + half * v2h
-            v3h = vh + half * a2h
-            a3s, a3h = _accel(rm, x3s, v3s, x3h, v3h)
             fe, p = _pulse((n0 + i + 1) * dt, p, p_t0, p_dur, p_peak)  # = next step's t
-            r1 = _rows(cx[2 * b + 2], ckb[2 * b + 2], cce[2 * b + 2], fe, st)  # next k1 too
-            x4s = xs + dt * v3s
-            v4s = vs + dt * a3s
-            x4h = xh + dt * v3h
-            v4h = vh + dt * a3h
-            a4s, a4h = _accel(r1, x4s, v4s, x4h, v4h)
-            xs = xs + sixth * (vs + 2.0 * v2s + 2.0 * v3s + v4s)
-            vs = vs + sixth * (a1s + 2.0 * a2s + 2.0 * a3s + a4s)
-            xh = xh + sixth * (vh + 2.0 * v2h + 2.0 * v3h + v4h)
-            vh = vh + sixth * (a1h + 2.0 * a2h + 2.0 * a3h + a4h)
+            re = _rows(cx[2 * b + 2], ckb[2 * b + 2], cce[2 * b + 2], fe, st)
+            xs, vs, xh, vh = _rk4_linear(xs, vs, xh, vh, r1, rm, re, dt)
+            r1 = re  # the next step's first stage
         done += nb
     state[0] = xs
     state[1] = vs
@@ -348,5 +358,152 @@ def _specialize(name: str, coefficients_fn):
     return njit(cache=True)(fn)
 
 
-integrate_table = _specialize("integrate_table", table_coefficients)
 integrate_direct = _specialize("integrate_direct", direct_coefficients)
+#: the explicit loop with table coefficients, kept as the reference of the map path
+integrate_table = _specialize("integrate_table", table_coefficients)
+
+#: columns of a map-table row: M (4x4, row major), g (4), x_q, K_b, C_e, N_LZ at the step start
+MAP_COLUMNS = 24
+
+
+@njit(cache=True)
+def _unforced(r):
+    return (0.0, r[1], r[2], r[3], r[4], 0.0, r[6], r[7], r[8], r[9])
+
+
+@njit(cache=True)
+def build_map(k, st, table, n_grid, n_map, omega_dt, dt, out):
+    """Rows (n_map + 1, MAP_COLUMNS): for a step starting at cage phase j phi_s / n_map,
+    the RK4 step as a linear map y_next = M y + g (the equations are linear in the state
+    once the coefficients are known; M, g are the RK4 step applied to the unit vectors
+    and to zero), and x_q, K_b, C_e, N_LZ at the step start. Without impact force: steps
+    with a pulse are integrated explicitly."""
+    dummy = np.empty(1)
+    for j in range(n_map + 1):
+        psi = j * k.spacing / n_map
+        c1 = table_coefficients(psi, table, n_grid, k, 0.0, dummy, dummy, dummy)
+        cm = table_coefficients(psi + 0.5 * omega_dt, table, n_grid, k, 0.0, dummy, dummy, dummy)
+        ce = table_coefficients(psi + omega_dt, table, n_grid, k, 0.0, dummy, dummy, dummy)
+        r1 = _rows(c1[0], c1[1], c1[2], 0.0, st)
+        rm = _rows(cm[0], cm[1], cm[2], 0.0, st)
+        re = _rows(ce[0], ce[1], ce[2], 0.0, st)
+        g = _rk4_linear(0.0, 0.0, 0.0, 0.0, r1, rm, re, dt)
+        u1, um, ue = _unforced(r1), _unforced(rm), _unforced(re)
+        for i in range(4):
+            e = _rk4_linear(1.0 if i == 0 else 0.0, 1.0 if i == 1 else 0.0,
+                            1.0 if i == 2 else 0.0, 1.0 if i == 3 else 0.0, u1, um, ue, dt)
+            for r in range(4):
+                out[j, 4 * r + i] = e[r]
+        for r in range(4):
+            out[j, 16 + r] = g[r]
+        out[j, 20] = c1[0]
+        out[j, 21] = c1[1]
+        out[j, 22] = c1[2]
+        out[j, 23] = c1[3]
+
+
+@njit(cache=True, fastmath=True)
+def _map_run(y, i0, i1, m0, psi_ref, wdt, k, st, mp, n_map, full,
+             out_xs, out_vs, out_xh, out_vh, out_as, out_ah, out_nlz, out_ce):
+    """Steps i0..i1-1 (m0 + i steps after the reference) without impact force, each as
+    its interpolated linear map: the hot loop of the table path."""
+    xs, vs, xh, vh = y[0], y[1], y[2], y[3]
+    scale = n_map / k.spacing
+    inv = 1.0 / n_map
+    ims, imh = st.inv_ms, st.inv_mh
+    mv = np.empty(MAP_COLUMNS)
+    for i in range(i0, i1):
+        u = (psi_ref + wdt * (m0 + i)) * scale
+        u -= n_map * math.floor(u * inv)
+        j = min(int(u), n_map - 1)
+        w = u - j
+        a = mp[j]
+        b = mp[j + 1]
+        for q in range(MAP_COLUMNS):
+            mv[q] = a[q] + w * (b[q] - a[q])
+        f = st.fr + mv[21] * ((xs - xh) - mv[20])
+        rv = vs - vh
+        out_as[i] = (-st.cs * vs - mv[22] * rv - st.ks * xs - f) * ims
+        out_ah[i] = (-st.ch * vh + mv[22] * rv + f - st.fr) * imh
+        out_nlz[i] = a[23] if w < 0.5 else b[23]
+        if full:
+            out_xs[i] = xs
+            out_vs[i] = vs
+            out_xh[i] = xh
+            out_vh[i] = vh
+            out_ce[i] = mv[22]
+        nxs = (mv[0] * xs + mv[1] * vs) + (mv[2] * xh + mv[3] * vh) + mv[16]
+        nvs = (mv[4] * xs + mv[5] * vs) + (mv[6] * xh + mv[7] * vh) + mv[17]
+        nxh = (mv[8] * xs + mv[9] * vs) + (mv[10] * xh + mv[11] * vh) + mv[18]
+        nvh = (mv[12] * xs + mv[13] * vs) + (mv[14] * xh + mv[15] * vh) + mv[19]
+        xs, vs, xh, vh = nxs, nvs, nxh, nvh
+    y[0], y[1], y[2], y[3] = xs, vs, xh, vh
+
+
+@njit(cache=True)
+def integrate_map(state, n0, n_steps, dt, n_ref, psi_ref, omega_c, st, k,
+                  table, n_grid, mp, n_map, p_t0, p_dur, p_peak, full,
+                  out_xs, out_vs, out_xh, out_vh, out_as, out_ah, out_nlz, out_ce):
+    """The table path: runs of steps without impact force go through :func:`_map_run`;
+    a step during an impact pulse is integrated explicitly (coefficients from ``table``,
+    the pulse at the stage times). Same arguments and outputs as :func:`_integrate`.
+    Whether a step is explicit depends on its absolute time only, so any chunking gives
+    the same samples."""
+    wdt = omega_c * dt
+    half = 0.5 * dt
+    scale = n_map / k.spacing
+    inv = 1.0 / n_map
+    dummy = np.empty(1)
+    n_p = p_t0.shape[0]
+    m0 = n0 - n_ref
+    p = 0
+    i = 0
+    while i < n_steps:
+        while p < n_p and (n0 + i) * dt > p_t0[p] + p_dur[p]:
+            p += 1
+        # the first step from i whose end reaches the next pulse
+        stop = n_steps
+        if p < n_p:
+            first = int(math.floor(p_t0[p] / dt)) - n0 - 1
+            while first + 1 < n_steps and (n0 + first + 1) * dt < p_t0[p]:
+                first += 1
+            while first >= i and (n0 + first + 1) * dt >= p_t0[p]:
+                first -= 1
+            stop = min(n_steps, max(i, first + 1))
+        if stop > i:
+            _map_run(state, i, stop, m0, psi_ref, wdt, k, st, mp, n_map, full,
+                     out_xs, out_vs, out_xh, out_vh, out_as, out_ah, out_nlz, out_ce)
+            i = stop
+            continue
+        # step i overlaps a pulse: explicit RK4
+        xs, vs, xh, vh = state[0], state[1], state[2], state[3]
+        t = (n0 + i) * dt
+        t_next = (n0 + i + 1) * dt
+        psi = psi_ref + wdt * (m0 + i)
+        u = psi * scale
+        u -= n_map * math.floor(u * inv)
+        j = min(int(u), n_map - 1)
+        w = u - j
+        a = mp[j]
+        b = mp[j + 1]
+        f1, p = _pulse(t, p, p_t0, p_dur, p_peak)
+        r1 = _rows(a[20] + w * (b[20] - a[20]), a[21] + w * (b[21] - a[21]),
+                   a[22] + w * (b[22] - a[22]), f1, st)
+        a1s, a1h = _accel(r1, xs, vs, xh, vh)
+        out_as[i] = a1s
+        out_ah[i] = a1h
+        out_nlz[i] = a[23] if w < 0.5 else b[23]
+        if full:
+            out_xs[i] = xs
+            out_vs[i] = vs
+            out_xh[i] = xh
+            out_vh[i] = vh
+            out_ce[i] = a[22] + w * (b[22] - a[22])
+        cm = table_coefficients(psi + 0.5 * wdt, table, n_grid, k, 0.0, dummy, dummy, dummy)
+        ce = table_coefficients(psi + wdt, table, n_grid, k, 0.0, dummy, dummy, dummy)
+        fm, p = _pulse(t + half, p, p_t0, p_dur, p_peak)
+        fe, p = _pulse(t_next, p, p_t0, p_dur, p_peak)
+        xs, vs, xh, vh = _rk4_linear(xs, vs, xh, vh, r1, _rows(cm[0], cm[1], cm[2], fm, st),
+                                     _rows(ce[0], ce[1], ce[2], fe, st), dt)
+        state[0], state[1], state[2], state[3] = xs, vs, xh, vh
+        i += 1

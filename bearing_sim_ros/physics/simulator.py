@@ -17,7 +17,8 @@ from typing import Any, Mapping
 import numpy as np
 
 from ..errors import ParameterError
-from .kernels import build_table, integrate_direct, integrate_table, quasi_static
+from .kernels import (MAP_COLUMNS, build_map, build_table, integrate_direct, integrate_map,
+                      quasi_static)
 from .model import Model, derive
 from .parameters import ModelParameters
 
@@ -96,8 +97,9 @@ class Simulator:
     """The bearing model, advanced chunk by chunk.
 
     ``method='table'`` (default) takes the quasi-static coefficients from a table
-    over one ball spacing, built once per parameter set; ``method='direct'``
-    solves Eq. 22 at every RK4 stage (the reference, about 10x slower).
+    over one ball spacing, built once per parameter set, and applies each RK4 step as
+    its tabulated linear map; ``method='direct'`` solves Eq. 22 at every RK4 stage
+    (the reference, about 30x slower).
     ``record='accel'`` leaves out displacements, velocities and damping.
     """
 
@@ -180,13 +182,17 @@ class Simulator:
         k = model.constants
         period = k.spacing / model.kin.cage_speed
         n_grid = int(min(MAX_GRID, max(MIN_GRID, math.ceil(period / (self._dt / 2.0)))))
-        key = (k, n_grid)
+        omega_dt = model.kin.cage_speed * self._dt
+        key = (k, n_grid, omega_dt, model.structure)
         if key in self._tables:
             self._tables.move_to_end(key)
             return self._tables[key]
         table = np.empty((n_grid + 1, 4))
         build_table(k, n_grid, table)
-        self._tables[key] = (table, n_grid)
+        n_map = int(min(MAX_GRID, max(MIN_GRID // 2, math.ceil(period / self._dt))))
+        mp = np.empty((n_map + 1, MAP_COLUMNS))
+        build_map(k, model.structure, table, n_grid, n_map, omega_dt, self._dt, mp)
+        self._tables[key] = (table, n_grid, mp, n_map)
         while len(self._tables) > 8:
             self._tables.popitem(last=False)
         return self._tables[key]
@@ -214,16 +220,17 @@ class Simulator:
         xs, vs, xh, vh, ce = (np.empty(k) for _ in range(5))
         new = self._new_impacts(n0, n0 + n_steps)
         pulses = _Pulses.concatenate(self._pending, new)
-        if self._table is not None:
-            table, n_grid = self._table
-            integrate = integrate_table
-        else:
-            table, n_grid, integrate = np.zeros((2, 4)), 1, integrate_direct
-        if n_steps:
-            integrate(self._state, n0, n_steps, dt, self._n_ref, self._psi_ref,
-                      m.kin.cage_speed, m.structure, m.constants,
-                      table, n_grid, pulses.t0, pulses.duration, pulses.peak, self._full,
-                      xs, vs, xh, vh, a_s, a_h, nlz, ce)
+        if n_steps and self._table is not None:
+            table, n_grid, mp, n_map = self._table
+            integrate_map(self._state, n0, n_steps, dt, self._n_ref, self._psi_ref,
+                          m.kin.cage_speed, m.structure, m.constants, table, n_grid, mp, n_map,
+                          pulses.t0, pulses.duration, pulses.peak, self._full,
+                          xs, vs, xh, vh, a_s, a_h, nlz, ce)
+        elif n_steps:
+            integrate_direct(self._state, n0, n_steps, dt, self._n_ref, self._psi_ref,
+                             m.kin.cage_speed, m.structure, m.constants, np.zeros((2, 4)), 1,
+                             pulses.t0, pulses.duration, pulses.peak, self._full,
+                             xs, vs, xh, vh, a_s, a_h, nlz, ce)
         self._step = n0 + n_steps
         self._pending = pulses.still_active(self._step * dt)
         cage = self._psi_ref + m.kin.cage_speed * dt * (np.arange(n0, n0 + n_steps) - self._n_ref)

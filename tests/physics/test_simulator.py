@@ -47,13 +47,21 @@ def _rel_rms(a, b):
     return float(np.sqrt(np.mean((a - b) ** 2)) / np.std(a))
 
 
+def assert_n_lz_agrees(a, d):
+    """Equal but within one step of a switch (the table's N_LZ is its nearest grid phase)."""
+    changes = np.flatnonzero(np.diff(d.n_lz.astype(int)))
+    for i in np.flatnonzero(a.n_lz != d.n_lz):
+        assert np.min(np.abs(changes - i)) <= 1
+
+
 def test_table_path_equals_direct_solve_healthy():
-    # the table only interpolates Eq. 22's solution between phases dt/2 apart
+    # the table path interpolates Eq. 22's solution between phases dt/2 apart and each
+    # step's linear RK4 map between phases one step apart
     a = Simulator(HEALTHY).advance(0.04)
     d = Simulator(HEALTHY, method="direct").advance(0.04)
     assert _rel_rms(d.housing_accel, a.housing_accel) < 1e-4
     assert _rel_rms(d.shaft_accel, a.shaft_accel) < 1e-3
-    np.testing.assert_array_equal(a.n_lz, d.n_lz)
+    assert_n_lz_agrees(a, d)
     np.testing.assert_allclose(a.housing_disp, d.housing_disp, rtol=0, atol=1e-13)
 
 
@@ -64,9 +72,7 @@ def test_table_path_equals_direct_solve_defective():
     d = Simulator(DEFAULT, method="direct").advance(0.04)
     assert _rel_rms(d.housing_accel, a.housing_accel) < 1e-2
     assert _rel_rms(d.shaft_accel, a.shaft_accel) < 5e-2
-    changes = np.flatnonzero(np.diff(d.n_lz.astype(int)))
-    for i in np.flatnonzero(a.n_lz != d.n_lz):
-        assert np.min(np.abs(changes - i)) <= 1  # only at a switch, within one step
+    assert_n_lz_agrees(a, d)
     np.testing.assert_array_equal(a.impacts.t, d.impacts.t)
 
 
@@ -143,6 +149,28 @@ def test_fig16_event_times_paper_calibration():
     window = (t > entry) & (t < 0.0557)
     assert n[window].min() == 1
     assert np.any(np.abs(c.impacts.t - 0.0556) < 1e-4)
+
+
+@pytest.mark.parametrize("params,tol,atol", [(HEALTHY, 1e-5, 1e-11), (DEFAULT, 1e-2, 1e-9)])
+def test_map_equals_explicit_rk4_on_the_same_table(params, tol, atol):
+    # each step's linear map M y + g is the RK4 step itself: against the explicit loop on
+    # the same coefficient table they differ only by the map's interpolation (and, with
+    # the defect, where K_n steps at the edge)
+    from bearing_sim_ros.physics.kernels import integrate_table
+    sim = Simulator(params)
+    a = sim.advance(0.04)
+    m = sim.model
+    table, n_grid, _, _ = sim._table
+    ref = Simulator(params)
+    n = len(a)
+    outs = [np.empty(n) for _ in range(6)]
+    nlz, ce = np.empty(n, dtype=np.int8), np.empty(n)
+    pulses = ref._new_impacts(0, n)
+    integrate_table(ref._state, 0, n, params.dt, 0, 0.0, m.kin.cage_speed, m.structure,
+                    m.constants, table, n_grid, pulses.t0, pulses.duration, pulses.peak, True,
+                    *outs, nlz, ce)
+    assert _rel_rms(outs[5], a.housing_accel) < tol
+    np.testing.assert_allclose(outs[2], a.housing_disp, rtol=0, atol=atol)
 
 
 def test_record_accel_only_matches_full():
