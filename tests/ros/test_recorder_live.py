@@ -90,3 +90,28 @@ def test_live_and_offline_paths_give_identical_payloads(tmp_path):
     imp = {stamp(m): bytes(m.data) for _, _, m in off[IMPACTS]}
     for _, _, m in live[IMPACTS]:
         assert bytes(m.data) == imp[stamp(m)]
+
+
+def test_kill_9_of_the_live_recorder_then_reindex(tmp_path):
+    from bearing_sim_ros.recorder.reindex import reindex
+
+    out = tmp_path / "crash"
+    node = start("bearing_sim_ros.ros.node", "-p", "daq_rate:=2000000.0")
+    rec = start("bearing_sim_ros.ros.recorder_node", "-p", f"out:={out}", "-p",
+                "chunk_size_kib:=1024")
+    try:
+        wait_for_file(out / "crash_0.mcap")
+        end = time.monotonic() + 30
+        while time.monotonic() < end and (out / "crash_0.mcap").stat().st_size < 10_000_000:
+            time.sleep(0.1)
+        rec.kill()
+        rec.communicate(timeout=30)
+    finally:
+        stop(node, signal.SIGTERM)
+    assert not (out / "metadata.yaml").exists()
+    reindex(out, log=lambda *_: None)
+    got, meta = read_mcap(out)
+    stamps = np.array([stamp(m) for _, _, m in got[ACCEL]], dtype=np.int64)
+    widths = np.array([m.width for _, _, m in got[ACCEL]])
+    assert len(stamps) > 10
+    assert np.all(np.abs(np.diff(stamps) - np.round(widths[:-1] * 1e9 / 2e6)) <= 1)
