@@ -402,41 +402,55 @@ def build_map(k, st, table, n_grid, n_map, omega_dt, dt, out):
         out[j, 23] = c1[3]
 
 
+MAP_BLOCK = 1024  # steps whose maps are interpolated together before they are applied
+
+
 @njit(cache=True, fastmath=True)
 def _map_run(y, i0, i1, m0, psi_ref, wdt, k, st, mp, n_map, full,
              out_xs, out_vs, out_xh, out_vh, out_as, out_ah, out_nlz, out_ce):
     """Steps i0..i1-1 (m0 + i steps after the reference) without impact force, each as
-    its interpolated linear map: the hot loop of the table path."""
+    its interpolated linear map: the hot loop of the table path. Per block, a first pass
+    interpolates every step's row (independent, vectorizable), a second applies them
+    (the recurrence: one 4x4 product per step)."""
     xs, vs, xh, vh = y[0], y[1], y[2], y[3]
     scale = n_map / k.spacing
     inv = 1.0 / n_map
     ims, imh = st.inv_ms, st.inv_mh
-    mv = np.empty(MAP_COLUMNS)
-    for i in range(i0, i1):
-        u = (psi_ref + wdt * (m0 + i)) * scale
-        u -= n_map * math.floor(u * inv)
-        j = min(int(u), n_map - 1)
-        w = u - j
-        a = mp[j]
-        b = mp[j + 1]
-        for q in range(MAP_COLUMNS):
-            mv[q] = a[q] + w * (b[q] - a[q])
-        f = st.fr + mv[21] * ((xs - xh) - mv[20])
-        rv = vs - vh
-        out_as[i] = (-st.cs * vs - mv[22] * rv - st.ks * xs - f) * ims
-        out_ah[i] = (-st.ch * vh + mv[22] * rv + f - st.fr) * imh
-        out_nlz[i] = a[23] if w < 0.5 else b[23]
-        if full:
-            out_xs[i] = xs
-            out_vs[i] = vs
-            out_xh[i] = xh
-            out_vh[i] = vh
-            out_ce[i] = mv[22]
-        nxs = (mv[0] * xs + mv[1] * vs) + (mv[2] * xh + mv[3] * vh) + mv[16]
-        nvs = (mv[4] * xs + mv[5] * vs) + (mv[6] * xh + mv[7] * vh) + mv[17]
-        nxh = (mv[8] * xs + mv[9] * vs) + (mv[10] * xh + mv[11] * vh) + mv[18]
-        nvh = (mv[12] * xs + mv[13] * vs) + (mv[14] * xh + mv[15] * vh) + mv[19]
-        xs, vs, xh, vh = nxs, nvs, nxh, nvh
+    buf = np.empty((MAP_BLOCK, MAP_COLUMNS))
+    nlz = np.empty(MAP_BLOCK, dtype=np.int8)
+    i = i0
+    while i < i1:
+        nb = min(MAP_BLOCK, i1 - i)
+        for b in range(nb):
+            u = (psi_ref + wdt * (m0 + i + b)) * scale
+            u -= n_map * math.floor(u * inv)
+            j = min(int(u), n_map - 1)
+            w = u - j
+            lo = mp[j]
+            hi = mp[j + 1]
+            row = buf[b]
+            for q in range(MAP_COLUMNS):
+                row[q] = lo[q] + w * (hi[q] - lo[q])
+            nlz[b] = lo[23] if w < 0.5 else hi[23]
+        for b in range(nb):
+            mv = buf[b]
+            f = st.fr + mv[21] * ((xs - xh) - mv[20])
+            rv = vs - vh
+            out_as[i + b] = (-st.cs * vs - mv[22] * rv - st.ks * xs - f) * ims
+            out_ah[i + b] = (-st.ch * vh + mv[22] * rv + f - st.fr) * imh
+            out_nlz[i + b] = nlz[b]
+            if full:
+                out_xs[i + b] = xs
+                out_vs[i + b] = vs
+                out_xh[i + b] = xh
+                out_vh[i + b] = vh
+                out_ce[i + b] = mv[22]
+            nxs = (mv[0] * xs + mv[1] * vs) + (mv[2] * xh + mv[3] * vh) + mv[16]
+            nvs = (mv[4] * xs + mv[5] * vs) + (mv[6] * xh + mv[7] * vh) + mv[17]
+            nxh = (mv[8] * xs + mv[9] * vs) + (mv[10] * xh + mv[11] * vh) + mv[18]
+            nvh = (mv[12] * xs + mv[13] * vs) + (mv[14] * xh + mv[15] * vh) + mv[19]
+            xs, vs, xh, vh = nxs, nvs, nxh, nvh
+        i += nb
     y[0], y[1], y[2], y[3] = xs, vs, xh, vh
 
 

@@ -233,7 +233,9 @@ class Simulator:
                              xs, vs, xh, vh, a_s, a_h, nlz, ce)
         self._step = n0 + n_steps
         self._pending = pulses.still_active(self._step * dt)
-        cage = self._psi_ref + m.kin.cage_speed * dt * (np.arange(n0, n0 + n_steps) - self._n_ref)
+        cage = np.arange(n0 - self._n_ref, n0 - self._n_ref + n_steps, dtype=np.float64)
+        cage *= m.kin.cage_speed * dt  # in place: psi_ref + omega_c dt (n - n_ref)
+        cage += self._psi_ref
         full = dict(housing_disp=xh, shaft_disp=xs, housing_vel=vh, shaft_vel=vs,
                     squeeze_damping=ce) if self._full else {}
         return Chunk(n0 * dt, dt, n0, housing_accel=a_h, shaft_accel=a_s, n_lz=nlz,
