@@ -19,6 +19,7 @@ $(STAMP): requirements.txt setup.py
 	$(PY) -c "import numpy, scipy, numba, yaml, mcap, pytest, rclpy"
 	$(PIP) install --no-deps -e . 2>&1 | { grep -v "^WARNING: Location" || true; }
 	cd / && $(abspath $(PY)) -c "import bearing_sim_ros" && test -x $(abspath $(VENV))/bin/bearing-sim
+	$(VENV)/bin/bearing-sim warmup
 	touch $(STAMP)
 
 run: $(STAMP)

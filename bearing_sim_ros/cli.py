@@ -262,6 +262,23 @@ def _analyze(args: argparse.Namespace) -> int:
     return 0
 
 
+def _warmup(args: argparse.Namespace) -> int:
+    """Compile every numba kernel into the on-disk cache (make does this after installing)."""
+    from .daq.parameters import DaqParameters
+    from .daq.virtual_daq import VirtualDaq
+    from .physics.parameters import ModelParameters
+    from .physics.simulator import Simulator
+
+    t0 = time.perf_counter()
+    for method in ("table", "direct"):
+        for record in ("all", "accel"):
+            c = Simulator(ModelParameters(), method=method, record=record).advance(0.0015)
+    VirtualDaq(DaqParameters(daq_rate=51200.0), 5e-7).process(
+        c.housing_accel, c.shaft_accel, c.n_lz)
+    print(f"numba kernels compiled and cached in {time.perf_counter() - t0:.1f} s")
+    return 0
+
+
 def _params(args: argparse.Namespace) -> int:
     from .physics.parameters import parameter_specs
 
@@ -336,6 +353,8 @@ def build_parser() -> argparse.ArgumentParser:
                      help="envelope band in Hz (default: chosen by spectral kurtosis)")
     ana.add_argument("--plot", metavar="FILE.png", help="also draw the recording")
     ana.set_defaults(func=_analyze)
+    war = sub.add_parser("warmup", help="compile the numba kernels into their cache")
+    war.set_defaults(func=_warmup)
     par = sub.add_parser("params", help="list every model parameter")
     par.set_defaults(func=_params)
     return parser
