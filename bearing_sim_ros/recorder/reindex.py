@@ -82,6 +82,19 @@ def repair(path: Path) -> int:
     return kept
 
 
+def _recorded_custom_data(path: Path) -> dict[str, str]:
+    """custom_data of the rosbag2 metadata record a file carries, if any."""
+    try:
+        with open(path, "rb") as fh:
+            for rec in make_reader(fh).iter_metadata():
+                if rec.name == "rosbag2":
+                    inner = yaml.safe_load(rec.metadata.get("serialized_metadata", "")) or {}
+                    return {str(k): str(v) for k, v in (inner.get("custom_data") or {}).items()}
+    except (McapError, OSError, ValueError, EOFError):
+        pass
+    return {}
+
+
 def reindex(bag: str | Path, log=print) -> dict:
     """Repair what needs it and write metadata.yaml; returns the metadata."""
     bag = Path(bag)
@@ -92,6 +105,7 @@ def reindex(bag: str | Path, log=print) -> dict:
     counts: dict[str, int] = {}
     stats = []
     compression = "unknown"
+    custom: dict[str, str] = {}
     for path in files:
         summary = _summary(path)
         if summary is None or summary.statistics is None:
@@ -109,10 +123,12 @@ def reindex(bag: str | Path, log=print) -> dict:
             counts[ch.topic] = counts.get(ch.topic, 0) + st.channel_message_counts.get(cid, 0)
         for ci in summary.chunk_indexes[:1]:
             compression = ci.compression or "none"
+        custom.update(_recorded_custom_data(path))
         n = st.message_count
         stats.append((path.name, st.message_start_time if n else None,
                       st.message_end_time if n else None, n))
+    custom.pop("mcap_chunk_compression", None)
     meta = build_metadata([(t, counts.get(name, 0)) for name, t in topics.items()], stats,
-                          compression, {"reindexed": "true"})
+                          compression, {**custom, "reindexed": "true"})
     write_metadata(bag, meta)
     return meta

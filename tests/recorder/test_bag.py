@@ -201,6 +201,7 @@ def test_full_disk_is_a_clear_error_and_keeps_the_data(tmp_path, monkeypatch):
     monkeypatch.undo()
     meta = reindex(out, log=lambda *_: None)["rosbag2_bagfile_information"]
     assert meta["message_count"] > 10  # what fitted on the disk is readable
+    assert meta["custom_data"]["scenario"] == "default"  # kept from the files' own record
 
 
 def test_kill_9_then_reindex(tmp_path):
