@@ -190,13 +190,16 @@ def _run(args: argparse.Namespace) -> int:
                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     try:
         first = out / f"{out.name}_0.mcap"
-        deadline = time.monotonic() + 60
-        while not first.exists() and time.monotonic() < deadline:
+        deadline = time.monotonic() + 120
+        # the file exists as soon as the recorder starts: wait until samples flow into it
+        while not (first.exists() and first.stat().st_size > 100_000):
             for proc, name in ((node, "bearing_sim_node"), (rec, "bearing_sim_recorder")):
                 if proc.poll() is not None:
                     raise BearingSimError(f"{name} exited: {proc.stderr.read().strip()}")
+            if time.monotonic() > deadline:
+                raise BearingSimError("no data reached the recorder within 120 s")
             time.sleep(0.1)
-        time.sleep(1.0)  # discovery of every topic
+        time.sleep(0.5)
         cpu0, t0 = _cpu_seconds(node.pid), time.monotonic()
         time.sleep(args.duration)
         cpu_share = (_cpu_seconds(node.pid) - cpu0) / (time.monotonic() - t0)
@@ -208,6 +211,9 @@ def _run(args: argparse.Namespace) -> int:
     if rec.returncode != 0:
         raise BearingSimError(f"the recorder failed: {rec_err.strip()}")
     s = read_stream(out)
+    if not s.info or not len(s.widths):
+        raise BearingSimError(f"{out} holds no complete stream (no stream_info or no samples): "
+                              "the recorder stopped before it received them")
     m = derive(model)
     bpfo = m.kin.bpfo
     print(f"\nscenario {scenario}: {model.speed_rpm:g} rpm, {model.radial_load:g} N, defect "

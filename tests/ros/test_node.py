@@ -220,7 +220,9 @@ def test_fast_mode_publishes_clock_and_params_file_scenario():
     assert code == 0, err
     assert simulated > 1.5 * wall  # faster than real time on the simulated timeline
     assert np.all(np.diff(clocks) > 0)
-    assert stamps[0] < 10**9  # stamps start at simulated t = 0, not the wall clock
+    # stamps on the simulated timeline from t = 0 (seconds to minutes), not the wall clock
+    # (~1.8e18 ns); a late subscriber may join after some simulated seconds
+    assert stamps[0] < 10**15 and clocks[-1] < 10**15
     meta = json.loads(info[-1])
     assert meta["scenario"] == "fig19_defect_1p9deg" and meta["time_mode"] == "fast"
     assert meta["parameters"]["defect.angle_deg"] == 1.9
@@ -264,12 +266,12 @@ def test_hardware_in_the_loop_inputs_and_services():
         res = call(setp, SetParameters.Request(parameters=[P(name="defect.enabled", value=ParameterValue(
             type=ParameterType.PARAMETER_BOOL, bool_value=True))]))
         assert res.results[0].successful
-        _spin(rclpy, me, 1.0)
+        _spin(rclpy, me, 20.0, until=lambda: len(impacts) > 30)
         assert len(impacts) > 30
         light = impacts[-1][1]
         # a load cell drives the radial load
         load.publish(Float64(data=800.0))
-        _spin(rclpy, me, 1.0)
+        _spin(rclpy, me, 20.0, until=lambda: impacts[-1][1] > 2 * light)
         assert impacts[-1][1] > 2 * light
         # pause: the stream stops; resume: it continues in a new segment
         assert call(pause, SetBool.Request(data=True)).success
