@@ -18,6 +18,7 @@ import numpy as np
 from .daq.parameters import DaqParameters
 from .daq.virtual_daq import VirtualDaq
 from .errors import BearingSimError
+from .monitor.analysis import amplitude_spectrum, envelope, harmonic_peaks
 from .physics.defect import Impact
 from .physics.kernels import quasi_static
 from .physics.model import derive
@@ -78,22 +79,6 @@ def waveform(ax, c: Chunk, title: str, t0: float | None = None, t1: float | None
 def daq_signal(c: Chunk, rate: float, dt: float) -> np.ndarray:
     daq = VirtualDaq(DaqParameters(daq_rate=rate), dt)
     return daq.process(c.housing_accel, c.shaft_accel, c.n_lz).housing_accel
-
-
-def amplitude_spectrum(x: np.ndarray, rate: float) -> tuple[np.ndarray, np.ndarray]:
-    w = np.hanning(x.size)
-    return (np.fft.rfftfreq(x.size, 1 / rate),
-            np.abs(np.fft.rfft((x - x.mean()) * w)) * 2 / w.sum())
-
-
-def harmonic_amplitudes(f: np.ndarray, spec: np.ndarray, bpfo: float, n: int = 4,
-                        tol: float = 0.02) -> list[float]:
-    """Largest spectral amplitude within +/- tol x k BPFO of each harmonic k = 1..n."""
-    out = []
-    for k in range(1, n + 1):
-        sel = np.abs(f - k * bpfo) <= tol * k * bpfo
-        out.append(float(spec[sel].max()) if sel.any() else float("nan"))
-    return out
 
 
 def mark_harmonics(ax, bpfo: float, f_max: float) -> None:
@@ -256,7 +241,7 @@ def spectra_22_27(out: Path, seconds: float = 2.0) -> tuple[list[Path], dict]:
         x = daq_signal(c, rate, p.dt)
         f, spec = amplitude_spectrum(x, rate)
         label = "healthy" if size is None else f"a_d = {size * 1e3:g} mm"
-        table[label] = harmonic_amplitudes(f, spec, bpfo)
+        table[label] = harmonic_peaks(f, spec, bpfo)
         fig, ax = plt.subplots(figsize=(9, 3.4))
         ax.plot(f, spec, lw=0.8)
         mark_harmonics(ax, bpfo, rate / 2)
@@ -329,19 +314,6 @@ def load_recording(path: str | Path) -> dict:
     raise BearingSimError(f"{p} is neither a bag directory nor a bearing-sim simulate .npz")
 
 
-def envelope_spectrum(x: np.ndarray, rate: float, band: tuple[float, float]
-                      ) -> tuple[np.ndarray, np.ndarray]:
-    """Band-pass (FFT mask) then |analytic signal|, then its amplitude spectrum."""
-    n = x.size
-    X = np.fft.fft(x - x.mean())
-    f = np.fft.fftfreq(n, 1 / rate)
-    X[(np.abs(f) < band[0]) | (np.abs(f) > band[1])] = 0.0
-    X[f < 0] = 0.0
-    X[f > 0] *= 2.0
-    env = np.abs(np.fft.ifft(X))
-    return amplitude_spectrum(env, rate)
-
-
 def plot_recording(path: str | Path, out: str | Path) -> Path:
     plt = _plt()
     r = load_recording(path)
@@ -365,7 +337,7 @@ def plot_recording(path: str | Path, out: str | Path) -> Path:
     if hi.any() and rate / 2 > 20 * bpfo:
         fc = float(f[hi][np.argmax(spec[hi])])
         band = (max(fc / 1.5, 10 * bpfo), min(fc * 1.5, 0.45 * rate))
-        fe, se = envelope_spectrum(x, rate, band)
+        fe, se = amplitude_spectrum(envelope(x, rate, band), rate)
         ax[2].plot(fe, se, lw=0.7)
         mark_harmonics(ax[2], bpfo, 10 * bpfo)
         ax[2].set(xlim=(0, 10 * bpfo), xlabel="frequency (Hz)", ylabel="envelope amplitude")

@@ -75,11 +75,11 @@ def spectral_peaks(x: np.ndarray, rate: float, f_max: float, count: int = 5
                    ) -> list[tuple[float, float]]:
     """The ``count`` strongest local maxima (Hz, amplitude m/s^2) of the Hann-windowed
     amplitude spectrum below ``f_max``."""
+    from ..monitor.analysis import amplitude_spectrum
+
     if x.size < 16:
         return []
-    w = np.hanning(x.size)
-    spec = np.abs(np.fft.rfft((x - x.mean()) * w)) * 2 / w.sum()
-    f = np.fft.rfftfreq(x.size, 1 / rate)
+    f, spec = amplitude_spectrum(x, rate)
     sel = np.flatnonzero((f > 0) & (f <= f_max))
     s = spec[sel]
     is_peak = (s[1:-1] > s[:-2]) & (s[1:-1] >= s[2:])
