@@ -162,7 +162,3 @@ class Resampler:
             self._fill -= drop
             self._buf_start += drop
         return out[:count]
-
-    def input_index(self, k: int) -> float:
-        """Input-sample position (fractional) of output sample k."""
-        return k * self.down / self.up

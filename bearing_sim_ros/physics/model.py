@@ -137,11 +137,3 @@ def _ball_force(k: KernelConstants, psi: float) -> float:
     forces = np.zeros(n)
     ball_loads(psi, k, np.empty(n), np.empty(n), np.empty(n), forces)
     return float(forces[0])
-
-
-def ball_forces(model: Model, psi: float) -> tuple[float, np.ndarray]:
-    """Relative approach x (m) and every ball's load (N) at cage angle psi (Eq. 22)."""
-    n = model.constants.n_balls
-    forces = np.zeros(n)
-    x = ball_loads(psi, model.constants, np.empty(n), np.empty(n), np.empty(n), forces)
-    return float(x), forces

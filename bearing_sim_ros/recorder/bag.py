@@ -158,9 +158,6 @@ class BagWriter:
         self._topics[info.name] = _TopicStats(info)
         self._register(info)
 
-    def has_topic(self, name: str) -> bool:
-        return name in self._topics
-
     def write(self, topic: str, data: bytes, log_time: int, publish_time: int,
               sequence: int = 0) -> None:
         """One serialized message; times in integer nanoseconds."""

@@ -112,3 +112,11 @@ def test_delay_free_alignment():
     y = r.process(x)
     assert int(np.argmax(y)) == 256
     assert y[255] == pytest.approx(y[257], rel=1e-9)  # linear phase: symmetric about it
+
+
+def test_exact_phases_for_usual_rates_only():
+    # every usual rate has a small ratio denominator: all its phases are tabulated
+    for rate in (640.0, 12e3, 25.6e3, 48e3, 51.2e3, 102.4e3, 44.1e3):
+        assert Resampler(FIN, rate).exact
+    odd = Resampler(FIN, 12347.0)  # ratio 2e6/12347: phases rounded (docs/daq.md)
+    assert not odd.exact and odd.phases < odd.up

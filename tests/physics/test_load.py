@@ -69,3 +69,14 @@ def test_more_load_more_balls():
     counts = [max(distribute(derive(HEALTHY.with_updates({"radial_load": f})), p).n_lz
                   for p in np.linspace(0, 0.9, 10)) for f in (10.0, 1000.0, 20000.0)]
     assert counts[0] <= counts[1] <= counts[2] and counts[0] < counts[2]
+
+
+def test_paper_constant_is_the_fit_of_fig10c():
+    # PAPER_KN is not typed in from elsewhere: it is what fitting Fig. 10c's 0.29638 rad gives
+    from bearing_sim_ros.physics.load import fit_load_deflection_constant
+
+    def model_for(kn):
+        return derive(HEALTHY.with_updates({"contact.load_deflection_constant": kn}))
+
+    kn = fit_load_deflection_constant(model_for, 0.29638, bracket=(5e10, 5e11))
+    assert kn == pytest.approx(PAPER_KN, rel=1e-4)
