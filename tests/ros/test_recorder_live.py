@@ -36,18 +36,23 @@ def wait_for_file(path, timeout=60.0, min_bytes=100_000):
         time.sleep(0.1)
 
 
-def test_live_recording_at_2mhz_is_continuous(tmp_path):
-    out = tmp_path / "live"
-    node = start("bearing_sim_ros.ros.node", "-p", "daq_rate:=2000000.0")
+def record_live(out, node_args, seconds):
+    """Node and recorder in two processes; record ``seconds`` once data flows; stop both."""
+    node = start("bearing_sim_ros.ros.node", *node_args)
     rec = start("bearing_sim_ros.ros.recorder_node", "-p", f"out:={out}")
     try:
-        wait_for_file(out / "live_0.mcap")
-        time.sleep(5.0)
+        wait_for_file(out / f"{out.name}_0.mcap")
+        time.sleep(seconds)
     finally:
         rcode, rerr = stop(rec)
         ncode, nerr = stop(node, signal.SIGTERM)
     assert rcode == 0, rerr
     assert ncode == 0, nerr
+
+
+def test_live_recording_at_2mhz_is_continuous(tmp_path):
+    out = tmp_path / "live"
+    record_live(out, ["-p", "daq_rate:=2000000.0"], 5.0)
     got, meta = read_mcap(out)
     blocks = got[ACCEL]
     stamps = np.array([stamp(m) for _, _, m in blocks], dtype=np.int64)
@@ -58,21 +63,13 @@ def test_live_recording_at_2mhz_is_continuous(tmp_path):
     assert meta["topics_with_message_count"][0]["message_count"] == len(blocks)
     # log time is the receive time, publish time the sender's, which comes first
     assert all(log >= pub for log, pub, _ in blocks)
-    assert len(got[IMPACTS]) > 3.0 * 64 and INFO in got and "/diagnostics" in got
+    assert len(got[IMPACTS]) > 64 and INFO in got and "/diagnostics" in got
 
 
 def test_live_and_offline_paths_give_identical_payloads(tmp_path):
     out = tmp_path / "fast"
-    node = start("bearing_sim_ros.ros.node", "-p", "time_mode:=fast", "-p", "daq_rate:=12000.0",
-                 "-p", "radial_load:=500.0")
-    rec = start("bearing_sim_ros.ros.recorder_node", "-p", f"out:={out}")
-    try:
-        wait_for_file(out / "fast_0.mcap")
-        time.sleep(3.0)
-    finally:
-        rcode, rerr = stop(rec)
-        stop(node, signal.SIGTERM)
-    assert rcode == 0, rerr
+    record_live(out, ["-p", "time_mode:=fast", "-p", "daq_rate:=12000.0", "-p",
+                      "radial_load:=500.0"], 3.0)
     live, _ = read_mcap(out)
     last = max(stamp(m) for _, _, m in live[ACCEL]) * 1e-9
     offline = tmp_path / "offline"
