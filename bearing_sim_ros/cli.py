@@ -104,10 +104,6 @@ def _simulate(args: argparse.Namespace) -> int:
     return 0
 
 
-def default_bag_path(scenario: str) -> Path:
-    return Path("bags") / f"{scenario}_{time.strftime('%Y%m%d_%H%M%S')}"
-
-
 def bag_options(args: argparse.Namespace, custom: dict[str, str]):
     from .recorder.bag import BagOptions
     return BagOptions(compression=args.compression, chunk_size=int(args.chunk_size * 1024),
@@ -116,6 +112,7 @@ def bag_options(args: argparse.Namespace, custom: dict[str, str]):
 
 
 def _record(args: argparse.Namespace) -> int:
+    from .recorder.bag import default_bag_path
     from .recorder.generate import generate, progress_bar
 
     model, daq, rest = load_parameters(args.params, args.set)
@@ -152,20 +149,14 @@ def _bag(args: argparse.Namespace) -> int:
     return 0
 
 
-def _cpu_seconds(pid: int) -> float:
-    try:
-        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
-    except (OSError, IndexError, ValueError):
-        return float("nan")
-
-
 def _run(args: argparse.Namespace) -> int:
     """Node + recorder for a few seconds, then a summary of the bag."""
     import signal
     import subprocess
 
     from .physics.model import derive
+    from .procstat import cpu_seconds
+    from .recorder.bag import default_bag_path
     from .recorder.summary import read_stream, spectral_peaks
 
     model, daq, rest = load_parameters(args.params, args.set)  # bad input stops us here
@@ -200,9 +191,9 @@ def _run(args: argparse.Namespace) -> int:
                 raise BearingSimError("no data reached the recorder within 120 s")
             time.sleep(0.1)
         time.sleep(0.5)
-        cpu0, t0 = _cpu_seconds(node.pid), time.monotonic()
+        cpu0, t0 = cpu_seconds(node.pid), time.monotonic()
         time.sleep(args.duration)
-        cpu_share = (_cpu_seconds(node.pid) - cpu0) / (time.monotonic() - t0)
+        cpu_share = (cpu_seconds(node.pid) - cpu0) / (time.monotonic() - t0)
     finally:
         rec.send_signal(signal.SIGINT)
         rec_err = rec.communicate(timeout=60)[1]

@@ -9,6 +9,7 @@ the instant its contact starts. Stamps follow the segment rule of docs/interface
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -31,6 +32,14 @@ IMPACT_DTYPE = np.dtype([(n, c) for n, c, _ in IMPACT_FIELDS])
 def sample_offset_ns(k: int, rate: Fraction) -> int:
     """k / rate in integer nanoseconds, rounded half up (exact rational arithmetic)."""
     return (2 * k * 1_000_000_000 * rate.denominator + rate.numerator) // (2 * rate.numerator)
+
+
+def history_depth(rate: float, chunk_period: float, max_block_samples: int,
+                  seconds: float = 2.0) -> int:
+    """Blocks in ``seconds`` of stream (at least 10): the default QoS depth of ~/accel,
+    offered by the node and written into offline bags."""
+    block_dt = min(max_block_samples, max(1, int(float(rate) * chunk_period))) / float(rate)
+    return max(10, math.ceil(seconds / block_dt - 1e-9))
 
 
 @dataclass(frozen=True)

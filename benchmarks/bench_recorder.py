@@ -23,29 +23,23 @@ import time
 from pathlib import Path
 
 import numpy as np
-from mcap.reader import make_reader
 
 from bearing_sim_ros.daq.parameters import DaqParameters
 from bearing_sim_ros.physics.parameters import ModelParameters
+from bearing_sim_ros.procstat import cpu_seconds
 from bearing_sim_ros.recorder.cdr import decode_pointcloud2
 from bearing_sim_ros.recorder.generate import ACCEL, generate
+from bearing_sim_ros.recorder.reader import iter_messages
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def cpu_seconds(pid: int) -> float:
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
-
-
 def block_stamps(bag: Path) -> tuple[np.ndarray, np.ndarray]:
     stamps, widths = [], []
-    for f in sorted(bag.glob("*.mcap")):
-        with open(f, "rb") as fh:
-            for _, channel, message in make_reader(fh).iter_messages(topics=[ACCEL]):
-                stamp, _, rows = decode_pointcloud2(message.data)
-                stamps.append(stamp)
-                widths.append(len(rows))
+    for _, message in iter_messages(bag, topics=[ACCEL]):
+        stamp, _, rows = decode_pointcloud2(message.data)
+        stamps.append(stamp)
+        widths.append(len(rows))
     return np.array(stamps, dtype=np.int64), np.array(widths)
 
 

@@ -10,26 +10,15 @@ order, so any chunking gives the same samples.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-
-@dataclass(frozen=True)
-class SensorConfig:
-    enabled: bool = False
-    sensitivity: float = 0.0102   # V per m/s^2 (PCB 353B01-class, 100 mV/g; Sec. 4.1)
-    noise_density: float = 2.5e-4  # m/s^2 / sqrt(Hz) (~25 ug/sqrt(Hz))
-    bias: float = 0.0             # m/s^2
-    adc_range: float = 5.0        # V, symmetric full scale
-    adc_bits: int = 24            # NI-9250-class delta-sigma ADC
-    seed: int = 0
+from .parameters import Sensor
 
 
 class SensorModel:
-    """Stateful: one per channel."""
+    """Stateful: one per channel; ``config`` is the DAQ's ``sensor.*`` parameters."""
 
-    def __init__(self, config: SensorConfig, sample_rate: float, stream: int = 0) -> None:
+    def __init__(self, config: Sensor, sample_rate: float, stream: int = 0) -> None:
         self.config = config
         self.sample_rate = float(sample_rate)
         self.noise_rms = config.noise_density * np.sqrt(self.sample_rate / 2.0)

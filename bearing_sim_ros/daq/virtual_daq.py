@@ -13,10 +13,9 @@ from fractions import Fraction
 
 import numpy as np
 
-from ..errors import ParameterError
 from .parameters import DaqParameters
 from .resampler import Resampler
-from .sensor import SensorConfig, SensorModel
+from .sensor import SensorModel
 
 
 @dataclass(frozen=True)
@@ -47,18 +46,12 @@ class VirtualDaq:
 
     def __init__(self, params: DaqParameters, dt: float) -> None:
         fin = 1 / Fraction(str(dt))
-        if Fraction(str(params.daq_rate)) > fin:
-            raise ParameterError("daq_rate", params.daq_rate,
-                                 f"<= the simulation rate 1/dt = {float(fin):g} Hz")
         self.params = params
         self.rate = Fraction(str(params.daq_rate))
         self._housing = Resampler(fin, self.rate)
         self._shaft = Resampler(fin, self.rate)
-        s = params.sensor
-        cfg = SensorConfig(s.enabled, s.sensitivity, s.noise_density, s.bias, s.adc_range,
-                           s.adc_bits, s.seed)
-        self._sensor_h = SensorModel(cfg, float(self.rate), stream=0)
-        self._sensor_s = SensorModel(cfg, float(self.rate), stream=1)
+        self._sensor_h = SensorModel(params.sensor, float(self.rate), stream=0)
+        self._sensor_s = SensorModel(params.sensor, float(self.rate), stream=1)
         self._nlz_buf = np.zeros(0, dtype=np.int8)
         self._nlz_start = 0
         self.n_out = 0

@@ -5,14 +5,12 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import yaml
-from mcap.reader import make_reader
-
 from ..errors import BearingSimError
 from ..physics.model import derive
 from ..physics.parameters import from_flat
 from ..recorder.cdr import decode_pointcloud2, decode_string
 from ..recorder.generate import ACCEL, IMPACTS, INFO
+from ..recorder.reader import iter_messages
 from .analysis import BlockAnalyzer, Report
 
 
@@ -26,30 +24,22 @@ def analyzer_for(info: dict, **kwargs) -> BlockAnalyzer:
 def analyze_bag(bag: str | Path, window: float | None = None,
                 band: tuple[float, float] | None = None) -> tuple[Report, BlockAnalyzer, dict]:
     """Feed a bag's blocks and impacts, in file order, to a :class:`BlockAnalyzer`."""
-    bag = Path(bag)
-    meta_path = bag / "metadata.yaml"
-    if not meta_path.is_file():
-        raise BearingSimError(f"{bag} is not a bag (no metadata.yaml); "
-                              f"after a crash run `bearing-sim bag reindex {bag}`")
-    meta = yaml.safe_load(meta_path.read_text())["rosbag2_bagfile_information"]
     analyzer, info = None, {}
     pending: list = []
-    for name in meta["relative_file_paths"]:
-        with open(bag / name, "rb") as fh:
-            for _, channel, msg in make_reader(fh).iter_messages():
-                if channel.topic == INFO and not info:
-                    info = json.loads(decode_string(msg.data))
-                    analyzer = analyzer_for(info, window=window or 1.0, band=band)
-                elif channel.topic in (ACCEL, IMPACTS):
-                    pending.append((channel.topic, msg.data))
-                if analyzer is not None:
-                    for topic, data in pending:
-                        stamp, _, rows = decode_pointcloud2(data)
-                        if topic == ACCEL:
-                            analyzer.add_block(stamp, rows["housing_accel"], rows["n_lz"])
-                        else:
-                            analyzer.add_impact(stamp)
-                    pending = []
+    for topic, msg in iter_messages(bag, topics=[INFO, ACCEL, IMPACTS]):
+        if topic == INFO and not info:
+            info = json.loads(decode_string(msg.data))
+            analyzer = analyzer_for(info, window=window or 1.0, band=band)
+        elif topic in (ACCEL, IMPACTS):
+            pending.append((topic, msg.data))
+        if analyzer is not None:
+            for kind, data in pending:
+                stamp, _, rows = decode_pointcloud2(data)
+                if kind == ACCEL:
+                    analyzer.add_block(stamp, rows["housing_accel"], rows["n_lz"])
+                else:
+                    analyzer.add_impact(stamp)
+            pending = []
     if analyzer is None:
         raise BearingSimError(f"{bag} has no /bearing_sim/stream_info: not a bearing_sim bag")
     return analyzer.report(), analyzer, info

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import errno
 import os
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -27,6 +28,11 @@ from .qos import Qos, profiles_list, profiles_text
 COMPRESSIONS = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4,
                 "none": CompressionType.NONE}
 METADATA_VERSION = 9
+
+
+def default_bag_path(scenario: str) -> Path:
+    """``bags/<scenario>_<YYYYmmdd_HHMMSS>``, the default name of a new bag."""
+    return Path("bags") / f"{scenario}_{time.strftime('%Y%m%d_%H%M%S')}"
 
 
 class BagError(BearingSimError):

@@ -15,7 +15,7 @@ from typing import Callable
 
 from ..daq.parameters import DaqParameters
 from ..physics.parameters import ModelParameters
-from ..stream import SampleStream, Table
+from ..stream import SampleStream, Table, history_depth
 from . import cdr
 from .bag import BagOptions, BagWriter, TopicInfo
 from .pointfields import point_fields
@@ -59,8 +59,6 @@ def generate(out: Path, model: ModelParameters, daq: DaqParameters, duration: fl
     """Write ``duration`` seconds of the stream into a new bag at ``out``."""
     stream = SampleStream(model, daq, max_block_samples=max_block_samples, origin_ns=0)
     chunk_steps = max(1, int(round(chunk_period / model.dt)))
-    rate = float(stream.rate)
-    block_dt = min(max_block_samples, max(1, int(rate * chunk_period))) / rate
     opts = options or BagOptions()
     opts.custom_data.setdefault("scenario", scenario)
     opts.custom_data.setdefault("generator", "bearing-sim record (offline, simulated time)")
@@ -68,7 +66,7 @@ def generate(out: Path, model: ModelParameters, daq: DaqParameters, duration: fl
     t0 = time.perf_counter()
     samples = blocks = impacts = 0
     try:
-        for info in topics(max(10, int(2.0 / block_dt + 0.999999))):
+        for info in topics(history_depth(stream.rate, chunk_period, max_block_samples)):
             writer.add_topic(info)
         text = stream.info(frame_id, {"scenario": scenario, "time_mode": "fast"})
         writer.write(INFO, cdr.encode_string(text), 0, 0)

@@ -7,11 +7,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import yaml
-from mcap.reader import make_reader
 
 from .generate import ACCEL, IMPACTS, INFO
 from .cdr import decode_pointcloud2, decode_string
+from .reader import iter_messages
 
 @dataclass
 class StreamRecord:
@@ -22,7 +21,6 @@ class StreamRecord:
     n_lz: np.ndarray
     impact_stamps: np.ndarray
     impact_force: np.ndarray
-    diagnostics: list[dict]
 
     @property
     def rate(self) -> float:
@@ -42,33 +40,27 @@ class StreamRecord:
 
 def read_stream(bag: str | Path, max_samples: int = 4_000_000) -> StreamRecord:
     """The sample stream of a bag (the first ``max_samples`` samples are kept)."""
-    bag = Path(bag)
-    meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
-    info, stamps, widths, h, n, it, imf, diags = {}, [], [], [], [], [], [], []
+    info, stamps, widths, h, n, it, imf = {}, [], [], [], [], [], []
     kept = 0
-    for name in meta["relative_file_paths"]:
-        with open(bag / name, "rb") as fh:
-            for _, channel, msg in make_reader(fh).iter_messages():
-                if channel.topic == INFO and not info:
-                    info = json.loads(decode_string(msg.data))
-                elif channel.topic == ACCEL:
-                    stamp, _, rows = decode_pointcloud2(msg.data)
-                    stamps.append(stamp)
-                    widths.append(len(rows))
-                    if kept < max_samples:
-                        h.append(rows["housing_accel"].astype(np.float64))
-                        n.append(rows["n_lz"].copy())
-                        kept += len(rows)
-                elif channel.topic == IMPACTS:
-                    stamp, _, rows = decode_pointcloud2(msg.data)
-                    it.append(stamp)
-                    imf.append(float(rows["force"][0]))
-                elif channel.topic == "/diagnostics":
-                    diags.append({"log_time": msg.log_time})
+    for topic, msg in iter_messages(bag, topics=[INFO, ACCEL, IMPACTS]):
+        if topic == INFO and not info:
+            info = json.loads(decode_string(msg.data))
+        elif topic == ACCEL:
+            stamp, _, rows = decode_pointcloud2(msg.data)
+            stamps.append(stamp)
+            widths.append(len(rows))
+            if kept < max_samples:
+                h.append(rows["housing_accel"].astype(np.float64))
+                n.append(rows["n_lz"].copy())
+                kept += len(rows)
+        elif topic == IMPACTS:
+            stamp, _, rows = decode_pointcloud2(msg.data)
+            it.append(stamp)
+            imf.append(float(rows["force"][0]))
     cat = (lambda a, dt: np.concatenate(a) if a else np.zeros(0, dtype=dt))
     return StreamRecord(info, np.array(stamps, dtype=np.int64), np.array(widths, dtype=np.int64),
                         cat(h, np.float64), cat(n, np.uint8), np.array(it, dtype=np.int64),
-                        np.array(imf), diags)
+                        np.array(imf))
 
 
 def spectral_peaks(x: np.ndarray, rate: float, f_max: float, count: int = 5

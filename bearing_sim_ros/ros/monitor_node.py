@@ -32,11 +32,13 @@ from .runner import run
 class MonitorNode(Node):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__("bearing_monitor", **kwargs)
+        th = Thresholds()  # the analysis defaults, one source
         self.cfg = {n: self.declare_parameter(n, d).value for n, d in (
             ("source", "/bearing_sim"), ("window", 1.0), ("publish_period", 0.5),
             ("band_low", 0.0), ("band_high", 0.0), ("spectral_kurtosis", True),
-            ("kurtosis_warn", 5.0), ("kurtosis_error", 10.0), ("crest_warn", 6.0),
-            ("crest_error", 10.0), ("envelope_warn", 0.1), ("envelope_error", 0.5))}
+            ("kurtosis_warn", th.kurtosis[0]), ("kurtosis_error", th.kurtosis[1]),
+            ("crest_warn", th.crest_factor[0]), ("crest_error", th.crest_factor[1]),
+            ("envelope_warn", th.env_bpfo_1x[0]), ("envelope_error", th.env_bpfo_1x[1]))}
         c = self.cfg
         self.thresholds = Thresholds((c["kurtosis_warn"], c["kurtosis_error"]),
                                      (c["crest_warn"], c["crest_error"]),

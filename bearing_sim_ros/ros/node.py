@@ -19,7 +19,6 @@ docs/interfaces.md has the details and a consumer example.
 
 from __future__ import annotations
 
-import math
 import sys
 import time
 from fractions import Fraction
@@ -37,9 +36,10 @@ from std_msgs.msg import Float64, String
 from std_srvs.srv import SetBool, Trigger
 
 from ..errors import BearingSimError
-from ..stream import SampleStream
+from ..stream import SampleStream, history_depth
 from . import messages, params
 from .runner import run
+from .settings import READ_ONLY
 
 NODE_NAME = "bearing_sim"
 
@@ -64,18 +64,12 @@ class BearingSimNode(Node):
         self._stats = {"samples": 0, "blocks": 0, "impacts": 0, "overruns": 0,
                        "max_lag": 0.0, "lag": 0.0, "busy": 0.0, "simulated": 0.0}
 
-        block_dt = min(np_.max_block_samples, max(1, int(float(self.rate) * np_.chunk_period))) \
-            / float(self.rate)
-        depth = np_.qos_depth or max(10, int(math.ceil(2.0 / block_dt)))
-        if np_.reliable:
-            qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
-                             reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.VOLATILE)
-        else:
-            qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
-                             reliability=qos_profile_sensor_data.reliability,
-                             durability=DurabilityPolicy.VOLATILE)
-        self.block_qos = qos
+        depth = np_.qos_depth or history_depth(self.rate, np_.chunk_period,
+                                               np_.max_block_samples)
+        qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
+                         reliability=ReliabilityPolicy.RELIABLE if np_.reliable
+                         else qos_profile_sensor_data.reliability,
+                         durability=DurabilityPolicy.VOLATILE)
         latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                              reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -173,9 +167,9 @@ class BearingSimNode(Node):
     def _on_parameters(self, changes: list[Parameter]) -> SetParametersResult:
         updates = {}
         for p in changes:
-            if p.name in params.READ_ONLY:
+            if p.name in READ_ONLY:
                 return SetParametersResult(successful=False,
-                                           reason=f"{p.name}: {params.READ_ONLY[p.name]}")
+                                           reason=f"{p.name}: {READ_ONLY[p.name]}")
             updates[p.name] = p.value
         model_names = set(self.model_params.to_flat())
         other = [n for n in updates if n not in model_names]

@@ -17,7 +17,7 @@ from .. import specs
 from ..specs import ParameterEntry
 from ..daq.parameters import DaqParameters
 from ..physics.parameters import ModelParameters
-from .settings import READ_ONLY, NodeParameters, all_entries  # noqa: F401
+from .settings import NodeParameters, all_entries
 
 
 def _descriptor(entry: ParameterEntry) -> ParameterDescriptor:

@@ -16,15 +16,13 @@ from __future__ import annotations
 import importlib
 import re
 import sys
-import time
-from pathlib import Path
 from typing import Any
 
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from ..errors import BearingSimError
-from ..recorder.bag import BagError, BagOptions, BagWriter, TopicInfo
+from ..recorder.bag import BagError, BagOptions, BagWriter, TopicInfo, default_bag_path
 from ..recorder.qos import Qos
 from .runner import run
 
@@ -46,12 +44,14 @@ def _qos_of(profile) -> Qos:
 class RecorderNode(Node):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__("bearing_sim_recorder", **kwargs)
+        d = BagOptions()  # the bag defaults, one source
         p = {name: self.declare_parameter(name, default).value for name, default in (
             ("out", ""), ("source_node", "bearing_sim"), ("topics", [""]), ("regex", ""),
-            ("compression", "zstd"), ("chunk_size_kib", 4096), ("split_size_mib", 0.0),
-            ("split_duration", 0.0), ("discovery_period", 0.5), ("scenario", "default"))}
+            ("compression", d.compression), ("chunk_size_kib", d.chunk_size // 1024),
+            ("split_size_mib", d.split_size / 2 ** 20), ("split_duration", d.split_duration),
+            ("discovery_period", 0.5), ("scenario", "default"))}
         self.cfg = p
-        out = p["out"] or str(Path("bags") / f"{p['scenario']}_{time.strftime('%Y%m%d_%H%M%S')}")
+        out = p["out"] or str(default_bag_path(p["scenario"]))
         try:
             self._regex = re.compile(p["regex"]) if p["regex"] else None
         except re.error as e:

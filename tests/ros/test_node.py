@@ -1,7 +1,6 @@
 """The bearing_sim node in its own process, against subscribers in other processes."""
 
 import json
-import os
 import signal
 import subprocess
 import sys
