@@ -1,16 +1,27 @@
-"""Errors raised by bearing_sim_ros: one base class, specific subclasses.
+"""Errors raised by bearing_sim_ros: one base class, specific subclasses, one exit rule.
 
 Every message names the offending field, the bad value and what would have been
 valid, so a user can fix the input without reading the source.
+
+Exit status of every command and node (README, DEVELOPERS.md):
+  0  done (a node stopped by SIGINT/SIGTERM included);
+  1  a failure while running (a write error, a full disk, a process that died);
+  2  bad input: an argument, a parameter, a parameter file, a path, a recording that cannot
+     be read. Nothing already written is lost.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
+EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
+
 
 class BearingSimError(Exception):
     """Base class of every error this package raises on purpose."""
+
+    #: the exit status a command or node ends with when this error stops it
+    exit_status = EXIT_BAD_INPUT
 
 
 class ParameterError(BearingSimError, ValueError):
@@ -48,3 +59,17 @@ class UnknownParameterError(BearingSimError, KeyError):
 
 class ConfigFileError(BearingSimError):
     """A parameter file cannot be read or does not have the ROS layout."""
+
+
+class StreamError(BearingSimError):
+    """A recording does not hold a readable bearing_sim stream."""
+
+
+class BagError(BearingSimError):
+    """A bag cannot be created, read or written."""
+
+
+class WriteError(BagError):
+    """Writing failed while running (a full disk, an I/O error): not the input's fault."""
+
+    exit_status = EXIT_FAILURE

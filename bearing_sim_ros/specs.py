@@ -54,7 +54,7 @@ class ParameterEntry:
     spec: Spec
 
 
-_TYPES = {"float": float, "int": int, "bool": bool, "str": str}
+_TYPES = {"float": float, "int": int, "bool": bool, "str": str, "tuple[str, ...]": tuple}
 
 
 def parameter_specs(cls: type, prefix: str = "") -> list[ParameterEntry]:
@@ -79,6 +79,11 @@ def get_flat(obj: Any, name: str) -> Any:
 def coerce(entry: ParameterEntry, value: Any) -> Any:
     """Convert ``value`` to the entry's type, or raise a ParameterError."""
     typ = entry.type
+    if typ is tuple:
+        items = value if isinstance(value, (list, tuple)) else None
+        if items is None or not all(isinstance(v, str) for v in items):
+            raise ParameterError(entry.name, value, "a list of strings")
+        return tuple(items)
     if typ is bool:
         if isinstance(value, bool):
             return value
@@ -140,6 +145,10 @@ def check_range(entry: ParameterEntry, value: Any) -> None:
         value = float(value)
     if not isinstance(value, expected) or (expected is not bool and isinstance(value, bool)):
         raise ParameterError(entry.name, value, f"a value of type {expected.__name__}")
+    if expected is tuple:
+        if not all(isinstance(v, str) for v in value):
+            raise ParameterError(entry.name, value, "a list of strings")
+        return
     if spec.choices:
         if value not in spec.choices:
             raise ParameterError(entry.name, value, spec.describe_range())
@@ -151,8 +160,6 @@ def check_range(entry: ParameterEntry, value: Any) -> None:
     too_low = value <= spec.minimum if spec.min_exclusive else value < spec.minimum
     if too_low or value > spec.maximum:
         raise ParameterError(entry.name, value, spec.describe_range())
-
-
 
 
 def validate_ranges(obj: Any) -> None:

@@ -16,6 +16,7 @@ import argparse
 import math
 import os
 import platform
+import sys
 import time
 
 import numpy as np
@@ -37,54 +38,101 @@ def real_time_factor(sim: Simulator, seconds: float, chunk: float) -> float:
 def kernel_ns_per_step(params: ModelParameters, steps: int = 1_000_000) -> tuple[float, float]:
     """ns per step of the map loop and of the explicit RK4 loop on the same table, kernels
     only (no Python, no allocation), interleaved three times; the best of each."""
-    from bearing_sim_ros.physics.kernels import integrate_map, integrate_table
+    from bearing_sim_ros.physics.kernels.linear_map import integrate_map
+    from bearing_sim_ros.physics.kernels.rk4 import integrate_explicit
+    from bearing_sim_ros.physics.kernels.types import Outputs, Pulses
 
     sim = Simulator(params, record="accel")
-    m, (table, n_grid, mp, n_map) = sim.model, sim._table
+    d, tab = sim.derived, sim.tables
     z = np.zeros(0)
-    a_s, a_h, nlz = np.empty(steps), np.empty(steps), np.empty(steps, dtype=np.int8)
+    out = Outputs(False, z, z, z, z, np.empty(steps), np.empty(steps),
+                  np.empty(steps, dtype=np.int8), z)
+    ph, pulses = sim.schedule.phase, Pulses.empty()
+    start = np.concatenate([sim.state, [0.0]])
     best = {"map": math.inf, "explicit": math.inf}
     for _ in range(3):
         for name in best:
-            state = sim._state.copy()
+            state = start.copy()
             t0 = time.perf_counter()
             if name == "map":
-                integrate_map(state, 0, steps, params.dt, 0, 0.0, m.kin.cage_speed, m.structure,
-                              m.constants, table, n_grid, mp, n_map, z, z, z, False,
-                              z, z, z, z, a_s, a_h, nlz, z)
+                integrate_map(state, 0, steps, ph, d.dynamics, tab, pulses, out)
             else:
-                integrate_table(state, 0, steps, params.dt, 0, 0.0, m.kin.cage_speed,
-                                m.structure, m.constants, table, n_grid, z, z, z, False,
-                                z, z, z, z, a_s, a_h, nlz, z)
+                integrate_explicit(state, 0, steps, ph, d.dynamics, d.bearing, tab, pulses, out,
+                                   False)
             best[name] = min(best[name], (time.perf_counter() - t0) / steps * 1e9)
     return best["map"], best["explicit"]
+
+
+_CHILD = """
+import sys, time
+from bearing_sim_ros.physics.parameters import ModelParameters
+from bearing_sim_ros.physics.simulator import Simulator
+sim = Simulator(ModelParameters(), record="accel")
+sim.advance(0.05)
+n = int(sys.argv[1])
+t0 = time.perf_counter()
+for _ in range(n):
+    sim.advance(0.05)
+print(n * 0.05 / (time.perf_counter() - t0))
+"""
+
+
+def against_reference(ref: str, seconds: float, rounds: int = 3) -> tuple[list, list]:
+    """Real-time factors (default path, 50 ms chunks, accelerations only) of this tree and
+    of git revision ``ref``, alternating in child processes within this one run."""
+    import subprocess
+    import tempfile
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    here, there = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        wt = Path(tmp) / "ref"
+        subprocess.run(["git", "-C", str(root), "worktree", "add", "--detach", str(wt), ref],
+                       check=True, capture_output=True)
+        try:
+            n = str(max(1, int(round(seconds / 0.05))))
+            for tree in (root, wt):  # compile both numba caches first
+                subprocess.run([sys.executable, "-c", _CHILD, "1"], cwd=tree, check=True,
+                               capture_output=True, env={**os.environ, "PYTHONPATH": str(tree)})
+            for _ in range(rounds):
+                for tree, got in ((wt, there), (root, here)):
+                    r = subprocess.run([sys.executable, "-c", _CHILD, n], cwd=tree, check=True,
+                                       capture_output=True, text=True,
+                                       env={**os.environ, "PYTHONPATH": str(tree)})
+                    got.append(float(r.stdout.strip()))
+        finally:
+            subprocess.run(["git", "-C", str(root), "worktree", "remove", "--force", str(wt)],
+                           capture_output=True)
+    return here, there
 
 
 def scipy_baseline(params: ModelParameters, span: float) -> tuple[float, int]:
     """The same model written the obvious way: returns (real-time factor, RHS calls)."""
     sim = Simulator(params)  # only for its derived constants and the initial state
-    m, k, st = sim.model, sim.model.constants, sim.model.structure
+    m, st = sim.derived, sim.derived.dynamics
+    k, o = m.bearing, m.bearing.outer
     w = m.kin.cage_speed
-    imp = m.impact
-    alpha = m.defect_center
+    imp = m.outer_race.impact
+    alpha = m.outer_race.center
     calls = [0]
 
     def sink(rel: float) -> float:
-        half = k.theta_d / 2
-        if not (0 <= rel < k.theta_d) or k.sink_st <= 0:
+        half = o.theta_d / 2
+        if not (0 <= rel < o.theta_d) or o.sink_st <= 0:
             return 0.0
-        theta = half * math.sinh(k.sink_st * rel / half) / math.sinh(k.sink_st) \
-            if rel < half else k.theta_d - rel
-        sb = min(1.0, k.sink_ratio * math.sin(theta))
-        return k.sink_radius * (1 - math.sqrt(1 - sb * sb))
+        theta = half * math.sinh(o.sink_st * rel / half) / math.sinh(o.sink_st) \
+            if rel < half else o.theta_d - rel
+        sb = min(1.0, o.sink_ratio * math.sin(theta))
+        return o.sink_radius * (1 - math.sqrt(1 - sb * sb))
 
     def quasi_static(psi: float):
         ang = psi + np.arange(k.n_balls) * k.spacing
         c = np.cos(ang)
-        rel = (ang - k.defect_entry) % (2 * math.pi)
-        inside = rel < k.theta_d
+        rel = (ang - o.entry) % (2 * math.pi)
+        inside = rel < o.theta_d
         off = k.offset + np.array([sink(r) for r in rel])
-        kn = np.where(inside, k.kn_defect, k.kn)
+        kn = np.where(inside, o.kn, k.kn)
 
         def g(x):
             d = np.clip(x * c - off, 0, None)
@@ -102,7 +150,7 @@ def scipy_baseline(params: ModelParameters, span: float) -> tuple[float, int]:
         j = math.floor((w * t - alpha) / k.spacing)
         t0 = (alpha + j * k.spacing) / w
         if 0 <= t - t0 <= imp.duration:
-            return imp.force * m.impact_projection * math.sin(math.pi * (t - t0) / imp.duration)
+            return imp.force * m.outer_race.projection * math.sin(math.pi * (t - t0) / imp.duration)
         return 0.0
 
     def rhs(t, y):
@@ -124,9 +172,14 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--seconds", type=float, default=5.0, help="signal per table measurement")
     ap.add_argument("--baseline-ms", type=float, default=5.0, help="span of the scipy baseline")
+    ap.add_argument("--rounds", type=int, default=5, help="alternations with --reference")
+    ap.add_argument("--reference", metavar="GITREF",
+                    help="also run the default path of this git revision, alternating with "
+                         "this tree in the same run (e.g. pre-restructure)")
     a = ap.parse_args()
     params = ModelParameters()
-    print(f"# bench_physics  {time.strftime('%Y-%m-%d %H:%M')}  {platform.processor() or platform.machine()}"
+    cpu = platform.processor() or platform.machine()
+    print(f"# bench_physics  {time.strftime('%Y-%m-%d %H:%M')}  {cpu}"
           f"  cores={os.cpu_count()}  python {platform.python_version()}")
     t0 = time.perf_counter()
     Simulator(params)
@@ -136,9 +189,9 @@ def main() -> None:
     rtf_direct = real_time_factor(Simulator(params, method="direct"), 0.2, 0.05)
     rtf_ivp, calls = scipy_baseline(params, a.baseline_ms * 1e-3)
     ns_map, ns_explicit = kernel_ns_per_step(params)
-    print(f"table path, 50 ms chunks, accelerations only : {rtf_accel:8.2f} x real time "
+    print(f"linear-map path, 50 ms chunks, accelerations only : {rtf_accel:8.2f} x real time "
           f"({1e9 / (rtf_accel * 2e6):.1f} ns/step)")
-    print(f"table path, 50 ms chunks, all outputs        : {rtf_all:8.2f} x real time")
+    print(f"linear-map path, 50 ms chunks, all outputs        : {rtf_all:8.2f} x real time")
     print(f"direct path (Eq. 22 at every RK4 stage)      : {rtf_direct:8.2f} x real time")
     print(f"kernels alone: map {ns_map:.1f} ns/step ({500 / ns_map:.1f}x), explicit RK4 on the "
           f"same table {ns_explicit:.1f} ns/step ({500 / ns_explicit:.1f}x): "
@@ -147,6 +200,13 @@ def main() -> None:
           f"{rtf_ivp:.5f} x real time")
     print(f"ratio table/baseline: {rtf_accel / rtf_ivp:,.0f}x   direct/baseline: "
           f"{rtf_direct / rtf_ivp:,.0f}x")
+    if a.reference:
+        here, there = against_reference(a.reference, a.seconds, a.rounds)
+        print(f"this tree vs {a.reference}, alternating, default path (x real time): this "
+              + ", ".join(f"{v:.2f}" for v in here) + f"; {a.reference} "
+              + ", ".join(f"{v:.2f}" for v in there)
+              + f"; best/best {max(here) / max(there):.3f}, "
+              f"median/median {np.median(here) / np.median(there):.3f}")
 
 
 if __name__ == "__main__":

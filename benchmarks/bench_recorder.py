@@ -24,12 +24,12 @@ from pathlib import Path
 
 import numpy as np
 
+from bearing_sim_ros.bag.cdr import decode_pointcloud2
+from bearing_sim_ros.bag.reader import iter_messages
 from bearing_sim_ros.daq.parameters import DaqParameters
+from bearing_sim_ros.offline.record import ACCEL, generate
 from bearing_sim_ros.physics.parameters import ModelParameters
 from bearing_sim_ros.procstat import cpu_seconds
-from bearing_sim_ros.recorder.cdr import decode_pointcloud2
-from bearing_sim_ros.recorder.generate import ACCEL, generate
-from bearing_sim_ros.recorder.reader import iter_messages
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -2,8 +2,8 @@
 
     .venv/bin/python benchmarks/daq_response.py
 
-For each rate: the worst gain deviation over 0..0.45 fs, the gain at 0.49 fs (transition band), and the
-worst leakage of an input above 0.55 fs (up to the simulator's Nyquist, 1 MHz).
+For each rate: the worst gain deviation over 0..0.45 fs, the gain at 0.49 fs (transition
+band), and the worst leakage of an input above 0.55 fs (up to the simulator's Nyquist, 1 MHz).
 """
 
 from __future__ import annotations

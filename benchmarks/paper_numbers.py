@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from bearing_sim_ros.physics.derived import derive
 from bearing_sim_ros.physics.load import distribute, n_lz_switches
-from bearing_sim_ros.physics.model import derive
 from bearing_sim_ros.physics.parameters import ModelParameters
 from bearing_sim_ros.physics.simulator import Simulator
 
@@ -33,20 +33,21 @@ def main() -> None:
         print("   Fig. 10c N_LZ switches (100 N): " + ", ".join(
             f"{a} -> {b} at {psi:.5f} rad" for psi, a, b in sw) +
             f"; psi_LZ at psi=0.3: {distribute(derive(healthy), 0.3).half_angle:.4f} rad")
-        imp = derive(p.with_updates({"radial_load": 1000.0})).impact
+        imp = derive(p.with_updates({"radial_load": 1000.0})).outer_race.impact
         print(f"   Fig. 14 (1000 N): F_co {imp.contact_force:.1f} N, v0 {imp.velocity:.4f} m/s, "
               f"x_cmax {imp.x_cmax * 1e6:.3f} um, F_imp {imp.force:.1f} N, "
               f"pulse {imp.duration * 1e6:.1f} us")
-        imp100 = m.impact
+        imp100 = m.outer_race.impact
         print(f"   impact at 100 N: F_co {imp100.contact_force:.1f} N, v0 {imp100.velocity:.4f} "
               f"m/s, x_cmax {imp100.x_cmax * 1e6:.3f} um, F_imp {imp100.force:.1f} N")
         sim = Simulator(p)
         c = sim.advance(0.06)
         rises = c.t[1:][np.diff(c.n_lz.astype(int)) > 0]
-        g = sim.model.geometry
-        entry = (sim.model.defect_center - g.theta_d / 2 + 3 * sim.model.spacing) \
-            / sim.model.kin.cage_speed
-        print(f"   Fig. 16: N_LZ rises at {', '.join(f'{t:.4f}' for t in rises[(rises > 0.045)])} s;"
+        g = sim.derived.outer_race.geometry
+        entry = (sim.derived.outer_race.center - g.theta_d / 2 + 3 * sim.derived.spacing) \
+            / sim.derived.kin.cage_speed
+        late = rises[rises > 0.045]
+        print(f"   Fig. 16: N_LZ rises at {', '.join(f'{t:.4f}' for t in late)} s;"
               f" entry {entry:.4f} s; impacts {', '.join(f'{t:.4f}' for t in c.impacts.t)} s")
         loads = {f: peak(healthy.with_updates({"radial_load": f})) for f in (100.0, 500.0, 1000.0)}
         print("   Fig. 12 healthy peak |a_h| (m/s^2): " +

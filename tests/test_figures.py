@@ -5,7 +5,8 @@ import pytest
 
 from bearing_sim_ros.cli import main
 from bearing_sim_ros.errors import BearingSimError
-from bearing_sim_ros.figures import make_all, plot_recording
+from bearing_sim_ros.plots.paper import make_all
+from bearing_sim_ros.plots.recording import plot_recording
 
 
 def test_all_figures_and_the_640hz_finding(tmp_path):

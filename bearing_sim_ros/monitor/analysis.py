@@ -17,6 +17,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..config.settings import MonitorSettings
+
 #: indicator names in the order of the numeric indicator topic
 INDICATORS = ("rms", "peak", "crest_factor", "kurtosis", "bpfo_1x", "bpfo_2x", "bpfo_3x",
               "bpfo_4x", "env_bpfo_1x", "env_bpfo_2x", "env_bpfo_3x", "env_bpfo_4x",
@@ -24,13 +26,17 @@ INDICATORS = ("rms", "peak", "crest_factor", "kurtosis", "bpfo_1x", "bpfo_2x", "
               "impulses_unexplained", "gaps")
 
 
+_DEFAULT = MonitorSettings()  # the node's parameters: one source of the default levels
+
+
 @dataclass
 class Thresholds:
     """(warn, error) levels; an indicator at or above a level raises the status."""
 
-    kurtosis: tuple[float, float] = (5.0, 10.0)
-    crest_factor: tuple[float, float] = (6.0, 10.0)
-    env_bpfo_1x: tuple[float, float] = (0.1, 0.5)   # envelope amplitude at 1X BPFO, m/s^2
+    kurtosis: tuple[float, float] = (_DEFAULT.kurtosis_warn, _DEFAULT.kurtosis_error)
+    crest_factor: tuple[float, float] = (_DEFAULT.crest_warn, _DEFAULT.crest_error)
+    # envelope amplitude at 1X BPFO, m/s^2
+    env_bpfo_1x: tuple[float, float] = (_DEFAULT.envelope_warn, _DEFAULT.envelope_error)
 
 
 @dataclass

@@ -1,6 +1,6 @@
 """Quasi-static load distribution (Eq. 20-22) at a cage angle, for analysis and tests.
 
-The compiled solver lives in :mod:`.kernels`; this module wraps it with numpy
+The compiled solver lives in :mod:`.kernels.quasi_static`; this module wraps it with numpy
 arrays and finds where the number of loaded balls changes.
 """
 
@@ -12,8 +12,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize
 
-from .kernels import ball_loads
-from .model import Model
+from .derived import DerivedConstants
+from .kernels.quasi_static import ball_loads
 
 
 @dataclass(frozen=True)
@@ -37,33 +37,35 @@ class LoadDistribution:
         return float(np.sum(self.forces * np.cos(self.angles)))
 
 
-def distribute(model: Model, psi: float) -> LoadDistribution:
-    """Solve Eq. 22 at cage angle ``psi`` (defect included if the model has one)."""
-    k = model.constants
+def distribute(derived: DerivedConstants, psi: float) -> LoadDistribution:
+    """Solve Eq. 22 at cage angle ``psi`` (defect included if the parameters have one)."""
+    k = derived.bearing
     n = k.n_balls
     forces = np.zeros(n)
     x = ball_loads(psi, k, np.empty(n), np.empty(n), np.empty(n), forces)
     kn = np.full(n, k.kn)
     stiff = np.where(forces > 0, 1.5 * kn ** (2 / 3) * np.maximum(forces, 0) ** (1 / 3), 0.0)
-    if k.defect_on:
-        rel = (psi + np.arange(n) * k.spacing - k.defect_entry) % (2 * math.pi)
-        inside = rel < k.theta_d
+    o = k.outer
+    if o.on:
+        rel = (psi + np.arange(n) * k.spacing - o.entry) % (2 * math.pi)
+        inside = rel < o.theta_d
         stiff = np.where(inside & (forces > 0),
-                         1.5 * k.kn_defect ** (2 / 3) * np.maximum(forces, 0) ** (1 / 3), stiff)
+                         1.5 * o.kn ** (2 / 3) * np.maximum(forces, 0) ** (1 / 3), stiff)
     angles = psi + np.arange(n) * k.spacing
     angles = (angles + math.pi) % (2 * math.pi) - math.pi
     return LoadDistribution(psi, float(x), forces, stiff, angles,
                             math.acos(min(1.0, k.offset / x)))
 
 
-def n_lz_switches(model: Model, samples: int = 2000) -> list[tuple[float, int, int]]:
+def n_lz_switches(derived: DerivedConstants, samples: int = 2000
+                  ) -> list[tuple[float, int, int]]:
     """Cage angles in [0, phi_s) where N_LZ changes: (angle, before, after).
 
     Scans ``samples`` angles, then refines each change by bisection to 1e-12 rad.
     """
-    phi = model.spacing
+    phi = derived.spacing
     grid = np.linspace(0.0, phi, samples + 1)
-    counts = [distribute(model, p).n_lz for p in grid]
+    counts = [distribute(derived, p).n_lz for p in grid]
     out = []
     for i in range(samples):
         if counts[i] != counts[i + 1]:
@@ -71,7 +73,7 @@ def n_lz_switches(model: Model, samples: int = 2000) -> list[tuple[float, int, i
             ca = counts[i]
             while b - a > 1e-12:
                 m = 0.5 * (a + b)
-                if distribute(model, m).n_lz == ca:
+                if distribute(derived, m).n_lz == ca:
                     a = m
                 else:
                     b = m
@@ -79,10 +81,10 @@ def n_lz_switches(model: Model, samples: int = 2000) -> list[tuple[float, int, i
     return out
 
 
-def fit_load_deflection_constant(model_for, target_angle: float, bracket=(1e9, 1e13)) -> float:
-    """K_n for which the first N_LZ switch of ``model_for(kn)`` is at ``target_angle``."""
+def fit_load_deflection_constant(derived_for, target_angle: float, bracket=(1e9, 1e13)) -> float:
+    """K_n for which the first N_LZ switch of ``derived_for(kn)`` is at ``target_angle``."""
     def err(log_kn: float) -> float:
-        sw = n_lz_switches(model_for(math.exp(log_kn)), samples=400)
+        sw = n_lz_switches(derived_for(math.exp(log_kn)), samples=400)
         return sw[0][0] - target_angle if sw else -target_angle
     return math.exp(optimize.brentq(err, math.log(bracket[0]), math.log(bracket[1]),
                                     xtol=1e-10))

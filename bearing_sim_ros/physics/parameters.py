@@ -21,8 +21,10 @@ from ..errors import DefectModelError, ParameterError
 from ..specs import ParameterEntry
 from ..specs import param as _p
 
-
 TABLE1 = "paper Table 1 (SKF BB1B420204)"
+#: names of the formulations (physics/formulations/, whose registry a test checks against
+#: this list; kept here so that parameters import without the compiled kernels)
+FORMULATIONS = ("rig",)
 TABLE2 = "paper Table 2"
 
 
@@ -131,6 +133,10 @@ class ModelParameters:
     radial_load: float = _p(100.0, "Radial load F_r on the housing", "N", 0.0, 1e6,
                             TABLE1, lo_open=True)
     dt: float = _p(5e-7, "RK4 time step", "s", 1e-9, 5e-7, "paper Sec. 3")
+    formulation: str = _p(
+        "rig", "Equations of motion (docs/model.md, Eq. 30): 'rig', the paper's dead-weight "
+        "rig with the housing hanging on the balls and the Hertz forces linearised about "
+        "Eq. 22", "", choices=FORMULATIONS, source="docs/model.md")
     bearing: BearingGeometry = field(default_factory=BearingGeometry)
     material: Material = field(default_factory=Material)
     lubricant: Lubricant = field(default_factory=Lubricant)

@@ -1,4 +1,4 @@
-"""Stateful, chunked simulator of the 2-DOF bearing model (paper Sec. 2-3, Fig. 8).
+"""Stateful, chunked simulator of the bearing model (paper Sec. 2-3, Fig. 8).
 
     sim = Simulator(ModelParameters())
     chunk = sim.advance(0.05)          # 50 ms of signal at the internal rate 1/dt
@@ -11,107 +11,48 @@ from __future__ import annotations
 
 import math
 from collections import OrderedDict
-from dataclasses import dataclass, field
 from typing import Any, Mapping
 
 import numpy as np
 
 from ..errors import ParameterError
-from .kernels import (MAP_COLUMNS, build_map, build_table, integrate_direct, integrate_map,
-                      quasi_static)
-from .model import Model, derive
+from .derived import DerivedConstants, derive
+from .formulations import DIRECT, EXPLICIT, LINEAR_MAP
+from .kernels.linear_map import MAP_COLUMNS, build_map, integrate_map
+from .kernels.quasi_static import build_table, quasi_static
+from .kernels.rk4 import integrate_explicit
+from .kernels.types import Outputs, Pulses, Tables
+from .output import IMPACT_ARRAYS, Chunk, ImpactEvents
 from .parameters import ModelParameters
+from .schedule import CageSchedule
 
 #: table grid points per ball spacing: one per half time step, within these bounds
 MIN_GRID, MAX_GRID = 4096, 1 << 20
-
-
-@dataclass(frozen=True)
-class ImpactEvents:
-    """Impacts of balls on the trailing edge whose contact starts in a chunk."""
-
-    t: np.ndarray            # start of the contact: ball at the defect centre (s)
-    ball: np.ndarray         # ball number, 1..Z (paper numbering)
-    force: np.ndarray        # F_imp (N)
-    x_cmax: np.ndarray       # maximum compression (m)
-    velocity: np.ndarray     # striking velocity v_0 (m/s)
-    duration: np.ndarray     # length of the force pulse (s)
-
-    def __len__(self) -> int:
-        return int(self.t.shape[0])
-
-    @staticmethod
-    def empty() -> "ImpactEvents":
-        z = np.zeros(0)
-        return ImpactEvents(z, np.zeros(0, dtype=np.int64), z, z, z, z)
-
-    @staticmethod
-    def concatenate(events: list["ImpactEvents"]) -> "ImpactEvents":
-        if not events:
-            return ImpactEvents.empty()
-        return ImpactEvents(*(np.concatenate([getattr(e, f) for e in events])
-                              for f in ("t", "ball", "force", "x_cmax", "velocity", "duration")))
-
-
-@dataclass(frozen=True)
-class Chunk:
-    """Output of one call: every array has one row per RK4 step."""
-
-    t0: float                 # time of the first step (s)
-    dt: float                 # step (s)
-    step0: int                # absolute index of the first step
-    housing_accel: np.ndarray  # m/s^2
-    shaft_accel: np.ndarray
-    n_lz: np.ndarray           # balls in the load zone (quasi-static, Eq. 22)
-    cage_angle: np.ndarray     # rad, ball 1 from the load line, unwrapped
-    impacts: ImpactEvents = field(default_factory=ImpactEvents.empty)
-    # recorded only with Simulator(record="all"), else None:
-    housing_disp: np.ndarray | None = None  # m, from the unloaded position
-    shaft_disp: np.ndarray | None = None
-    housing_vel: np.ndarray | None = None   # m/s
-    shaft_vel: np.ndarray | None = None
-    squeeze_damping: np.ndarray | None = None  # total C_e on the load line (N s/m)
-
-    def __len__(self) -> int:
-        return int(self.housing_accel.shape[0])
-
-    @property
-    def t(self) -> np.ndarray:
-        return (self.step0 + np.arange(len(self))) * self.dt
-
-    @staticmethod
-    def concatenate(chunks: list["Chunk"]) -> "Chunk":
-        first = chunks[0]
-        arrays = {f: None if getattr(first, f) is None
-                  else np.concatenate([getattr(c, f) for c in chunks]) for f in ARRAYS}
-        return Chunk(first.t0, first.dt, first.step0, **arrays,
-                     impacts=ImpactEvents.concatenate([c.impacts for c in chunks]))
-
-
-#: per-step arrays of a Chunk, in output order
-ARRAYS = ("housing_accel", "shaft_accel", "n_lz", "cage_angle", "housing_disp", "shaft_disp",
-          "housing_vel", "shaft_vel", "squeeze_damping")
+#: integration paths (Simulator(method=...)): the fast path first
+METHODS = (LINEAR_MAP, EXPLICIT, DIRECT)
+_NO_TABLES = Tables(1.0, np.zeros((2, 4)), 1, np.zeros((2, MAP_COLUMNS)), 1)
 
 
 class Simulator:
     """The bearing model, advanced chunk by chunk.
 
-    ``method='table'`` (default) takes the quasi-static coefficients from a table
-    over one ball spacing, built once per parameter set, and applies each RK4 step as
-    its tabulated linear map; ``method='direct'`` solves Eq. 22 at every RK4 stage
-    (the reference, about 30x slower).
+    ``method`` chooses how the equations are integrated: ``'linear_map'`` (default, the
+    fast path: each RK4 step applied as its tabulated linear map, built once per
+    parameter set), ``'explicit'`` (classical RK4 on the same tabulated coefficients, its
+    reference) or ``'direct'`` (Eq. 22 solved at every RK4 stage, the reference of both,
+    about 30x slower). The formulation must support the method (formulations/).
     ``record='accel'`` leaves out displacements, velocities and damping.
     """
 
-    def __init__(self, params: ModelParameters | None = None, *, method: str = "table",
+    def __init__(self, params: ModelParameters | None = None, *, method: str = LINEAR_MAP,
                  record: str = "all") -> None:
-        if method not in ("table", "direct"):
-            raise ParameterError("method", method, "'table' or 'direct'")
+        if method not in METHODS:
+            raise ParameterError("method", method, "one of " + ", ".join(map(repr, METHODS)))
         if record not in ("all", "accel"):
             raise ParameterError("record", record, "'all' or 'accel'")
         self._method = method
         self._full = record == "all"
-        self._tables: OrderedDict[tuple, tuple] = OrderedDict()
+        self._tables: OrderedDict[tuple, Tables] = OrderedDict()
         self._params = params or ModelParameters()
         self._dt = self._params.dt
         self.reset()
@@ -121,9 +62,9 @@ class Simulator:
         """Back to t = 0, ball 1 on the load line, at quasi-static equilibrium."""
         self._set_model(self._params)
         self._step = 0
-        self._n_ref, self._psi_ref = 0, 0.0
-        self._pending = _Pulses.empty()
-        xq = self._coefficients_at(0.0)
+        self._schedule = CageSchedule(self._dt, 0, 0.0, self._derived.kin.cage_speed)
+        self._pending = Pulses.empty()
+        xq = self._approach_at(0.0)
         xs = -self._params.radial_load / self._params.structure.shaft_stiffness
         self._state = np.array([xs, 0.0, xs - xq, 0.0, xq])
 
@@ -132,8 +73,22 @@ class Simulator:
         return self._params
 
     @property
-    def model(self) -> Model:
-        return self._model
+    def derived(self) -> DerivedConstants:
+        """The derived constants in force (physics/derived.py)."""
+        return self._derived
+
+    @property
+    def method(self) -> str:
+        return self._method
+
+    @property
+    def tables(self) -> Tables | None:
+        """The phase and step-map tables of the parameters in force (fast paths only)."""
+        return self._table
+
+    @property
+    def schedule(self) -> CageSchedule:
+        return self._schedule
 
     @property
     def dt(self) -> float:
@@ -150,7 +105,7 @@ class Simulator:
 
     @property
     def cage_angle(self) -> float:
-        return self._psi_ref + self._model.kin.cage_speed * self._dt * (self._step - self._n_ref)
+        return self._schedule.angle(self._step)
 
     @property
     def state(self) -> np.ndarray:
@@ -164,42 +119,46 @@ class Simulator:
         Raises ParameterError (and changes nothing) if the result is invalid.
         ``dt`` cannot change without :meth:`reset`.
         """
-        new = updates if isinstance(updates, ModelParameters) else self._params.with_updates(updates)
+        new = (updates if isinstance(updates, ModelParameters)
+               else self._params.with_updates(updates))
         if new.dt != self._dt:
             raise ParameterError("dt", new.dt, f"{self._dt:g} s (fixed while running; reset "
                                  "with a new Simulator to change it)")
-        psi = self.cage_angle
         self._set_model(new)
         self._params = new
-        self._n_ref, self._psi_ref = self._step, psi
+        self._schedule = self._schedule.rebased(self._step, self._derived.kin.cage_speed)
 
     def _set_model(self, params: ModelParameters) -> None:
-        model = derive(params)
-        self._model = model
-        self._table = self._table_for(model) if self._method == "table" else None
+        derived = derive(params)
+        if self._method not in derived.formulation.supports:
+            raise ParameterError("formulation", params.formulation,
+                                 f"one that supports method '{self._method}'")
+        self._derived = derived
+        self._table = self._tables_for(derived) if self._method != DIRECT else None
 
-    def _table_for(self, model: Model) -> tuple:
-        k = model.constants
-        period = k.spacing / model.kin.cage_speed
+    def _tables_for(self, d: DerivedConstants) -> Tables:
+        k = d.bearing
+        period = k.spacing / d.kin.cage_speed
         n_grid = int(min(MAX_GRID, max(MIN_GRID, math.ceil(period / (self._dt / 2.0)))))
-        omega_dt = model.kin.cage_speed * self._dt
-        key = (k, n_grid, omega_dt, model.structure)
+        w_dt = d.kin.cage_speed * self._dt
+        key = (k, n_grid, w_dt, d.dynamics, self._method)
         if key in self._tables:
             self._tables.move_to_end(key)
             return self._tables[key]
         table = np.empty((n_grid + 1, 4))
         build_table(k, n_grid, table)
         n_map = int(min(MAX_GRID, max(MIN_GRID // 2, math.ceil(period / self._dt))))
-        mp = np.empty((n_map + 1, MAP_COLUMNS))
-        build_map(k, model.structure, table, n_grid, n_map, omega_dt, self._dt, mp)
-        self._tables[key] = (table, n_grid, mp, n_map)
+        tab = Tables(k.spacing, table, n_grid, np.empty((n_map + 1, MAP_COLUMNS)), n_map)
+        if self._method == LINEAR_MAP:
+            build_map(d.dynamics, tab, w_dt, self._dt)
+        self._tables[key] = tab
         while len(self._tables) > 8:
             self._tables.popitem(last=False)
-        return self._tables[key]
+        return tab
 
-    def _coefficients_at(self, psi: float) -> float:
-        n = self._model.constants.n_balls
-        x, *_ = quasi_static(psi, self._model.constants, -1.0, np.empty(n), np.empty(n),
+    def _approach_at(self, psi: float) -> float:
+        n = self._derived.bearing.n_balls
+        x, *_ = quasi_static(psi, self._derived.bearing, -1.0, np.empty(n), np.empty(n),
                              np.empty(n))
         return float(x)
 
@@ -214,79 +173,35 @@ class Simulator:
         """Simulate ``n_steps`` RK4 steps and return them as a chunk."""
         if n_steps < 0:
             raise ParameterError("n_steps", n_steps, ">= 0")
-        n0, dt, m = self._step, self._dt, self._model
+        n0, dt, d = self._step, self._dt, self._derived
         a_h, a_s, nlz = np.empty(n_steps), np.empty(n_steps), np.empty(n_steps, dtype=np.int8)
         k = n_steps if self._full else 0
         xs, vs, xh, vh, ce = (np.empty(k) for _ in range(5))
-        new = self._new_impacts(n0, n0 + n_steps)
-        pulses = _Pulses.concatenate(self._pending, new)
-        if n_steps and self._table is not None:
-            table, n_grid, mp, n_map = self._table
-            integrate_map(self._state, n0, n_steps, dt, self._n_ref, self._psi_ref,
-                          m.kin.cage_speed, m.structure, m.constants, table, n_grid, mp, n_map,
-                          pulses.t0, pulses.duration, pulses.peak, self._full,
-                          xs, vs, xh, vh, a_s, a_h, nlz, ce)
+        out = Outputs(self._full, xs, vs, xh, vh, a_s, a_h, nlz, ce)
+        events, new = self._new_impacts(n0, n0 + n_steps)
+        pulses = Pulses.concatenate([self._pending, new])
+        ph = self._schedule.phase
+        if n_steps and self._method == LINEAR_MAP:
+            integrate_map(self._state, n0, n_steps, ph, d.dynamics, self._table, pulses, out)
         elif n_steps:
-            integrate_direct(self._state, n0, n_steps, dt, self._n_ref, self._psi_ref,
-                             m.kin.cage_speed, m.structure, m.constants, np.zeros((2, 4)), 1,
-                             pulses.t0, pulses.duration, pulses.peak, self._full,
-                             xs, vs, xh, vh, a_s, a_h, nlz, ce)
+            integrate_explicit(self._state, n0, n_steps, ph, d.dynamics, d.bearing,
+                               self._table or _NO_TABLES, pulses, out,
+                               self._method == DIRECT)
         self._step = n0 + n_steps
-        self._pending = pulses.still_active(self._step * dt)
-        cage = np.arange(n0 - self._n_ref, n0 - self._n_ref + n_steps, dtype=np.float64)
-        cage *= m.kin.cage_speed * dt  # in place: psi_ref + omega_c dt (n - n_ref)
-        cage += self._psi_ref
+        keep = pulses.t0 + pulses.duration > self._step * dt
+        self._pending = Pulses(*(a[keep] for a in pulses))
         full = dict(housing_disp=xh, shaft_disp=xs, housing_vel=vh, shaft_vel=vs,
                     squeeze_damping=ce) if self._full else {}
         return Chunk(n0 * dt, dt, n0, housing_accel=a_h, shaft_accel=a_s, n_lz=nlz,
-                     cage_angle=cage, impacts=new.events, **full)
+                     cage_angle=self._schedule.angles(n0, n_steps), impacts=events, **full)
 
-    def _new_impacts(self, n_a: int, n_b: int) -> "_Pulses":
-        """Balls reaching the defect centre in steps [n_a, n_b) (Sec. 3, Fig. 8)."""
-        m = self._model
-        imp = m.impact
-        if imp is None or imp.force <= 0.0 or imp.contact_force <= 0.0 or n_b <= n_a:
-            return _Pulses.empty()
-        dt, w, phi = self._dt, m.kin.cage_speed, m.spacing
-        psi_a = self._psi_ref + w * dt * (n_a - self._n_ref)
-        psi_b = self._psi_ref + w * dt * (n_b - self._n_ref)
-        alpha = m.defect_center
-        j0 = math.ceil((psi_a - alpha) / phi) - 1
-        j1 = math.floor((psi_b - alpha) / phi) + 1
-        js = np.arange(j0, j1 + 1)
-        t_ref = self._n_ref * dt
-        t = t_ref + (alpha + js * phi - self._psi_ref) / w
-        keep = (t >= n_a * dt) & (t < n_b * dt)
-        js, t = js[keep], t[keep]
-        z = m.params.bearing.n_balls
-        ball = (-js) % z + 1
-        k = len(t)
-        events = ImpactEvents(t, ball.astype(np.int64), np.full(k, imp.force),
-                              np.full(k, imp.x_cmax), np.full(k, imp.velocity),
-                              np.full(k, imp.duration))
-        return _Pulses(t, np.full(k, imp.duration), np.full(k, imp.force * m.impact_projection),
-                       events)
-
-
-@dataclass(frozen=True)
-class _Pulses:
-    """Impact force pulses handed to the kernel (start, duration, load-line peak)."""
-
-    t0: np.ndarray
-    duration: np.ndarray
-    peak: np.ndarray
-    events: ImpactEvents
-
-    @staticmethod
-    def empty() -> "_Pulses":
-        z = np.zeros(0)
-        return _Pulses(z, z, z, ImpactEvents.empty())
-
-    @staticmethod
-    def concatenate(a: "_Pulses", b: "_Pulses") -> "_Pulses":
-        return _Pulses(np.concatenate([a.t0, b.t0]), np.concatenate([a.duration, b.duration]),
-                       np.concatenate([a.peak, b.peak]), b.events)
-
-    def still_active(self, t: float) -> "_Pulses":
-        keep = self.t0 + self.duration > t
-        return _Pulses(self.t0[keep], self.duration[keep], self.peak[keep], ImpactEvents.empty())
+    def _new_impacts(self, n_a: int, n_b: int) -> tuple[ImpactEvents, Pulses]:
+        """The faults' impacts whose contact starts in steps [n_a, n_b), in time order."""
+        parts = [f.impacts(self._schedule, n_a, n_b) for f in self._derived.faults]
+        if len(parts) <= 1:
+            return parts[0] if parts else (ImpactEvents.empty(), Pulses.empty())
+        events = ImpactEvents.concatenate([e for e, _ in parts])
+        pulses = Pulses.concatenate([p for _, p in parts])
+        order = np.argsort(events.t, kind="stable")
+        return (ImpactEvents(*(getattr(events, f)[order] for f in IMPACT_ARRAYS)),
+                Pulses(*(a[order] for a in pulses)))

@@ -11,7 +11,7 @@ import numpy as np
 from builtin_interfaces.msg import Time
 from sensor_msgs.msg import PointCloud2, PointField
 
-from ..recorder.pointfields import point_fields, table_dtype
+from ..bag.pointfields import point_fields, table_dtype
 
 
 def ns_to_time(ns: int) -> Time:

@@ -21,10 +21,12 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
 
-from ..monitor.analysis import INDICATORS, BlockAnalyzer, Thresholds
-from ..monitor.offline import analyzer_for
-from ..physics.model import derive
-from ..physics.parameters import from_flat
+from ..config.settings import MonitorSettings
+from ..errors import BearingSimError
+from ..monitor.analysis import INDICATORS, BlockAnalyzer
+from ..monitor.configure import analyzer_for, thresholds_from
+from ..stream import contract
+from . import params
 from .messages import decode_table, time_to_ns
 from .runner import run
 
@@ -32,44 +34,40 @@ from .runner import run
 class MonitorNode(Node):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__("bearing_monitor", **kwargs)
-        th = Thresholds()  # the analysis defaults, one source
-        self.cfg = {n: self.declare_parameter(n, d).value for n, d in (
-            ("source", "/bearing_sim"), ("window", 1.0), ("publish_period", 0.5),
-            ("band_low", 0.0), ("band_high", 0.0), ("spectral_kurtosis", True),
-            ("kurtosis_warn", th.kurtosis[0]), ("kurtosis_error", th.kurtosis[1]),
-            ("crest_warn", th.crest_factor[0]), ("crest_error", th.crest_factor[1]),
-            ("envelope_warn", th.env_bpfo_1x[0]), ("envelope_error", th.env_bpfo_1x[1]))}
-        c = self.cfg
-        self.thresholds = Thresholds((c["kurtosis_warn"], c["kurtosis_error"]),
-                                     (c["crest_warn"], c["crest_error"]),
-                                     (c["envelope_warn"], c["envelope_error"]))
+        self.cfg = params.declare_settings(self, MonitorSettings)
+        self.thresholds = thresholds_from(self.cfg)
         self.analyzer: BlockAnalyzer | None = None
         self._key = None
-        src = c["source"].rstrip("/")
-        reliable = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
-        self.create_subscription(PointCloud2, f"{src}/accel", self._on_block, reliable)
-        self.create_subscription(PointCloud2, f"{src}/impacts", self._on_impact, reliable)
-        self.create_subscription(String, f"{src}/stream_info", self._on_info, QoSProfile(
-            depth=1, reliability=ReliabilityPolicy.RELIABLE,
-            durability=DurabilityPolicy.TRANSIENT_LOCAL))
-        self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        src = self.cfg.source
+        reliable = QoSProfile(depth=contract.IMPACT_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
+        self.create_subscription(PointCloud2, contract.ACCEL.absolute(src), self._on_block,
+                                 reliable)
+        self.create_subscription(PointCloud2, contract.IMPACTS.absolute(src), self._on_impact,
+                                 reliable)
+        self.create_subscription(String, contract.STREAM_INFO.absolute(src), self._on_info,
+                                 QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                                            durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        self._pub_diag = self.create_publisher(DiagnosticArray, contract.DIAGNOSTICS.relative,
+                                               contract.DIAGNOSTICS.qos.depth)
         self._pub_ind = self.create_publisher(Float64MultiArray, "~/indicators", 10)
-        self.create_timer(float(c["publish_period"]), self._publish)
+        self.create_timer(self.cfg.publish_period, self._publish)
 
     def _on_info(self, msg: String) -> None:
-        info = json.loads(msg.data)
-        bpfo = derive(from_flat(info["parameters"])).kin.bpfo
+        try:
+            info = contract.parse_info(msg.data)
+        except BearingSimError as e:
+            self.get_logger().error(f"ignoring a stream_info that cannot be read: {e}")
+            return
         key = (info["sample_rate_hz"], json.dumps(info["parameters"], sort_keys=True),
                info["segment"])
         if key == self._key:
             return
         self._key = key
-        band = ((self.cfg["band_low"], self.cfg["band_high"])
-                if self.cfg["band_high"] > self.cfg["band_low"] > 0 else None)
-        self.analyzer = analyzer_for(info, window=self.cfg["window"], band=band,
-                                     spectral_kurtosis=self.cfg["spectral_kurtosis"],
+        self.analyzer = analyzer_for(info, window=self.cfg.window, band=self.cfg.band,
+                                     spectral_kurtosis=self.cfg.spectral_kurtosis,
                                      thresholds=self.thresholds)
-        self.get_logger().info(f"analysing {info['sample_rate_hz']:g} Hz, BPFO {bpfo:.2f} Hz")
+        self.get_logger().info(f"analysing {info['sample_rate_hz']:g} Hz, BPFO "
+                               f"{self.analyzer.bpfo:.2f} Hz")
 
     def _on_block(self, msg: PointCloud2) -> None:
         if self.analyzer is not None:

@@ -28,20 +28,27 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy,
-                       qos_profile_sensor_data)
+from rclpy.qos import (
+    DurabilityPolicy,
+    HistoryPolicy,
+    QoSProfile,
+    ReliabilityPolicy,
+    qos_profile_sensor_data,
+)
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import Float64, String
 from std_srvs.srv import SetBool, Trigger
 
+from ..config.settings import READ_ONLY
 from ..errors import BearingSimError
-from ..stream import SampleStream, history_depth
+from ..stream import contract
+from ..stream.sample_stream import SampleStream
+from ..stream.tables import history_depth
 from . import messages, params
 from .runner import run
-from .settings import READ_ONLY
 
-NODE_NAME = "bearing_sim"
+NODE_NAME = contract.NODE_NAME
 
 
 class BearingSimNode(Node):
@@ -49,9 +56,9 @@ class BearingSimNode(Node):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(NODE_NAME, **kwargs)
-        params.declare_all(self)
-        self.model_params, self.daq_params, self.node_params = params.read_groups(
-            params.current_values(self))
+        scenario = params.declare_scenario(self)
+        self.model_params, self.daq_params, self.node_params = (
+            scenario.model, scenario.daq, scenario.node)
         np_ = self.node_params
         self._fast = np_.time_mode == "fast"
         self.stream = SampleStream(self.model_params, self.daq_params,
@@ -73,18 +80,25 @@ class BearingSimNode(Node):
         latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                              reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self._pub_accel = self.create_publisher(PointCloud2, "~/accel", qos)
+        c = contract
+        self._pub_accel = self.create_publisher(PointCloud2, c.ACCEL.relative, qos)
         self._pub_impacts = self.create_publisher(
-            PointCloud2, "~/impacts", QoSProfile(depth=1000, reliability=qos.reliability))
-        self._pub_info = self.create_publisher(String, "~/stream_info", latched)
-        self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
-        self._pub_clock = self.create_publisher(Clock, "/clock", 10) if self._fast else None
-        self.create_subscription(Float64, "~/speed_rpm_cmd",
-                                 lambda m: self._command("speed_rpm", m.data), 10)
-        self.create_subscription(Float64, "~/radial_load_cmd",
-                                 lambda m: self._command("radial_load", m.data), 10)
-        self.create_service(SetBool, "~/pause", self._on_pause)
-        self.create_service(Trigger, "~/reset", self._on_reset)
+            PointCloud2, c.IMPACTS.relative,
+            QoSProfile(depth=c.IMPACTS.qos.depth, reliability=qos.reliability))
+        self._pub_info = self.create_publisher(String, c.STREAM_INFO.relative, latched)
+        self._pub_diag = self.create_publisher(DiagnosticArray, c.DIAGNOSTICS.relative,
+                                               c.DIAGNOSTICS.qos.depth)
+        self._pub_clock = (self.create_publisher(Clock, c.CLOCK_TOPIC.relative,
+                                                 c.CLOCK_TOPIC.qos.depth)
+                           if self._fast else None)
+        self.create_subscription(Float64, c.SPEED_CMD.relative,
+                                 lambda m: self._command("speed_rpm", m.data),
+                                 c.SPEED_CMD.qos.depth)
+        self.create_subscription(Float64, c.LOAD_CMD.relative,
+                                 lambda m: self._command("radial_load", m.data),
+                                 c.LOAD_CMD.qos.depth)
+        self.create_service(SetBool, c.PAUSE_SERVICE, self._on_pause)
+        self.create_service(Trigger, c.RESET_SERVICE, self._on_reset)
         self.add_on_set_parameters_callback(self._on_parameters)
 
         self._publish_info()
@@ -233,7 +247,8 @@ class BearingSimNode(Node):
                   "max_lag_s": f"{s['max_lag']:.6f}", "overruns": str(s["overruns"]),
                   "samples_published": str(s["samples"]), "blocks_published": str(s["blocks"]),
                   "impacts_published": str(s["impacts"]), "daq_rate_hz": f"{float(self.rate):g}",
-                  "simulated_s": f"{self.stream.sim.time:.6f}", "speed_rpm": f"{self.model_params.speed_rpm:g}",
+                  "simulated_s": f"{self.stream.sim.time:.6f}",
+                  "speed_rpm": f"{self.model_params.speed_rpm:g}",
                   "radial_load_n": f"{self.model_params.radial_load:g}",
                   "scenario": self.node_params.scenario}
         status = DiagnosticStatus(level=level, name=f"{self.get_name()}: simulator",

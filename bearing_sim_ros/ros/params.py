@@ -1,9 +1,8 @@
-"""ROS parameter declaration from the dataclass specs (one source of truth).
+"""ROS parameters declared from the spec dataclasses (one source of truth).
 
-Every model, DAQ and node parameter is declared with a ParameterDescriptor holding
-its description, unit, source and range; the values the node reads back are
-validated by building the frozen dataclasses, so a bad value is an error naming
-field, value and range.
+Every parameter is declared with a ParameterDescriptor holding its description, unit,
+source and range; the values a node reads back are validated by building the frozen
+dataclasses, so a bad value is an error naming field, value and range.
 """
 
 from __future__ import annotations
@@ -14,10 +13,8 @@ from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescri
 from rclpy.node import Node
 
 from .. import specs
+from ..config.scenario import Scenario, all_entries, scenario_from_flat
 from ..specs import ParameterEntry
-from ..daq.parameters import DaqParameters
-from ..physics.parameters import ModelParameters
-from .settings import NodeParameters, all_entries
 
 
 def _descriptor(entry: ParameterEntry) -> ParameterDescriptor:
@@ -41,23 +38,29 @@ def _descriptor(entry: ParameterEntry) -> ParameterDescriptor:
     return d
 
 
-def declare_all(node: Node) -> None:
-    """Declare every parameter with its default and descriptor."""
-    for _, e in all_entries():
-        node.declare_parameter(e.name, e.default, _descriptor(e))
+def _default(entry: ParameterEntry) -> Any:
+    return list(entry.default) if entry.type is tuple else entry.default
 
 
-def read_groups(values: dict[str, Any]) -> tuple[ModelParameters, DaqParameters, NodeParameters]:
-    """Validated dataclasses from ``{name: value}`` (all declared names)."""
-    parts: dict[str, dict[str, Any]] = {"model": {}, "daq": {}, "node": {}}
-    for group, e in all_entries():
-        if e.name in values:
-            parts[group][e.name] = values[e.name]
-    return (specs.from_flat(parts["model"], ModelParameters),
-            specs.from_flat(parts["daq"], DaqParameters),
-            specs.from_flat(parts["node"], NodeParameters))
+def declare_entries(node: Node, entries: Iterable[ParameterEntry]) -> None:
+    """Declare each parameter with its default and descriptor."""
+    for e in entries:
+        node.declare_parameter(e.name, _default(e), _descriptor(e))
 
 
-def current_values(node: Node, names: Iterable[str] | None = None) -> dict[str, Any]:
-    names = list(names) if names is not None else [e.name for _, e in all_entries()]
+def current_values(node: Node, names: Iterable[str]) -> dict[str, Any]:
     return {n: node.get_parameter(n).value for n in names}
+
+
+def declare_scenario(node: Node) -> Scenario:
+    """Declare every model, DAQ and node parameter of bearing_sim; the validated values."""
+    entries = [e for _, e in all_entries()]
+    declare_entries(node, entries)
+    return scenario_from_flat(current_values(node, [e.name for e in entries]))
+
+
+def declare_settings(node: Node, cls: type) -> Any:
+    """Declare the fields of a settings dataclass (config/settings.py); the validated values."""
+    entries = specs.parameter_specs(cls)
+    declare_entries(node, entries)
+    return specs.from_flat(current_values(node, [e.name for e in entries]), cls)

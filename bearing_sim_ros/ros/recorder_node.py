@@ -21,9 +21,13 @@ from typing import Any
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from ..errors import BearingSimError
-from ..recorder.bag import BagError, BagOptions, BagWriter, TopicInfo, default_bag_path
-from ..recorder.qos import Qos
+from ..bag.options import BagOptions
+from ..bag.qos import Qos
+from ..bag.writer import BagWriter, TopicInfo
+from ..config.settings import RecorderSettings
+from ..errors import BagError, BearingSimError, ParameterError
+from ..offline.paths import default_bag_path
+from . import params
 from .runner import run
 
 
@@ -44,28 +48,24 @@ def _qos_of(profile) -> Qos:
 class RecorderNode(Node):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__("bearing_sim_recorder", **kwargs)
-        d = BagOptions()  # the bag defaults, one source
-        p = {name: self.declare_parameter(name, default).value for name, default in (
-            ("out", ""), ("source_node", "bearing_sim"), ("topics", [""]), ("regex", ""),
-            ("compression", d.compression), ("chunk_size_kib", d.chunk_size // 1024),
-            ("split_size_mib", d.split_size / 2 ** 20), ("split_duration", d.split_duration),
-            ("discovery_period", 0.5), ("scenario", "default"))}
-        self.cfg = p
-        out = p["out"] or str(default_bag_path(p["scenario"]))
+        p = params.declare_settings(self, RecorderSettings)
+        self.settings = p
+        out = p.out or str(default_bag_path(p.scenario))
         try:
-            self._regex = re.compile(p["regex"]) if p["regex"] else None
+            self._regex = re.compile(p.regex) if p.regex else None
         except re.error as e:
-            raise BearingSimError(f"parameter 'regex' = {p['regex']!r} is invalid: {e}") from None
-        self._topics = [t for t in p["topics"] if t]
-        options = BagOptions(compression=p["compression"], chunk_size=int(p["chunk_size_kib"]) * 1024,
-                             split_size=int(float(p["split_size_mib"]) * 1024 * 1024),
-                             split_duration=float(p["split_duration"]),
-                             custom_data={"scenario": p["scenario"], "recorder": "bearing_sim_recorder"})
+            raise ParameterError("regex", p.regex, "a regular expression", str(e)) from None
+        self._topics = [t for t in p.topics if t]
+        options = BagOptions(compression=p.compression, chunk_size=p.chunk_size_kib * 1024,
+                             split_size=int(p.split_size_mib * 1024 * 1024),
+                             split_duration=p.split_duration,
+                             custom_data={"scenario": p.scenario,
+                                          "recorder": "bearing_sim_recorder"})
         self.writer = BagWriter(out, options)
         self.failed: str | None = None
         self.count = 0
         self._subs: dict[str, Any] = {}
-        self.create_timer(float(p["discovery_period"]), self._discover)
+        self.create_timer(p.discovery_period, self._discover)
         self._discover()
         self.get_logger().info(f"recording into {out}")
 
@@ -77,7 +77,7 @@ class RecorderNode(Node):
                     found[name] = types[0]
         else:
             try:
-                pubs = self.get_publisher_names_and_types_by_node(self.cfg["source_node"], "/")
+                pubs = self.get_publisher_names_and_types_by_node(self.settings.source_node, "/")
             except Exception:  # noqa: BLE001 - the node is not discovered yet
                 pubs = []
             for name, types in pubs:

@@ -1,4 +1,8 @@
-"""The life cycle shared by the package's nodes: create, spin until a signal, close."""
+"""The life cycle shared by the package's nodes: create, spin until a signal, close.
+
+Exit status (errors.py): 2 for bad parameters at start-up, 1 for a failure while
+running, 0 after SIGINT/SIGTERM.
+"""
 
 from __future__ import annotations
 
@@ -9,21 +13,25 @@ from typing import Callable
 import rclpy
 from rclpy.node import Node
 
-from ..errors import BearingSimError
+from ..errors import EXIT_BAD_INPUT, BearingSimError
 
 
 def run(prog: str, factory: Callable[[], Node], args: list[str] | None,
         done: Callable[[Node], bool] = lambda n: False,
         close: Callable[[Node], int] = lambda n: 0) -> int:
-    """Create the node (a bad parameter: message on stderr, status 1), spin it until
+    """Create the node (a bad parameter: message on stderr, its exit status), spin it until
     SIGINT/SIGTERM or ``done(node)``, then ``close(node)`` gives the exit status."""
     rclpy.init(args=args)
     try:
         node = factory()
-    except (BearingSimError, rclpy.exceptions.ParameterException) as e:
+    except BearingSimError as e:
         print(f"{prog}: error: {e}", file=sys.stderr)
         rclpy.try_shutdown()
-        return 1
+        return e.exit_status
+    except rclpy.exceptions.ParameterException as e:
+        print(f"{prog}: error: {e}", file=sys.stderr)
+        rclpy.try_shutdown()
+        return EXIT_BAD_INPUT
     stop = {"flag": False}
 
     def on_signal(signum, frame):  # noqa: ARG001

@@ -131,6 +131,8 @@ def write(out: Path, mode: str) -> None:
             _cli(["simulate", "--params", str(cfg), "--duration", str(t_sim), "--out", str(npz)])
             data: dict[str, np.ndarray] = {}
             with np.load(npz) as z:
+                p = json.loads(str(z["params"]))
+                data["static_accel"] = np.array(p["radial_load"] / p["structure.shaft_mass"])
                 for k in SIM_KEYS:
                     a = z[k]
                     if k in ("housing_accel", "shaft_accel"):
@@ -148,11 +150,14 @@ def write(out: Path, mode: str) -> None:
             print(f"  {name}: {sum(a.size for a in data.values())} values", flush=True)
 
 
-def compare_arrays(name: str, key: str, a: np.ndarray, b: np.ndarray, exact: bool) -> list[str]:
+def compare_arrays(name: str, key: str, a: np.ndarray, b: np.ndarray, exact: bool,
+                   scale: float = 0.0) -> list[str]:
     """Differences of one array, or [] when it matches (exactly, or to the tolerance of
-    tests/golden/test_golden.py: float channels within 1e-11 of their peak plus one float32
-    unit in the last place for float32 payloads; counts equal but within one sample of a
-    change)."""
+    tests/golden/test_golden.py: float channels within 1e-11 of (their peak + ``scale``),
+    plus one float32 unit in the last place for float32 payloads; counts equal but within
+    one sample of a change). ``scale`` is the acceleration of the static load on the
+    shaft, F_r / m_s: an acceleration is the small difference of forces that large, so
+    their rounding sets the size of a last-bit difference."""
     if a.shape != b.shape:
         return [f"{name}/{key}: shape {a.shape} != {b.shape}"]
     if exact or a.dtype.kind in "iub" and not key.endswith("n_lz"):
@@ -168,7 +173,7 @@ def compare_arrays(name: str, key: str, a: np.ndarray, b: np.ndarray, exact: boo
         return []
     a64, b64 = a.astype(np.float64), b.astype(np.float64)
     peak = float(np.max(np.abs(a64))) if a64.size else 0.0
-    tol = 1e-11 * peak
+    tol = 1e-11 * (peak + (scale if key.endswith("accel") else 0.0))
     if a.dtype == np.float32:
         tol = tol + np.spacing(np.abs(a)).astype(np.float64)
     err = np.abs(a64 - b64)
@@ -189,8 +194,9 @@ def compare(a_dir: Path, b_dir: Path, exact: bool) -> list[str]:
             if sorted(za.files) != sorted(zb.files):
                 problems.append(f"{n}: keys differ")
                 continue
+            scale = float(za["static_accel"]) if "static_accel" in za.files else 0.0
             for k in za.files:
-                problems += compare_arrays(n, k, za[k], zb[k], exact)
+                problems += compare_arrays(n, k, za[k], zb[k], exact, scale)
     return problems
 
 

@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
+from bearing_sim_ros.bag.writer import BagWriter
 from bearing_sim_ros.cli import main
 from bearing_sim_ros.monitor.analysis import BlockAnalyzer, find_impulses
-from bearing_sim_ros.monitor.offline import analyze_bag
-from bearing_sim_ros.recorder.bag import BagWriter
-from bearing_sim_ros.recorder.generate import ACCEL, topics
+from bearing_sim_ros.offline.analyze import analyze_bag
+from bearing_sim_ros.offline.record import ACCEL, topics
 
 PAPER = ["--set", "contact.calibration=paper"]
 

@@ -25,7 +25,7 @@ def run(params, duration, settle=0.0, record="all"):
 def test_healthy_bearing_has_impulses_at_bpfo():
     # Sec. 3.1 / Fig. 11: load redistribution at every N_LZ change, repeating at f_OR
     sim, c = run(HEALTHY, 0.1, settle=0.05)
-    period = sim.model.kin.ball_pass_period
+    period = sim.derived.kin.ball_pass_period
     rises = c.t[1:][np.diff(c.n_lz.astype(int)) > 0]
     np.testing.assert_allclose(np.diff(rises), period, atol=2 * 5e-7)
     # the waveform repeats with the ball-pass period once the start-up has decayed
@@ -63,9 +63,10 @@ def test_healthy_magnitude_scales_with_speed_squared():
 def test_squeeze_damping_drops_while_ball_in_defect():
     # Fig. 15b: the ball in the defect unloads, so its squeeze-film damping falls
     sim, c = run(PAPER, 0.06)
-    m = sim.model
-    entry = (m.defect_center - m.geometry.theta_d / 2 + 3 * m.spacing) / m.kin.cage_speed
-    centre = entry + m.geometry.theta_d / 2 / m.kin.cage_speed
+    m = sim.derived
+    o = m.outer_race
+    entry = (o.center - o.geometry.theta_d / 2 + 3 * m.spacing) / m.kin.cage_speed
+    centre = entry + m.outer_race.geometry.theta_d / 2 / m.kin.cage_speed
     before = c.squeeze_damping[(c.t > entry - 2e-4) & (c.t < entry)].mean()
     inside = c.squeeze_damping[(c.t > entry) & (c.t < centre)].min()
     assert inside < 0.8 * before

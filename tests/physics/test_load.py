@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from scipy import optimize
 
+from bearing_sim_ros.physics.derived import PAPER_KN, derive
 from bearing_sim_ros.physics.load import distribute, n_lz_switches
-from bearing_sim_ros.physics.model import PAPER_KN, derive
 from bearing_sim_ros.physics.parameters import ModelParameters
 
 HEALTHY = ModelParameters().with_updates({"defect.enabled": False})
@@ -15,7 +15,7 @@ HEALTHY = ModelParameters().with_updates({"defect.enabled": False})
 
 def eq22_direct(model, psi):
     """Independent solve of Eq. 22 with scipy: x such that sum F_i cos psi_i = F_r."""
-    k = model.constants
+    k = model.bearing
     ang = psi + np.arange(k.n_balls) * k.spacing
     c = np.cos(ang)
 

@@ -6,8 +6,9 @@ import pytest
 
 from bearing_sim_ros.errors import ParameterError
 from bearing_sim_ros.physics.kinematics import kinematics
+from bearing_sim_ros.physics.output import ARRAYS, Chunk
 from bearing_sim_ros.physics.parameters import ModelParameters
-from bearing_sim_ros.physics.simulator import ARRAYS, Chunk, Simulator
+from bearing_sim_ros.physics.simulator import Simulator
 
 DEFAULT = ModelParameters()
 HEALTHY = DEFAULT.with_updates({"defect.enabled": False})
@@ -142,8 +143,9 @@ def test_fig16_event_times_paper_calibration():
     t, n = c.t, c.n_lz.astype(int)
     rises = t[1:][(np.diff(n) > 0)]
     assert np.min(np.abs(rises - 0.0517)) < 1e-4
-    m = sim.model
-    entry = (m.defect_center - m.geometry.theta_d / 2 + 3 * m.spacing) / m.kin.cage_speed
+    m = sim.derived
+    o = m.outer_race
+    entry = (o.center - o.geometry.theta_d / 2 + 3 * m.spacing) / m.kin.cage_speed
     assert entry == pytest.approx(0.0552, abs=1e-4)
     # the defect ball unloads while it sinks: N_LZ drops 2 -> 1 between entry and impact
     window = (t > entry) & (t < 0.0557)
@@ -156,21 +158,10 @@ def test_map_equals_explicit_rk4_on_the_same_table(params, tol, atol):
     # each step's linear map M y + g is the RK4 step itself: against the explicit loop on
     # the same coefficient table they differ only by the map's interpolation (and, with
     # the defect, where K_n steps at the edge)
-    from bearing_sim_ros.physics.kernels import integrate_table
-    sim = Simulator(params)
-    a = sim.advance(0.04)
-    m = sim.model
-    table, n_grid, _, _ = sim._table
-    ref = Simulator(params)
-    n = len(a)
-    outs = [np.empty(n) for _ in range(6)]
-    nlz, ce = np.empty(n, dtype=np.int8), np.empty(n)
-    pulses = ref._new_impacts(0, n)
-    integrate_table(ref._state, 0, n, params.dt, 0, 0.0, m.kin.cage_speed, m.structure,
-                    m.constants, table, n_grid, pulses.t0, pulses.duration, pulses.peak, True,
-                    *outs, nlz, ce)
-    assert _rel_rms(outs[5], a.housing_accel) < tol
-    np.testing.assert_allclose(outs[2], a.housing_disp, rtol=0, atol=atol)
+    a = Simulator(params).advance(0.04)
+    ref = Simulator(params, method="explicit").advance(0.04)
+    assert _rel_rms(ref.housing_accel, a.housing_accel) < tol
+    np.testing.assert_allclose(ref.housing_disp, a.housing_disp, rtol=0, atol=atol)
 
 
 def test_record_accel_only_matches_full():

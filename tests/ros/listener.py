@@ -2,8 +2,9 @@
 
     python tests/ros/listener.py OUT.npz SECONDS [--wait-samples N]
 
-Records for SECONDS from the first block. Saves every block's stamp (ns) and width, all samples (housing, shaft, n_lz), every
-impact (stamp, ball, force), the last stream_info JSON and the diagnostics values.
+Records for SECONDS from the first block. Saves every block's stamp (ns) and width, all
+samples (housing, shaft, n_lz), every impact (stamp, ball, force), the last stream_info
+JSON and the diagnostics values.
 """
 
 import json
@@ -56,7 +57,9 @@ def main() -> None:
     end = time.monotonic() + seconds  # then record for ``seconds`` from the first block
     while time.monotonic() < end:
         rclpy.spin_once(node, timeout_sec=0.05)
-    cat = (lambda a, dt: np.concatenate(a) if a else np.zeros(0, dtype=dt))
+    def cat(a, dt):
+        return np.concatenate(a) if a else np.zeros(0, dtype=dt)
+
     np.savez(out, stamps=np.array(stamps, dtype=np.int64), widths=np.array(widths),
              housing=cat(h, np.float32), shaft=cat(s, np.float32), n_lz=cat(n, np.uint8),
              impact_t=np.array(imp_t, dtype=np.int64), impact_ball=np.array(imp_ball),

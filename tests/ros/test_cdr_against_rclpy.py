@@ -5,10 +5,11 @@ from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import String
 
-from bearing_sim_ros.recorder import cdr
-from bearing_sim_ros.recorder.generate import encode_table
+from bearing_sim_ros.bag import cdr
+from bearing_sim_ros.offline.record import encode_table
 from bearing_sim_ros.ros.messages import decode_table, table_message
-from bearing_sim_ros.stream import BLOCK_DTYPE, Table
+from bearing_sim_ros.stream.contract import BLOCK_DTYPE
+from bearing_sim_ros.stream.tables import Table
 
 
 def test_pointcloud2_matches_rclpy():

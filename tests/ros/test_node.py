@@ -136,13 +136,14 @@ def test_bad_and_good_runtime_parameters(tmp_path):
         assert n_before > 20 and len(set(forces)) == 1  # unchanged: still 100 N
         good = set_param("radial_load", 1000.0)
         assert good.successful, good.reason
+        n_set = len(forces)  # impacts that arrived while the call was answered are older
         spin(1.5)
     finally:
         me.destroy_node()
         rclpy.shutdown()
         code, _, err = stop(node)
     assert code == 0, err
-    after = forces[n_before + 3:]
+    after = forces[n_set + 3:]
     assert after and min(after) > 2 * forces[0]  # the heavier load hits harder
     stamps = np.array([b[0] for b in blocks])
     widths = np.array([b[1] for b in blocks])
@@ -156,11 +157,12 @@ def test_bad_and_good_runtime_parameters(tmp_path):
     (("-p", "daq_rate:=100.0"), "daq_rate"),
     (("-p", "contact.calibration:=magic"), "contact.calibration"),
 ])
-def test_bad_startup_parameters_exit_nonzero(args, message):
+def test_bad_startup_parameters_exit_2(args, message):
+    # the one exit rule (errors.py): bad input is status 2, for the nodes as for the CLI
     node = start_node(*args)
     _, err = node.communicate(timeout=60)
     code = node.returncode
-    assert code == 1
+    assert code == 2
     assert message in err
 
 
@@ -262,8 +264,8 @@ def test_hardware_in_the_loop_inputs_and_services():
         from rcl_interfaces.srv import SetParameters
         setp = me.create_client(SetParameters, "/bearing_sim/set_parameters")
         assert setp.wait_for_service(timeout_sec=10.0)
-        res = call(setp, SetParameters.Request(parameters=[P(name="defect.enabled", value=ParameterValue(
-            type=ParameterType.PARAMETER_BOOL, bool_value=True))]))
+        on = ParameterValue(type=ParameterType.PARAMETER_BOOL, bool_value=True)
+        res = call(setp, SetParameters.Request(parameters=[P(name="defect.enabled", value=on)]))
         assert res.results[0].successful
         _spin(rclpy, me, 20.0, until=lambda: len(impacts) > 30)
         assert len(impacts) > 30

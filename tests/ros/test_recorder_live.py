@@ -8,11 +8,13 @@ from pathlib import Path
 
 import numpy as np
 
+from bearing_sim_ros.config.scenario import Scenario
+from bearing_sim_ros.config.settings import NodeSettings
 from bearing_sim_ros.daq.parameters import DaqParameters
+from bearing_sim_ros.offline.record import ACCEL, IMPACTS, INFO, generate
 from bearing_sim_ros.physics.parameters import ModelParameters
-from bearing_sim_ros.recorder.generate import ACCEL, IMPACTS, INFO, generate
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "recorder"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bag"))
 from test_bag import read_mcap, rows_of, stamp  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -73,8 +75,8 @@ def test_live_and_offline_paths_give_identical_payloads(tmp_path):
     live, _ = read_mcap(out)
     last = max(stamp(m) for _, _, m in live[ACCEL]) * 1e-9
     offline = tmp_path / "offline"
-    generate(offline, ModelParameters().with_updates({"radial_load": 500.0}),
-             DaqParameters(daq_rate=12000.0), last + 0.1)
+    generate(offline, Scenario(ModelParameters().with_updates({"radial_load": 500.0}),
+                               DaqParameters(daq_rate=12000.0), NodeSettings()), last + 0.1)
     off, _ = read_mcap(offline)
     by_stamp = {stamp(m): m for _, _, m in off[ACCEL]}
     assert len(live[ACCEL]) > 20
@@ -91,7 +93,7 @@ def test_live_and_offline_paths_give_identical_payloads(tmp_path):
 
 
 def test_kill_9_of_the_live_recorder_then_reindex(tmp_path):
-    from bearing_sim_ros.recorder.reindex import reindex
+    from bearing_sim_ros.bag.reindex import reindex
 
     out = tmp_path / "crash"
     node = start("bearing_sim_ros.ros.node", "-p", "daq_rate:=2000000.0")

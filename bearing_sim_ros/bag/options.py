@@ -1,0 +1,30 @@
+"""Options of a bag (compression, chunking, splitting), without importing the writer."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..errors import BagError
+
+#: MCAP chunk compressions
+COMPRESSIONS = ("zstd", "lz4", "none")
+
+
+@dataclass
+class BagOptions:
+    compression: str = "zstd"
+    chunk_size: int = 4 * 1024 * 1024
+    split_size: int = 0          # bytes per file, 0: no split
+    split_duration: float = 0.0  # seconds per file, 0: no split
+    custom_data: dict[str, str] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if self.compression not in COMPRESSIONS:
+            raise BagError(f"compression '{self.compression}' is not one of "
+                           f"{', '.join(COMPRESSIONS)}")
+        if self.chunk_size < 1024:
+            raise BagError(f"chunk size {self.chunk_size} B is below 1024 B")
+        if self.split_size < 0 or self.split_duration < 0:
+            raise BagError("split size and duration must be >= 0")
+        if 0 < self.split_size < 1024 * 1024:
+            raise BagError(f"split size {self.split_size} B is below 1 MiB")

@@ -1,0 +1,135 @@
+"""Rebuild a bag's metadata.yaml from its MCAP files, repairing truncated files first.
+
+    bearing-sim bag reindex bags/default_20261213_170505
+
+A recorder killed hard leaves its last MCAP file without a summary and with a partial
+chunk at the end. Such a file is read record by record up to its last complete
+chunk and rewritten as a complete MCAP (the damaged original is kept as
+``*.mcap.truncated``); then metadata.yaml is rebuilt from every file's statistics.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import yaml
+from mcap.exceptions import McapError
+from mcap.reader import make_reader
+from mcap.records import Channel, Message, Metadata, Schema
+from mcap.stream_reader import StreamReader
+from mcap.writer import Writer
+
+from ..errors import BagError
+from .qos import from_dicts
+from .writer import TopicInfo, build_metadata, write_metadata
+
+_INDEX = re.compile(r"_(\d+)\.mcap$")
+
+
+def _files(bag: Path) -> list[Path]:
+    files = [p for p in bag.glob("*.mcap") if _INDEX.search(p.name)]
+    return sorted(files, key=lambda p: int(_INDEX.search(p.name).group(1)))
+
+
+def _summary(path: Path):
+    try:
+        with open(path, "rb") as fh:
+            return make_reader(fh).get_summary()
+    except (McapError, OSError, ValueError, EOFError):
+        return None
+
+
+def repair(path: Path) -> int:
+    """Rewrite a truncated MCAP from its complete records; returns the messages kept."""
+    schemas: dict[int, Schema] = {}
+    channels: dict[int, Channel] = {}
+    metadata: list[Metadata] = []
+    messages: list[Message] = []
+    with open(path, "rb") as fh:
+        reader = StreamReader(fh, skip_magic=False)
+        try:
+            for rec in reader.records:
+                if isinstance(rec, Schema):
+                    schemas[rec.id] = rec
+                elif isinstance(rec, Channel):
+                    channels[rec.id] = rec
+                elif isinstance(rec, Message):
+                    messages.append(rec)
+                elif isinstance(rec, Metadata):
+                    metadata.append(rec)
+        except Exception:  # noqa: BLE001 - the truncated tail ends the readable part
+            pass
+    fixed = path.with_suffix(".mcap.repairing")
+    with open(fixed, "wb") as out:
+        w = Writer(out)
+        w.start(profile="ros2", library="bearing_sim_ros (repaired)")
+        schema_ids = {sid: w.register_schema(s.name, s.encoding, s.data)
+                      for sid, s in schemas.items()}
+        channel_ids = {cid: w.register_channel(c.topic, c.message_encoding,
+                                               schema_ids.get(c.schema_id, 0), c.metadata)
+                       for cid, c in channels.items()}
+        kept = 0
+        for m in messages:
+            if m.channel_id in channel_ids:
+                w.add_message(channel_ids[m.channel_id], m.log_time, m.data, m.publish_time,
+                              m.sequence)
+                kept += 1
+        for md in metadata:
+            w.add_metadata(md.name, md.metadata)
+        w.finish()
+    path.rename(path.with_suffix(".mcap.truncated"))
+    fixed.rename(path)
+    return kept
+
+
+def _recorded_custom_data(path: Path) -> dict[str, str]:
+    """custom_data of the rosbag2 metadata record a file carries, if any."""
+    try:
+        with open(path, "rb") as fh:
+            for rec in make_reader(fh).iter_metadata():
+                if rec.name == "rosbag2":
+                    inner = yaml.safe_load(rec.metadata.get("serialized_metadata", "")) or {}
+                    return {str(k): str(v) for k, v in (inner.get("custom_data") or {}).items()}
+    except (McapError, OSError, ValueError, EOFError):
+        pass
+    return {}
+
+
+def reindex(bag: str | Path, log=print) -> dict:
+    """Repair what needs it and write metadata.yaml; returns the metadata."""
+    bag = Path(bag)
+    files = _files(bag)
+    if not files:
+        raise BagError(f"{bag} holds no <name>_<n>.mcap file")
+    topics: dict[str, TopicInfo] = {}
+    counts: dict[str, int] = {}
+    stats = []
+    compression = "unknown"
+    custom: dict[str, str] = {}
+    for path in files:
+        summary = _summary(path)
+        if summary is None or summary.statistics is None:
+            kept = repair(path)
+            log(f"{path.name}: truncated; rewrote its {kept} complete messages "
+                f"(original kept as {path.with_suffix('.mcap.truncated').name})")
+            summary = _summary(path)
+        st = summary.statistics
+        for cid, ch in summary.channels.items():
+            schema = summary.schemas.get(ch.schema_id)
+            qos = from_dicts(yaml.safe_load(ch.metadata.get("offered_qos_profiles", "[]")) or [])
+            topics.setdefault(ch.topic, TopicInfo(ch.topic, schema.name if schema else "",
+                                                  tuple(qos), ch.metadata.get("topic_type_hash",
+                                                                              "")))
+            counts[ch.topic] = counts.get(ch.topic, 0) + st.channel_message_counts.get(cid, 0)
+        for ci in summary.chunk_indexes[:1]:
+            compression = ci.compression or "none"
+        custom.update(_recorded_custom_data(path))
+        n = st.message_count
+        stats.append((path.name, st.message_start_time if n else None,
+                      st.message_end_time if n else None, n))
+    custom.pop("mcap_chunk_compression", None)
+    meta = build_metadata([(t, counts.get(name, 0)) for name, t in topics.items()], stats,
+                          compression, {**custom, "reindexed": "true"})
+    write_metadata(bag, meta)
+    return meta

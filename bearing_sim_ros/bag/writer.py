@@ -1,0 +1,224 @@
+"""rosbag2-compatible bag writing: a directory of chunked MCAP files and metadata.yaml.
+
+What ``ros2 bag record -s mcap`` leaves, so that ros2 bag, rosbags, Foxglove and any
+MCAP reader open it (conventions of rosbag2_storage_mcap, docs/recorder.md):
+- profile ``ros2``; one schema per type, encoding ``ros2msg``, the full definition
+  text with dependencies; channels with message encoding ``cdr`` and metadata
+  ``offered_qos_profiles`` (YAML) and ``topic_type_hash``;
+- a Metadata record ``rosbag2`` with ``serialized_metadata`` in every file;
+- ``metadata.yaml``, rosbag2 bag information version 9.
+"""
+
+from __future__ import annotations
+
+import errno
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+from mcap.writer import CompressionType, Writer
+
+from ..errors import BagError, WriteError
+from .msgdefs import full_definition
+from .options import BagOptions
+from .qos import Qos, profiles_list, profiles_text
+
+_COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4,
+                "none": CompressionType.NONE}
+METADATA_VERSION = 9
+
+
+@dataclass(frozen=True)
+class TopicInfo:
+    name: str
+    type: str                      # e.g. sensor_msgs/msg/PointCloud2
+    qos: tuple[Qos, ...] = (Qos(),)
+    type_hash: str = ""
+
+
+@dataclass
+class _FileStats:
+    path: str
+    start: int | None = None
+    end: int | None = None
+    count: int = 0
+
+
+@dataclass
+class _TopicStats:
+    info: TopicInfo
+    count: int = 0
+
+
+class BagWriter:
+    """Write messages (serialized CDR bytes) into a new bag directory."""
+
+    def __init__(self, path: str | Path, options: BagOptions | None = None) -> None:
+        self.path = Path(path)
+        self.options = options or BagOptions()
+        if self.path.exists():
+            raise BagError(f"{self.path} exists; a bag is never overwritten: choose another name")
+        try:
+            self.path.mkdir(parents=True)
+        except OSError as e:
+            raise BagError(f"cannot create bag directory {self.path}: {e.strerror}") from None
+        self.name = self.path.name
+        self._topics: dict[str, _TopicStats] = {}
+        self._files: list[_FileStats] = []
+        self._writer: Writer | None = None
+        self._fh = None
+        self._schemas: dict[str, int] = {}
+        self._channels: dict[str, int] = {}
+        self._closed = False
+        self._open_file()
+
+    # -- files ----------------------------------------------------------------
+    def _open_file(self) -> None:
+        name = f"{self.name}_{len(self._files)}.mcap"
+        try:
+            self._fh = open(self.path / name, "wb")
+        except OSError as e:
+            raise BagError(f"cannot create {self.path / name}: {e.strerror}") from None
+        self._writer = Writer(self._fh, chunk_size=self.options.chunk_size,
+                              compression=_COMPRESSION[self.options.compression])
+        self._guard(lambda: self._writer.start(profile="ros2", library="bearing_sim_ros"))
+        self._files.append(_FileStats(name))
+        self._schemas, self._channels = {}, {}
+        for stats in self._topics.values():
+            self._register(stats.info)
+
+    def _finish_file(self) -> None:
+        if self._writer is None:
+            return
+        writer, fh = self._writer, self._fh
+        self._writer = self._fh = None
+        try:
+            writer.add_metadata("rosbag2", {"serialized_metadata": yaml.safe_dump(
+                self._metadata()["rosbag2_bagfile_information"], sort_keys=False)})
+            writer.finish()
+            fh.close()
+        except OSError as e:
+            fh.close()
+            raise self._write_error(e) from None
+
+    def _register(self, info: TopicInfo) -> None:
+        if info.type not in self._schemas:
+            text = full_definition(info.type)
+            self._schemas[info.type] = self._guard(lambda: self._writer.register_schema(
+                name=info.type, encoding="ros2msg", data=text.encode()))
+        self._channels[info.name] = self._guard(lambda: self._writer.register_channel(
+            topic=info.name, message_encoding="cdr", schema_id=self._schemas[info.type],
+            metadata={"offered_qos_profiles": profiles_text(list(info.qos)),
+                      "topic_type_hash": info.type_hash}))
+
+    def _guard(self, fn):
+        try:
+            return fn()
+        except OSError as e:
+            raise self._write_error(e) from None
+
+    def _write_error(self, e: OSError) -> WriteError:
+        what = "the disk is full" if e.errno == errno.ENOSPC else e.strerror
+        return WriteError(f"writing {self.path} failed: {what}. What was written is readable up to "
+                        f"its last complete chunk; `bearing-sim bag reindex {self.path}` repairs "
+                        "the files and rebuilds metadata.yaml")
+
+    # -- public ---------------------------------------------------------------
+    def add_topic(self, info: TopicInfo) -> None:
+        if info.name in self._topics:
+            if self._topics[info.name].info.type != info.type:
+                raise BagError(f"topic {info.name} already has type "
+                               f"{self._topics[info.name].info.type}, not {info.type}")
+            return
+        self._topics[info.name] = _TopicStats(info)
+        self._register(info)
+
+    def write(self, topic: str, data: bytes, log_time: int, publish_time: int,
+              sequence: int = 0) -> None:
+        """One serialized message; times in integer nanoseconds."""
+        if self._closed:
+            raise BagError(f"bag {self.path} is closed")
+        if topic not in self._topics:
+            raise BagError(f"topic {topic} was not added")
+        self._maybe_split(log_time)
+        f = self._files[-1]
+        self._guard(lambda: self._writer.add_message(self._channels[topic], log_time, data,
+                                                     publish_time, sequence))
+        f.count += 1
+        f.start = log_time if f.start is None else min(f.start, log_time)
+        f.end = log_time if f.end is None else max(f.end, log_time)
+        self._topics[topic].count += 1
+
+    def _maybe_split(self, log_time: int) -> None:
+        o, f = self.options, self._files[-1]
+        if f.count == 0:
+            return
+        by_size = o.split_size and self._fh.tell() >= o.split_size
+        by_time = o.split_duration and log_time - f.start >= o.split_duration * 1e9
+        if by_size or by_time:
+            self._finish_file()
+            self._open_file()
+
+    def close(self) -> None:
+        """Finish the last file and write metadata.yaml."""
+        if self._closed:
+            return
+        self._closed = True
+        self._finish_file()
+        write_metadata(self.path, self._metadata())
+
+    def __enter__(self) -> "BagWriter":
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
+
+    # -- metadata -------------------------------------------------------------
+    def _metadata(self) -> dict:
+        return build_metadata(
+            [(s.info, s.count) for s in self._topics.values()],
+            [(f.path, f.start, f.end, f.count) for f in self._files],
+            self.options.compression, self.options.custom_data)
+
+
+def build_metadata(topics: list[tuple[TopicInfo, int]],
+                   files: list[tuple[str, int | None, int | None, int]],
+                   compression: str, custom_data: dict[str, str]) -> dict:
+    """metadata.yaml content (rosbag2 bag information version 9)."""
+    starts = [s for _, s, _, c in files if c]
+    ends = [e for _, _, e, c in files if c]
+    start = min(starts) if starts else 0
+    end = max(ends) if ends else start
+    return {"rosbag2_bagfile_information": {
+        "version": METADATA_VERSION,
+        "storage_identifier": "mcap",
+        "duration": {"nanoseconds": int(end - start)},
+        "starting_time": {"nanoseconds_since_epoch": int(start)},
+        "message_count": int(sum(c for *_, c in files)),
+        "topics_with_message_count": [
+            {"topic_metadata": {"name": t.name, "type": t.type, "serialization_format": "cdr",
+                                "offered_qos_profiles": profiles_list(list(t.qos)),
+                                "type_description_hash": t.type_hash},
+             "message_count": int(n)} for t, n in topics],
+        # chunk compression lives inside MCAP: rosbag2's file/message compression is off
+        "compression_format": "",
+        "compression_mode": "",
+        "relative_file_paths": [p for p, *_ in files],
+        "files": [{"path": p, "starting_time": {"nanoseconds_since_epoch": int(s or 0)},
+                   "duration": {"nanoseconds": int((e or 0) - (s or 0))}, "message_count": int(c)}
+                  for p, s, e, c in files],
+        "custom_data": {**custom_data, "mcap_chunk_compression": compression},
+        "ros_distro": os.environ.get("ROS_DISTRO", "jazzy"),
+    }}
+
+
+def write_metadata(path: Path, metadata: dict) -> None:
+    tmp = path / "metadata.yaml.tmp"
+    try:
+        tmp.write_text(yaml.safe_dump(metadata, sort_keys=False, default_flow_style=False))
+        tmp.replace(path / "metadata.yaml")
+    except OSError as e:
+        raise WriteError(f"cannot write {path / 'metadata.yaml'}: {e.strerror}; "
+                       f"`bearing-sim bag reindex {path}` rebuilds it") from None

@@ -1,0 +1,52 @@
+"""The ``bearing-sim`` command: run the bearing model without ROS (one module per command).
+
+    bearing-sim simulate --params config/default.yaml --duration 1.0 --out run.npz
+    bearing-sim simulate --set radial_load=500 --set defect.angle_deg=1.9 --duration 0.5 \\
+        --out run.npz
+    bearing-sim record --params config/default.yaml --duration 10 [--out bags/NAME]
+    bearing-sim run --params config/default.yaml --duration 5   # node + recorder (make run)
+    bearing-sim bag reindex bags/NAME   # after a crash: repair, rebuild metadata.yaml
+    bearing-sim figures --out docs/figures   # the paper's simulated figures
+    bearing-sim plot bags/NAME --out run.png  # waveform, spectrum, envelope spectrum
+    bearing-sim analyze bags/NAME [--plot run.png]   # condition-monitoring indicators
+    bearing-sim params            # every parameter with unit, range and source
+    bearing-sim warmup            # compile the numba kernels into their cache
+
+Exit status: 0 done, 1 a failure while running, 2 bad input (errors.py).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Sequence
+
+from ..errors import BearingSimError
+from . import analyze, bag, figures, params, plot, record, run, simulate, warmup
+
+#: the commands, in the order of --help
+COMMANDS = (simulate, run, record, bag, figures, plot, analyze, warmup, params)
+
+__all__ = ["COMMANDS", "build_parser", "main"]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="bearing-sim", description=__doc__.split("\n")[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    for command in COMMANDS:
+        command.add_parser(sub)
+    return parser
+
+
+def main(args: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    ns = parser.parse_args(args)
+    try:
+        return ns.func(ns)
+    except BearingSimError as e:
+        print(f"bearing-sim: error: {e}", file=sys.stderr)
+        return e.exit_status
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,20 @@
+"""``bearing-sim plot``: waveform, spectrum and envelope spectrum of a bag or an .npz."""
+
+from __future__ import annotations
+
+import argparse
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("plot", help="waveform, spectrum and envelope spectrum of a bag or "
+                                    "a simulate .npz")
+    p.add_argument("recording", help="bag directory or .npz")
+    p.add_argument("--out", required=True, help="PNG file to write")
+    p.set_defaults(func=main)
+
+
+def main(args: argparse.Namespace) -> int:
+    from ..plots.recording import plot_recording
+
+    print(f"wrote {plot_recording(args.recording, args.out)}")
+    return 0

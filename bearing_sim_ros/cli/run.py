@@ -1,0 +1,101 @@
+"""``bearing-sim run`` (``make run``): the node and the recorder for a while, then a summary."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..config.files import parse_assignment
+from ..errors import BearingSimError, WriteError
+from .common import add_scenario_options, scenario_of
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("run", help="run the node and the recorder for a while, then "
+                                   "summarize the bag (make run)")
+    add_scenario_options(p)
+    p.add_argument("--duration", type=float, default=5.0, help="seconds to record")
+    p.add_argument("--out", help="bag directory (default bags/<scenario>_<timestamp>)")
+    p.set_defaults(func=main)
+
+
+def main(args: argparse.Namespace) -> int:
+    from ..offline.paths import default_bag_path
+    from ..offline.readback import read_stream
+    from ..offline.summary import spectral_peaks
+    from ..physics.derived import derive
+    from ..procstat import cpu_seconds
+
+    scenario = scenario_of(args)  # bad input stops us here
+    model, name = scenario.model, scenario.node.scenario
+    out = Path(args.out) if args.out else default_bag_path(name)
+    if out.exists():
+        raise BearingSimError(f"{out} exists; a bag is never overwritten: choose another --out")
+    env = dict(os.environ)
+    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    env.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
+    ros_args = [a for f in args.params for a in ("--params-file", f)]
+    for text in args.set:
+        key, value = parse_assignment(text)
+        ros_args += ["-p", f"{key}:={value}"]
+    py = [sys.executable, "-m"]
+    print(f"starting bearing_sim_node and bearing_sim_recorder for {args.duration:g} s "
+          f"(ROS_DOMAIN_ID {env['ROS_DOMAIN_ID']}, loopback only) ...", flush=True)
+    node = subprocess.Popen(py + ["bearing_sim_ros.ros.node", "--ros-args", *ros_args], env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    rec = subprocess.Popen(py + ["bearing_sim_ros.ros.recorder_node", "--ros-args", "-p",
+                                 f"out:={out}", "-p", f"scenario:={name}"], env=env,
+                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        first = out / f"{out.name}_0.mcap"
+        deadline = time.monotonic() + 120
+        # the file exists as soon as the recorder starts: wait until samples flow into it
+        while not (first.exists() and first.stat().st_size > 100_000):
+            for proc, prog in ((node, "bearing_sim_node"), (rec, "bearing_sim_recorder")):
+                if proc.poll() is not None:
+                    raise WriteError(f"{prog} exited: {proc.stderr.read().strip()}")
+            if time.monotonic() > deadline:
+                raise WriteError("no data reached the recorder within 120 s")
+            time.sleep(0.1)
+        time.sleep(0.5)
+        cpu0, t0 = cpu_seconds(node.pid), time.monotonic()
+        time.sleep(args.duration)
+        cpu_share = (cpu_seconds(node.pid) - cpu0) / (time.monotonic() - t0)
+    finally:
+        rec.send_signal(signal.SIGINT)
+        rec_err = rec.communicate(timeout=60)[1]
+        node.send_signal(signal.SIGTERM)
+        node.communicate(timeout=30)
+    if rec.returncode != 0:
+        raise WriteError(f"the recorder failed: {rec_err.strip()}")
+    s = read_stream(out)
+    if not s.info or not len(s.widths):
+        raise WriteError(f"{out} holds no complete stream (no stream_info or no samples): "
+                         "the recorder stopped before it received them")
+    bpfo = derive(model).kin.bpfo
+    print(f"\nscenario {name}: {model.speed_rpm:g} rpm, {model.radial_load:g} N, defect "
+          + (f"at {model.defect.angle_deg:g} deg, a_d {model.defect.length * 1e3:g} mm"
+             if model.defect.enabled else "none")
+          + f"; BPFO {bpfo:.2f} Hz; contact constants '{model.contact.calibration}'")
+    print(f"DAQ {s.rate:g} Hz: recorded {s.span:.2f} s, {int(s.widths.sum()):,} samples in "
+          f"{len(s.widths)} blocks, {s.gaps} gaps; {len(s.impact_stamps)} impacts"
+          + (f" (F_imp {s.impact_force.mean():.0f} N)" if len(s.impact_force) else ""))
+    print(f"node: {cpu_share * 100:.0f} % of one core, i.e. {1 / max(cpu_share, 1e-9):.1f}x "
+          "faster than real time; housing acceleration rms "
+          f"{np.std(s.housing):.3g} m/s^2, peak {np.max(np.abs(s.housing)):.3g} m/s^2")
+    f_max = min(s.rate / 2, 10 * bpfo)
+    peaks = spectral_peaks(s.housing, s.rate, f_max, count=5)
+    print(f"strongest spectral peaks up to {f_max:.0f} Hz (10 x BPFO):")
+    for f, amp in peaks:
+        print(f"  {f:8.2f} Hz = {f / bpfo:5.2f} x BPFO   {amp:.4g} m/s^2")
+    size = sum(p.stat().st_size for p in out.glob("*.mcap"))
+    print(f"bag: {out} ({size / 1e6:.1f} MB, MCAP + metadata.yaml); open it with rosbags, "
+          "Foxglove or ros2 bag; docs/interfaces.md decodes a block into numpy")
+    return 0

@@ -1,0 +1,73 @@
+"""Read ROS 2 parameter files (``<node>: ros__parameters: {...}``) as flat dotted names.
+
+The CLI and the node read the same files from config/; nested mappings become
+dotted names (``defect: {length: 1e-3}`` -> ``defect.length``).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Iterable, Mapping
+
+import yaml
+
+from ..errors import ConfigFileError
+from ..stream.contract import NODE_NAME
+
+
+def flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, value in tree.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, Mapping):
+            out.update(flatten(value, name + "."))
+        else:
+            out[name] = value
+    return out
+
+
+def read_parameter_file(path: str | Path, node: str = NODE_NAME) -> dict[str, Any]:
+    """Parameters for ``node`` from one file; ``/**`` wildcard sections apply too."""
+    p = Path(path)
+    try:
+        doc = yaml.safe_load(p.read_text())
+    except OSError as e:
+        raise ConfigFileError(f"cannot read parameter file {p}: {e.strerror}") from None
+    except yaml.YAMLError as e:
+        raise ConfigFileError(f"parameter file {p} is not valid YAML: {e}") from None
+    if not isinstance(doc, Mapping):
+        raise ConfigFileError(f"parameter file {p}: expected '{node}: ros__parameters: ...'")
+    out: dict[str, Any] = {}
+    found = False
+    for key in ("/**", node, "/" + node):
+        section = doc.get(key)
+        if section is None:
+            continue
+        if not isinstance(section, Mapping) or "ros__parameters" not in section:
+            raise ConfigFileError(f"parameter file {p}: section '{key}' has no ros__parameters")
+        out.update(flatten(section["ros__parameters"] or {}))
+        found = True
+    if not found:
+        raise ConfigFileError(f"parameter file {p} has no section for node '{node}' "
+                              f"(top-level keys: {', '.join(map(str, doc)) or 'none'})")
+    return out
+
+
+def read_parameter_files(paths: Iterable[str | Path], node: str = NODE_NAME) -> dict[str, Any]:
+    """Later files override earlier ones."""
+    out: dict[str, Any] = {}
+    for p in paths:
+        out.update(read_parameter_file(p, node))
+    return out
+
+
+def parse_assignment(text: str) -> tuple[str, Any]:
+    """``name=value`` with the value typed as YAML would (``true``, ``1e-3``, ``hertz``)."""
+    name, sep, raw = text.partition("=")
+    if not sep or not name.strip():
+        raise ConfigFileError(f"--set expects name=value, got {text!r}")
+    try:
+        value = yaml.safe_load(raw) if raw.strip() else raw
+    except yaml.YAMLError:
+        value = raw
+    return name.strip(), value

@@ -1,0 +1,105 @@
+"""Settings of the three nodes (no rclpy here), declared like the model's parameters.
+
+The simulator node's settings (:class:`NodeSettings`) are also read by the offline
+commands, which cut the stream the same way; the recorder's and the monitor's are their
+node parameters. Every field carries its default, unit, range and description, so the
+nodes declare their ROS parameters from these classes and validate with them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .. import specs
+from ..bag.options import COMPRESSIONS, BagOptions
+from ..specs import param as _p
+
+_BAG = BagOptions()
+
+
+@dataclass(frozen=True)
+class NodeSettings:
+    """How the bearing_sim node runs and cuts its stream: pacing, block size, QoS, time."""
+
+    chunk_period: float = _p(0.02, "Simulated time per chunk (and timer period in real time)",
+                             "s", 0.005, 0.2)
+    max_block_samples: int = _p(20000, "Largest block per message (bigger chunks are split): "
+                                "20000 samples = 200 KB, below Fast DDS's 512 KB shared-memory "
+                                "segment", "", 100, 200000)
+    time_mode: str = _p("realtime", "'realtime': paced by the node clock, stamps on it; "
+                        "'fast': as fast as possible, stamps on the simulated timeline, "
+                        "/clock published", "", choices=("realtime", "fast"))
+    reliable: bool = _p(True, "Reliable QoS (lossless recording); false: sensor-data QoS "
+                        "(best effort)", "")
+    qos_depth: int = _p(0, "History depth of the block topic; 0: enough for 2 s of blocks",
+                        "", 0, 100000)
+    frame_id: str = _p("bearing_housing", "frame_id of every message", "")
+    scenario: str = _p("default", "Scenario name, reported in /diagnostics and stream_info", "")
+
+    def __post_init__(self) -> None:
+        specs.validate_ranges(self)
+
+
+#: NodeSettings and DAQ names that cannot change while the node runs (reason in the rejection)
+READ_ONLY = {"dt": "the time step is fixed while running",
+             "daq_rate": "the DAQ rate is fixed while running; restart the node",
+             "chunk_period": "fixed while running", "max_block_samples": "fixed while running",
+             "time_mode": "fixed while running", "reliable": "QoS is fixed while running",
+             "qos_depth": "QoS is fixed while running", "frame_id": "fixed while running"}
+
+
+@dataclass(frozen=True)
+class RecorderSettings:
+    """Parameters of the bearing_sim_recorder node."""
+
+    out: str = _p("", "Bag directory; empty: bags/<scenario>_<YYYYmmdd_HHMMSS>. An existing "
+                  "path is refused", "")
+    source_node: str = _p("bearing_sim", "Record every topic this node publishes (found by "
+                          "discovery), unless topics or regex is given", "")
+    topics: tuple[str, ...] = _p(("",), "Topics to record instead of source_node's", "")
+    regex: str = _p("", "Record every topic whose name matches this regular expression "
+                    "(full match) instead of source_node's", "")
+    compression: str = _p(_BAG.compression, "MCAP chunk compression", "", choices=COMPRESSIONS)
+    chunk_size_kib: int = _p(_BAG.chunk_size // 1024, "MCAP chunk size", "KiB", 1, 1048576)
+    split_size_mib: float = _p(_BAG.split_size / 2 ** 20, "Start a new file after this many "
+                               "MiB; 0: no split", "MiB", 0.0, 1e7)
+    split_duration: float = _p(_BAG.split_duration, "Start a new file after this many "
+                               "seconds; 0: no split", "s", 0.0, 1e7)
+    discovery_period: float = _p(0.5, "How often new topics are looked for", "s", 0.01, 60.0)
+    scenario: str = _p("default", "Scenario name (bag name and custom_data)", "")
+
+    def __post_init__(self) -> None:
+        specs.validate_ranges(self)
+
+
+@dataclass(frozen=True)
+class MonitorSettings:
+    """Parameters of the bearing_monitor node (levels: docs/monitor.md)."""
+
+    source: str = _p("/bearing_sim", "Namespace and name of the simulator node to analyse", "")
+    window: float = _p(1.0, "Analysis window", "s", 0.01, 3600.0)
+    publish_period: float = _p(0.5, "How often indicators and /diagnostics are published",
+                               "s", 0.01, 3600.0)
+    band_low: float = _p(0.0, "Envelope band low edge; 0 (with band_high 0): chosen by "
+                         "spectral kurtosis", "Hz", 0.0, 1e7)
+    band_high: float = _p(0.0, "Envelope band high edge; 0: chosen by spectral kurtosis",
+                          "Hz", 0.0, 1e7)
+    spectral_kurtosis: bool = _p(True, "Choose the envelope band by spectral kurtosis "
+                                 "(else 10 x BPFO to 0.45 fs)", "")
+    kurtosis_warn: float = _p(5.0, "WARN at kurtosis >=", "", 0.0, 1e9)
+    kurtosis_error: float = _p(10.0, "ERROR at kurtosis >=", "", 0.0, 1e9)
+    crest_warn: float = _p(6.0, "WARN at crest factor >=", "", 0.0, 1e9)
+    crest_error: float = _p(10.0, "ERROR at crest factor >=", "", 0.0, 1e9)
+    envelope_warn: float = _p(0.1, "WARN at envelope amplitude at 1X BPFO >=", "m/s^2",
+                              0.0, 1e9)
+    envelope_error: float = _p(0.5, "ERROR at envelope amplitude at 1X BPFO >=", "m/s^2",
+                               0.0, 1e9)
+
+    def __post_init__(self) -> None:
+        specs.validate_ranges(self)
+
+    @property
+    def band(self) -> tuple[float, float] | None:
+        """The fixed envelope band, or None (spectral kurtosis chooses)."""
+        return ((self.band_low, self.band_high)
+                if self.band_high > self.band_low > 0 else None)

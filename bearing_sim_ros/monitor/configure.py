@@ -1,0 +1,22 @@
+"""Set the monitor up from a stream's description (rate, BPFO, fault crossing time):
+shared by the bearing_monitor node and ``bearing-sim analyze``."""
+
+from __future__ import annotations
+
+from ..config.settings import MonitorSettings
+from ..physics.derived import derive
+from ..physics.parameters import from_flat
+from .analysis import BlockAnalyzer, Thresholds
+
+
+def thresholds_from(settings: MonitorSettings) -> Thresholds:
+    s = settings
+    return Thresholds((s.kurtosis_warn, s.kurtosis_error), (s.crest_warn, s.crest_error),
+                      (s.envelope_warn, s.envelope_error))
+
+
+def analyzer_for(info: dict, **kwargs) -> BlockAnalyzer:
+    """An analyzer set up from a stream_info description (rate, BPFO, defect crossing)."""
+    d = derive(from_flat(info["parameters"]))
+    lead = max((f.crossing_time for f in d.faults), default=5e-4)
+    return BlockAnalyzer(info["sample_rate_hz"], d.kin.bpfo, defect_lead=lead, **kwargs)

@@ -1,0 +1,55 @@
+"""``bearing-sim analyze BAG``: the monitor's analysis run over a recorded bag."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..errors import StreamError
+from ..monitor.analysis import BlockAnalyzer, Report
+from ..monitor.configure import analyzer_for
+from .readback import BLOCK, INFO, iter_stream
+
+
+def analyze_bag(bag: str | Path, window: float | None = None,
+                band: tuple[float, float] | None = None) -> tuple[Report, BlockAnalyzer, dict]:
+    """Feed a bag's blocks and impacts, in file order, to a :class:`BlockAnalyzer`."""
+    analyzer, info = None, {}
+    pending: list = []
+    for kind, stamp, payload in iter_stream(bag):
+        if kind == INFO and not info:
+            info = payload
+            analyzer = analyzer_for(info, window=window or 1.0, band=band)
+        elif kind != INFO:
+            pending.append((kind, stamp, payload))
+        if analyzer is not None:
+            for k, s, rows in pending:
+                if k == BLOCK:
+                    analyzer.add_block(s, rows["housing_accel"], rows["n_lz"])
+                else:
+                    analyzer.add_impact(s)
+            pending = []
+    if analyzer is None:
+        raise StreamError(f"{bag} has no /bearing_sim/stream_info: not a bearing_sim bag")
+    return analyzer.report(), analyzer, info
+
+
+def format_report(report: Report, analyzer: BlockAnalyzer) -> str:
+    v = report.values
+    level = ("OK", "WARN", "ERROR")[report.level]
+    lines = [f"status {level}" + (": " + "; ".join(report.reasons) if report.reasons else ""),
+             f"window {report.window_samples} samples at {analyzer.rate:g} Hz, BPFO "
+             f"{analyzer.bpfo:.2f} Hz",
+             f"rms {v['rms']:.4g} m/s^2, peak {v['peak']:.4g}, crest factor "
+             f"{v['crest_factor']:.2f}, kurtosis {v['kurtosis']:.2f}",
+             "spectrum at 1X..4X BPFO (m/s^2): " + "  ".join(
+                 f"{v[f'bpfo_{k}x']:.4g}" for k in range(1, 5)),
+             f"envelope ({v['band_low_hz']:.0f}-{v['band_high_hz']:.0f} Hz) at 1X..4X BPFO: "
+             + "  ".join(f"{v[f'env_bpfo_{k}x']:.4g}" for k in range(1, 5)),
+             f"strongest line (envelope if computed) {v['dominant_hz']:.2f} Hz = "
+             f"{v['dominant_hz'] / analyzer.bpfo:.3f} x BPFO",
+             f"impulses: {int(v['impulses_defect'])} at defect impacts, "
+             f"{int(v['impulses_load_zone'])} at load-zone changes (varying compliance), "
+             f"{int(v['impulses_unexplained'])} unexplained",
+             f"gaps in the input: {len(analyzer.gaps)}"
+             + "".join(f"\n  at {g.at_ns} ns: {g.missing} samples missing" for g in analyzer.gaps)]
+    return "\n".join(lines)

@@ -1,0 +1,88 @@
+"""Read a recorded stream back: the one decoding loop over a bag's messages.
+
+:func:`iter_stream` yields the stream_info, sample blocks and impacts of a bag in the
+order they were written; :func:`read_stream` collects them into arrays (run summary,
+plots); ``offline.analyze`` feeds them to the monitor.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Iterator
+
+import numpy as np
+
+from ..bag.cdr import decode_pointcloud2, decode_string
+from ..bag.reader import iter_messages
+from ..stream import contract
+
+INFO, BLOCK, IMPACT = "info", "block", "impact"
+
+
+def iter_stream(bag: str | Path, node_fqn: str = "/" + contract.NODE_NAME
+                ) -> Iterator[tuple[str, int, object]]:
+    """(kind, stamp ns, payload): ('info', 0, dict), ('block', stamp, rows) and
+    ('impact', stamp, rows), in file order."""
+    names = {contract.STREAM_INFO.absolute(node_fqn): INFO,
+             contract.ACCEL.absolute(node_fqn): BLOCK,
+             contract.IMPACTS.absolute(node_fqn): IMPACT}
+    for topic, msg in iter_messages(bag, topics=list(names)):
+        kind = names[topic]
+        if kind == INFO:
+            yield INFO, 0, contract.parse_info(decode_string(msg.data))
+        else:
+            stamp, _, rows = decode_pointcloud2(msg.data)
+            yield kind, stamp, rows
+
+
+@dataclass
+class StreamRecord:
+    info: dict
+    stamps: np.ndarray       # first-sample stamp of every block (ns)
+    widths: np.ndarray
+    housing: np.ndarray      # every sample, in order (m/s^2)
+    n_lz: np.ndarray
+    impact_stamps: np.ndarray
+    impact_force: np.ndarray
+
+    @property
+    def rate(self) -> float:
+        return float(self.info["sample_rate_hz"])
+
+    @property
+    def gaps(self) -> int:
+        step = np.round(self.widths[:-1] * 1e9 / self.rate).astype(np.int64)
+        return int(np.sum(np.abs(np.diff(self.stamps) - step) > 1))
+
+    @property
+    def span(self) -> float:
+        if not len(self.stamps):
+            return 0.0
+        return (self.stamps[-1] - self.stamps[0]) * 1e-9 + self.widths[-1] / self.rate
+
+
+def read_stream(bag: str | Path, max_samples: int = 4_000_000) -> StreamRecord:
+    """The sample stream of a bag (the first ``max_samples`` samples are kept)."""
+    info, stamps, widths, h, n, it, imf = {}, [], [], [], [], [], []
+    kept = 0
+    for kind, stamp, payload in iter_stream(bag):
+        if kind == INFO and not info:
+            info = payload
+        elif kind == BLOCK:
+            stamps.append(stamp)
+            widths.append(len(payload))
+            if kept < max_samples:
+                h.append(payload["housing_accel"].astype(np.float64))
+                n.append(payload["n_lz"].copy())
+                kept += len(payload)
+        elif kind == IMPACT:
+            it.append(stamp)
+            imf.append(float(payload["force"][0]))
+
+    def cat(a, dt):
+        return np.concatenate(a) if a else np.zeros(0, dtype=dt)
+
+    return StreamRecord(info, np.array(stamps, dtype=np.int64), np.array(widths, dtype=np.int64),
+                        cat(h, np.float64), cat(n, np.uint8), np.array(it, dtype=np.int64),
+                        np.array(imf))

@@ -1,0 +1,112 @@
+"""Offline bag generation: the node's topics on a simulated timeline, without DDS.
+
+The same :class:`~bearing_sim_ros.stream.sample_stream.SampleStream` as the node
+(time_mode 'fast', t = 0 at the start) cut into the same blocks, encoded to CDR directly
+and written with :class:`~bearing_sim_ros.bag.writer.BagWriter`, as fast as the machine
+allows.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+from ..bag import cdr
+from ..bag.options import BagOptions
+from ..bag.pointfields import point_fields
+from ..bag.writer import BagWriter, TopicInfo
+from ..config.scenario import Scenario
+from ..stream import contract
+from ..stream.sample_stream import SampleStream
+from ..stream.tables import Table, history_depth
+
+#: topics of the node with its default name, as recorded
+ACCEL, IMPACTS, INFO = (t.absolute() for t in contract.RECORDED)
+
+
+def encode_table(table: Table, frame_id: str) -> bytes:
+    rows = table.rows
+    sec, nsec = divmod(table.stamp_ns, 1_000_000_000)
+    return cdr.encode_pointcloud2(int(sec), int(nsec), frame_id, 1, int(rows.shape[0]),
+                                  point_fields(rows.dtype), False, rows.dtype.itemsize,
+                                  rows.dtype.itemsize * rows.shape[0], rows.tobytes(), True)
+
+
+def topics(accel_depth: int) -> list[TopicInfo]:
+    """The node's recorded topics with the QoS it offers (docs/interfaces.md)."""
+    out = []
+    for spec in contract.RECORDED:
+        qos = spec.qos if spec is not contract.ACCEL else spec.qos.with_depth(accel_depth)
+        out.append(TopicInfo(spec.absolute(), spec.type, (qos,)))
+    return out
+
+
+@dataclass(frozen=True)
+class GenerationResult:
+    path: Path
+    simulated: float
+    elapsed: float
+    samples: int
+    blocks: int
+    impacts: int
+
+
+def generate(out: Path, scenario: Scenario, duration: float, *,
+             options: BagOptions | None = None,
+             progress: Callable[[float], None] | None = None) -> GenerationResult:
+    """Write ``duration`` seconds of the scenario's stream into a new bag at ``out``."""
+    model, daq, node = scenario.model, scenario.daq, scenario.node
+    stream = SampleStream(model, daq, max_block_samples=node.max_block_samples, origin_ns=0)
+    chunk_steps = max(1, int(round(node.chunk_period / model.dt)))
+    opts = options or BagOptions()
+    opts.custom_data.setdefault("scenario", node.scenario)
+    opts.custom_data.setdefault("generator", "bearing-sim record (offline, simulated time)")
+    writer = BagWriter(out, opts)
+    t0 = time.perf_counter()
+    samples = blocks = impacts = 0
+    frame_id = node.frame_id
+    try:
+        for info in topics(history_depth(stream.rate, node.chunk_period, node.max_block_samples)):
+            writer.add_topic(info)
+        text = stream.info(frame_id, {"scenario": node.scenario, "time_mode": "fast"})
+        writer.write(INFO, cdr.encode_string(text), 0, 0)
+        target = int(round(duration / model.dt)) + stream.lookahead_steps
+        while stream.sim.step_index < target:
+            n = min(chunk_steps, target - stream.sim.step_index)
+            bs, im = stream.step(n)
+            for b in bs:
+                writer.write(ACCEL, encode_table(b, frame_id), b.stamp_ns, b.stamp_ns, blocks)
+                samples += len(b.rows)
+                blocks += 1
+            for i in im:
+                writer.write(IMPACTS, encode_table(i, frame_id), i.stamp_ns, i.stamp_ns, impacts)
+                impacts += 1
+            if progress:
+                progress(min(1.0, stream.sim.step_index / target))
+    finally:
+        writer.close()
+    return GenerationResult(out, duration, time.perf_counter() - t0, samples, blocks, impacts)
+
+
+def progress_bar(stream=sys.stderr) -> Callable[[float], None]:
+    """A one-line progress bar that redraws at most every 0.2 s."""
+    state = {"last": 0.0, "t0": time.monotonic()}
+
+    def show(frac: float) -> None:
+        now = time.monotonic()
+        if frac < 1.0 and now - state["last"] < 0.2:
+            return
+        state["last"] = now
+        width = 30
+        done = int(frac * width)
+        eta = (now - state["t0"]) * (1 - frac) / frac if frac > 0 else 0.0
+        stream.write(f"\r  [{'#' * done}{'.' * (width - done)}] {frac * 100:5.1f} %  "
+                     f"eta {eta:5.1f} s")
+        if frac >= 1.0:
+            stream.write("\n")
+        stream.flush()
+
+    return show

@@ -1,0 +1,131 @@
+"""Derived constants: everything the kernels need, computed once from the parameters.
+
+This is where the parameter dataclasses become plain numbers (SI units): contact
+constants (Eq. 18), film thickness (Eq. 33), damping law (Eq. 32), the faults (their
+geometry and impacts, faults/) and the constants of the chosen formulation.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import contact, formulations, lubrication
+from .faults import Fault, OuterRaceDefect
+from .faults.outer_race import ABSENT
+from .kernels.quasi_static import ball_loads
+from .kernels.types import BearingConstants, DynamicsConstants
+from .kinematics import Kinematics, kinematics
+from .parameters import ModelParameters
+
+#: 'paper' calibration: K_n of a ball between both races that reproduces the N_LZ
+#: switch of Fig. 10c (1 -> 2 at psi = 0.29638 rad, 100 N, 1500 rpm) with this
+#: model's film thickness; see docs/validation.md for the fit.
+PAPER_KN = 1.1703e11
+#: 'paper' calibration: K_n of the ball on the defect edge that gives
+#: x_c,max = 7.173 um in Fig. 14 (1500 rpm, 1000 N) with this model's v_0 and F_co.
+PAPER_KN_EDGE = 8.219e10
+
+
+@dataclass(frozen=True)
+class DerivedConstants:
+    """Derived constants of one parameter set."""
+
+    params: ModelParameters
+    kin: Kinematics
+    e_eff: float
+    kn_inner: float
+    kn_outer: float
+    kn_edge_hertz: float
+    kn: float
+    kn_defect: float
+    kn_edge: float
+    film: float
+    film_load: float
+    offset: float
+    damping_coef: float
+    formulation: formulations.Formulation
+    faults: tuple[Fault, ...]
+    bearing: BearingConstants
+    dynamics: DynamicsConstants
+
+    @property
+    def spacing(self) -> float:
+        return 2.0 * math.pi / self.params.bearing.n_balls
+
+    @property
+    def outer_race_radius(self) -> float:
+        b = self.params.bearing
+        return (b.pitch_diameter + b.ball_diameter) / 2.0
+
+    @property
+    def outer_race(self) -> OuterRaceDefect | None:
+        """The outer-race defect, if the parameters have one."""
+        return next((f for f in self.faults if isinstance(f, OuterRaceDefect)), None)
+
+
+def derive(params: ModelParameters) -> DerivedConstants:
+    """Compute every derived constant of ``params``."""
+    b, mat, lub, d, s = (params.bearing, params.material, params.lubricant, params.defect,
+                         params.structure)
+    formulation = formulations.get(params.formulation)
+    kin = kinematics(params.speed_rpm, b.pitch_diameter, b.ball_diameter, b.n_balls)
+    e_eff = contact.effective_modulus(mat.youngs_modulus, mat.poisson_ratio)
+    ci = contact.inner_race_curvature(b.pitch_diameter, b.ball_diameter, b.inner_groove_curvature)
+    co = contact.outer_race_curvature(b.pitch_diameter, b.ball_diameter, b.outer_groove_curvature)
+    ce = contact.edge_curvature(b.ball_diameter, d.edge_radius, b.outer_groove_curvature)
+    ei, eo, ee = (contact.ellipse_exact(c) for c in (ci, co, ce))
+    kn_i = contact.load_deflection_constant(ci, e_eff, ei)
+    kn_o = contact.load_deflection_constant(co, e_eff, eo)
+    kn_e = contact.load_deflection_constant(ce, e_eff, ee)
+
+    if params.contact.calibration == "paper":
+        # Sec. 2.2.3: the edge changes K_n by under 5 %, so the paper's constant
+        # stays on the ball while it is in the defect.
+        kn, kn_def, kn_edge = PAPER_KN, PAPER_KN, PAPER_KN_EDGE
+    else:
+        kn = contact.series_constant(kn_i, kn_o)
+        kn_def = contact.series_constant(kn_i, kn_e)
+        kn_edge = kn_e
+    if params.contact.load_deflection_constant > 0.0:
+        scale = params.contact.load_deflection_constant / kn
+        kn, kn_def = kn * scale, kn_def * scale
+    if params.contact.edge_load_deflection_constant > 0.0:
+        kn_edge = params.contact.edge_load_deflection_constant
+
+    # Film of Eq. 21 at the Stribeck load of the heaviest ball, 5 F_r / Z (Harris):
+    # Eq. 33 diverges as F -> 0, so a per-ball film would make the load-zone
+    # boundary ill-defined (docs/model.md).
+    film_load = 5.0 * params.radial_load / b.n_balls
+    film = sum(lubrication.film_thickness(c, el, e_eff, lub.viscosity, lub.pressure_viscosity,
+                                          kin.rolling_speed, film_load)
+               for c, el in ((ci, ei), (co, eo)))
+    damping = lubrication.damping_coefficient([(ci, ei), (co, eo)], e_eff, lub.viscosity,
+                                              lub.pressure_viscosity, kin.rolling_speed)
+    offset = b.clearance / 2.0 + film
+    spacing = 2.0 * math.pi / b.n_balls
+
+    healthy = BearingConstants(b.n_balls, spacing, params.radial_load, kn, offset, damping,
+                               lubrication.DAMPING_LOAD_EXPONENT, ABSENT)
+    faults: tuple[Fault, ...] = ()
+    bearing = healthy
+    if d.enabled:
+        outer = OuterRaceDefect(params, kin, kn_def, kn_edge,
+                                lambda psi: _ball_force(healthy, psi))
+        faults = (outer,)
+        bearing = healthy._replace(outer=outer.constants)
+    dynamics = DynamicsConstants(formulation.code, 1.0 / s.shaft_mass, 1.0 / s.housing_mass,
+                                 s.shaft_stiffness, s.shaft_damping, s.housing_damping,
+                                 params.radial_load)
+    return DerivedConstants(params, kin, e_eff, kn_i, kn_o, kn_e, kn, kn_def, kn_edge, film,
+                            film_load, offset, damping, formulation, faults, bearing, dynamics)
+
+
+def _ball_force(k: BearingConstants, psi: float) -> float:
+    """Quasi-static load (N) of ball 1 at cage angle psi on the healthy raceway."""
+    n = k.n_balls
+    forces = np.zeros(n)
+    ball_loads(psi, k, np.empty(n), np.empty(n), np.empty(n), forces)
+    return float(forces[0])

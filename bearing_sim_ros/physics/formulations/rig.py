@@ -1,0 +1,46 @@
+"""The paper's rig (Sec. 4.1, Eq. 30 as read in docs/model.md): the housing hangs on the
+balls and carries the dead load F_r; the ball forces are the Hertz forces of Eq. 22
+linearised about the quasi-static solution.
+
+With x = x_s - x_h and the quasi-static x_q, K_b = sum K_i cos^2 psi_i (Eq. 19) and
+C_e = sum c_e,i cos^2 psi_i (Eq. 32) at the cage angle:
+
+    f       = F_r + K_b (x - x_q)                   bearing force on the housing
+    m_s a_s = -c_s v_s - C_e (v_s - v_h) - k_s x_s - f
+    m_h a_h = -c_h v_h + C_e (v_s - v_h) + f - F_r + F_imp
+"""
+
+from __future__ import annotations
+
+from numba import njit
+
+from .base import DIRECT, EXPLICIT, LINEAR_MAP, Formulation
+
+RIG = Formulation(
+    name="rig",
+    code=0,
+    summary="the paper's dead-weight rig: housing hanging on the balls, Hertz forces "
+            "linearised about Eq. 22 (docs/model.md, Eq. 30)",
+    supports=frozenset({LINEAR_MAP, EXPLICIT, DIRECT}),
+)
+
+
+@njit(cache=True)
+def rows(xq, kb, ce, fimp, st):
+    """The equations of motion as a_s = s . y + s0, a_h = h . y + h0, y = (x_s, v_s, x_h, v_h).
+
+    The rows depend on the coefficients only, so they are computed off the
+    integrator's critical path; the RK4 stages are then short dot products.
+    """
+    ims, imh = st.inv_ms, st.inv_mh
+    s1 = -(st.ks + kb) * ims
+    s2 = -(st.cs + ce) * ims
+    s3 = kb * ims
+    s4 = ce * ims
+    s0 = (kb * xq - st.fr) * ims
+    h1 = kb * imh
+    h2 = ce * imh
+    h3 = -kb * imh
+    h4 = -(st.ch + ce) * imh
+    h0 = (fimp - kb * xq) * imh
+    return s0, s1, s2, s3, s4, h0, h1, h2, h3, h4

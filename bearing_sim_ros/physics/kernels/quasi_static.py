@@ -1,0 +1,154 @@
+"""Quasi-static load distribution, Eq. 20-22, and its table over one ball spacing.
+
+Everything arrives as the NamedTuples of :mod:`.types`. The faults' compiled
+contributions (ball sink, contact constant inside the fault) are called here.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..faults.outer_race import ball_in_defect
+
+
+@njit(cache=True)
+def solve_approach(cosv, offv, knv, n, fr, x_guess):
+    """Solve Eq. 22 for the relative approach x (m) of the rings.
+
+    sum_i K_n,i [x cos psi_i - o_i]_+^1.5 cos psi_i = F_r, for the n balls given
+    by their cos psi_i, offsets o_i = p_d/2 + h_s,i + h_min (Eq. 21) and K_n,i.
+    The left side is convex and increasing in x, so Newton's method started on
+    the right of the root decreases monotonically to it; the start is the warm
+    guess if it lies right of the root, else an upper bound from the most
+    favourably placed ball carrying the whole load.
+    """
+    best = -1
+    for i in range(n):
+        if cosv[i] > 0.0 and (best < 0 or cosv[i] > cosv[best]):
+            best = i
+    c = cosv[best]
+    x_hi = (offv[best] + (fr / (knv[best] * c)) ** (2.0 / 3.0)) / c
+    x = x_hi
+    if x_guess > 0.0 and x_guess < x_hi:
+        g = -fr
+        for i in range(n):
+            d = x_guess * cosv[i] - offv[i]
+            if cosv[i] > 0.0 and d > 0.0:
+                g += knv[i] * d * math.sqrt(d) * cosv[i]
+        if g >= 0.0:
+            x = x_guess
+    for _ in range(200):
+        g = -fr
+        dg = 0.0
+        for i in range(n):
+            d = x * cosv[i] - offv[i]
+            if cosv[i] > 0.0 and d > 0.0:
+                sq = math.sqrt(d)
+                g += knv[i] * d * sq * cosv[i]
+                dg += 1.5 * knv[i] * sq * cosv[i] * cosv[i]
+        step = g / dg
+        x_new = x - step
+        if not (step > 1e-14 * x):
+            if x_new > 0.0 and step > 0.0:
+                x = x_new
+            break
+        x = x_new
+    return x
+
+
+@njit(cache=True)
+def quasi_static(psi, k, x_guess, cosv, offv, knv):
+    """Quasi-static state at cage angle ``psi`` (rad, ball 1 from the load line).
+
+    ``k`` is a BearingConstants. Returns (x_q (m), K_b (N/m), C_e (N s/m), N_LZ, h_s (m)
+    and F (N) of the ball in the defect, index of that ball or -1); ``cosv``, ``offv``,
+    ``knv`` (length Z) receive every ball's cos psi_i, offset and K_n. Ball i (0-based)
+    sits at psi + i phi_s (Sec. 3.1: ball 1 moves towards ball 2's place).
+    """
+    n = k.n_balls
+    outer = k.outer
+    in_defect = -1
+    hs = 0.0
+    for i in range(n):
+        ang = psi + i * k.spacing
+        cosv[i] = math.cos(ang)
+        offv[i] = k.offset
+        knv[i] = k.kn
+        if outer.on == 1:
+            inside, h = ball_in_defect(outer, ang)
+            if inside:
+                in_defect = i
+                hs = h
+                offv[i] = k.offset + hs
+                knv[i] = outer.kn
+    x = solve_approach(cosv, offv, knv, n, k.radial_load, x_guess)
+    kb = 0.0
+    ce = 0.0
+    nlz = 0
+    f_def = 0.0
+    for i in range(n):
+        d = x * cosv[i] - offv[i]
+        if cosv[i] > 0.0 and d > 0.0:
+            sq = math.sqrt(d)
+            f = knv[i] * d * sq
+            c2 = cosv[i] * cosv[i]
+            kb += 1.5 * knv[i] * sq * c2
+            ce += k.damping_coef * f ** k.damping_exp * c2
+            nlz += 1
+            if i == in_defect:
+                f_def = f
+    return x, kb, ce, nlz, hs, f_def, in_defect
+
+
+@njit(cache=True)
+def ball_loads(psi, k, cosv, offv, knv, out_force):
+    """Per-ball contact force (N) at cage angle ``psi`` into ``out_force``; returns x."""
+    x, kb, ce, nlz, hs, f_def, idx = quasi_static(psi, k, -1.0, cosv, offv, knv)
+    for i in range(k.n_balls):
+        d = x * cosv[i] - offv[i]
+        out_force[i] = knv[i] * d * math.sqrt(d) if (cosv[i] > 0.0 and d > 0.0) else 0.0
+    return x
+
+
+@njit(cache=True)
+def build_table(k, n_grid, table):
+    """Quasi-static x_q, K_b, C_e, N_LZ in the rows of ``table`` (n_grid + 1, 4) on a
+    uniform grid of cage phases over one ball spacing [0, phi_s]: at steady
+    conditions (and with stationary faults) the solution repeats with phi_s."""
+    n = k.n_balls
+    cosv = np.empty(n)
+    offv = np.empty(n)
+    knv = np.empty(n)
+    h = k.spacing / n_grid
+    x = -1.0
+    for j in range(n_grid + 1):
+        x, kb, ce, nlz, hs, fd, idx = quasi_static(j * h, k, x, cosv, offv, knv)
+        table[j, 0] = x
+        table[j, 1] = kb
+        table[j, 2] = ce
+        table[j, 3] = nlz
+
+
+@njit(cache=True)
+def table_coefficients(psi, tab):
+    """x_q, K_b, C_e (linear interpolation) and N_LZ (nearest) at cage angle ``psi`` from
+    the phase table of ``tab`` (a Tables)."""
+    table, n_grid = tab.table, tab.n_grid
+    u = psi * (n_grid / tab.spacing)
+    u -= n_grid * math.floor(u * (1.0 / n_grid))
+    j = int(u)
+    if j >= n_grid:  # u rounded up to n_grid
+        j = n_grid - 1
+    elif j < 0:
+        j = 0
+    w = u - j
+    a = table[j]
+    b = table[j + 1]
+    xq = a[0] + w * (b[0] - a[0])
+    kb = a[1] + w * (b[1] - a[1])
+    ce = a[2] + w * (b[2] - a[2])
+    nlz = a[3] if w < 0.5 else b[3]
+    return xq, kb, ce, np.int64(nlz)

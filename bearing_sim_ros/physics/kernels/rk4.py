@@ -1,0 +1,132 @@
+"""Classical RK4 of the equations of motion (kernels/equations.py).
+
+The coefficients x_q, K_b, C_e come from the quasi-static solve at the stage times
+(t, t + dt/2, t + dt), as Fig. 8's per-step algorithm does: solved directly (Eq. 22 at
+every stage, the reference path) or interpolated from the phase table. Impact force
+pulses are half sines evaluated at the stage times.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..schedule import half_step_angle
+from . import equations
+from .quasi_static import quasi_static, table_coefficients
+
+#: steps per block: the coefficients of a block are filled before it is integrated
+BLOCK = 2048
+
+
+@njit(cache=True)
+def pulse(t, p, pulses):
+    """Half-sine impact force (N) at time t; p is the first pulse not yet over."""
+    p_t0, p_dur, p_peak = pulses.t0, pulses.duration, pulses.peak
+    n = p_t0.shape[0]
+    if p >= n or t < p_t0[p]:
+        return 0.0, p
+    while p < n and t > p_t0[p] + p_dur[p]:
+        p += 1
+    if p < n and t >= p_t0[p]:
+        return p_peak[p] * math.sin(math.pi * (t - p_t0[p]) / p_dur[p]), p
+    return 0.0, p
+
+
+@njit(cache=True)
+def step_linear(xs, vs, xh, vh, r1, rm, re, dt):
+    """One classical RK4 step of the linear equations with rows r1 (t), rm (t + dt/2), re
+    (t + dt); returns the next (x_s, v_s, x_h, v_h)."""
+    accel = equations.accel
+    half = 0.5 * dt
+    a1s, a1h = accel(r1, xs, vs, xh, vh)
+    x2s = xs + half * vs
+    v2s = vs + half * a1s
+    x2h = xh + half * vh
+    v2h = vh + half * a1h
+    a2s, a2h = accel(rm, x2s, v2s, x2h, v2h)
+    x3s = xs + half * v2s
+    v3s = vs + half * a2s
+    x3h = xh + half * v2h
+    v3h = vh + half * a2h
+    a3s, a3h = accel(rm, x3s, v3s, x3h, v3h)
+    x4s = xs + dt * v3s
+    v4s = vs + dt * a3s
+    x4h = xh + dt * v3h
+    v4h = vh + dt * a3h
+    a4s, a4h = accel(re, x4s, v4s, x4h, v4h)
+    sixth = dt / 6.0
+    return (xs + sixth * (vs + 2.0 * v2s + 2.0 * v3s + v4s),
+            vs + sixth * (a1s + 2.0 * a2s + 2.0 * a3s + a4s),
+            xh + sixth * (vh + 2.0 * v2h + 2.0 * v3h + v4h),
+            vh + sixth * (a1h + 2.0 * a2h + 2.0 * a3h + a4h))
+
+
+@njit(cache=True)
+def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, pulses, out, direct):
+    """Advance ``state`` = [x_s, v_s, x_h, v_h, x_q guess] by n_steps explicit RK4 steps.
+
+    Step n (absolute index) starts at t = n dt with the cage angle of ``ph``. Row i of
+    the outputs is the state, the acceleration and the quasi-static N_LZ, C_e at the
+    start of step n0 + i. The coefficients come from Eq. 22 solved at every stage time
+    when ``direct`` (the reference path; ``tab`` unused), else from the phase table. They
+    are evaluated for a block of steps first, so that the latency-bound RK4 recurrence
+    runs apart from the lookups.
+    """
+    n = brg.n_balls
+    dt = ph.dt
+    cosv = np.empty(n)
+    offv = np.empty(n)
+    knv = np.empty(n)
+    cx = np.empty(2 * BLOCK + 1)
+    ckb = np.empty(2 * BLOCK + 1)
+    cce = np.empty(2 * BLOCK + 1)
+    cnlz = np.empty(2 * BLOCK + 1, dtype=np.int64)
+    xs, vs, xh, vh, xg = state[0], state[1], state[2], state[3], state[4]
+    half = 0.5 * dt
+    p = 0
+    done = 0
+    while done < n_steps:
+        nb = min(BLOCK, n_steps - done)
+        for j in range(2 * nb + 1):
+            psi = half_step_angle(ph, 2 * (n0 + done) + j)
+            if direct:
+                xq, kb, ce, nl, hs, fd, idx = quasi_static(psi, brg, xg, cosv, offv, knv)
+                nlz = np.int64(nl)
+            else:
+                xq, kb, ce, nlz = table_coefficients(psi, tab)
+            xg = xq
+            cx[j] = xq
+            ckb[j] = kb
+            cce[j] = ce
+            cnlz[j] = nlz
+        t_blk = (n0 + done) * dt
+        f1, p = pulse(t_blk, p, pulses)
+        r1 = equations.rows(dyn, cx[0], ckb[0], cce[0], f1)
+        for b in range(nb):
+            i = done + b
+            t = (n0 + i) * dt
+            a1s, a1h = equations.accel(r1, xs, vs, xh, vh)
+            out.a_s[i] = a1s
+            out.a_h[i] = a1h
+            out.n_lz[i] = cnlz[2 * b]
+            if out.full:
+                out.xs[i] = xs
+                out.vs[i] = vs
+                out.xh[i] = xh
+                out.vh[i] = vh
+                out.ce[i] = cce[2 * b]
+            fm, p = pulse(t + half, p, pulses)
+            rm = equations.rows(dyn, cx[2 * b + 1], ckb[2 * b + 1], cce[2 * b + 1], fm)
+            fe, p = pulse((n0 + i + 1) * dt, p, pulses)  # = next step's t
+            re = equations.rows(dyn, cx[2 * b + 2], ckb[2 * b + 2], cce[2 * b + 2], fe)
+            xs, vs, xh, vh = step_linear(xs, vs, xh, vh, r1, rm, re, dt)
+            r1 = re  # the next step's first stage
+        done += nb
+    state[0] = xs
+    state[1] = vs
+    state[2] = xh
+    state[3] = vh
+    state[4] = xg

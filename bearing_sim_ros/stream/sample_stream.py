@@ -1,0 +1,95 @@
+"""The sample stream: simulator + virtual DAQ -> stamped tables, shared by the node and
+the offline bag generator so that both produce the same messages.
+
+A block of DAQ samples is stamped with the acquisition time of its first sample, an impact
+with the instant its contact starts. Stamps follow the segment rule of docs/interfaces.md.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+from ..daq.parameters import DaqParameters
+from ..daq.virtual_daq import VirtualDaq
+from ..physics.parameters import ModelParameters
+from ..physics.simulator import Simulator
+from . import contract
+from .tables import Table, block_rows, impact_row, sample_offset_ns
+
+
+class SampleStream:
+    """Runs the model through the DAQ and cuts the result into stamped tables."""
+
+    def __init__(self, model: ModelParameters, daq: DaqParameters, *,
+                 max_block_samples: int = 20000, origin_ns: int = 0) -> None:
+        self.model_params, self.daq_params = model, daq
+        self.max_block_samples = max_block_samples
+        self.sim = Simulator(model, record="accel")
+        self.daq = VirtualDaq(daq, model.dt)
+        self.rate: Fraction = self.daq.rate
+        self.segment = 0
+        self.start_segment(origin_ns)
+
+    @property
+    def lookahead_steps(self) -> int:
+        return self.daq.lookahead_steps
+
+    def start_segment(self, origin_ns: int) -> None:
+        """From now on, the next DAQ sample is stamped ``origin_ns``."""
+        self.segment += 1
+        self.seg_k0 = self.daq.n_out
+        self.seg_step0 = self.sim.step_index
+        self.seg_t_sim = self.sim.time
+        self.origin_ns = origin_ns
+
+    def reset(self, origin_ns: int) -> None:
+        self.sim.reset()
+        self.daq = VirtualDaq(self.daq_params, self.model_params.dt)
+        self.start_segment(origin_ns)
+
+    def update(self, model: ModelParameters) -> None:
+        self.model_params = model
+        self.sim.update(model)
+
+    def stamp_ns(self, k: int) -> int:
+        return self.origin_ns + sample_offset_ns(k - self.seg_k0, self.rate)
+
+    def published_time(self) -> float:
+        """Simulated time up to which samples have come out (s)."""
+        return self.seg_t_sim + (self.daq.n_out - self.seg_k0) / float(self.rate)
+
+    def step(self, n: int) -> tuple[list[Table], list[Table]]:
+        """Simulate n steps: (sample blocks, impacts) that became complete."""
+        chunk = self.sim.step(n)
+        block = self.daq.process(chunk.housing_accel, chunk.shaft_accel, chunk.n_lz)
+        blocks = []
+        for start in range(0, len(block), self.max_block_samples):
+            stop = min(len(block), start + self.max_block_samples)
+            rows = block_rows(block.housing_accel[start:stop], block.shaft_accel[start:stop],
+                              block.n_lz[start:stop], block.clipped[start:stop])
+            blocks.append(Table(self.stamp_ns(block.k0 + start), rows))
+        imp = chunk.impacts
+        impacts = [Table(self.origin_ns + int(round((imp.t[i] - self.seg_t_sim) * 1e9)),
+                         impact_row(imp.ball[i], imp.force[i], imp.x_cmax[i], imp.velocity[i],
+                                    imp.duration[i]))
+                   for i in range(len(imp))]
+        return blocks, impacts
+
+    def info(self, frame_id: str, extra: dict) -> str:
+        """JSON text of ~/stream_info for the current segment (contract.INFO_KEYS)."""
+        rate = self.rate
+        return contract.info_text({
+            "sample_rate_hz": float(rate),
+            "sample_rate_exact": f"{rate.numerator}/{rate.denominator}",
+            "segment": self.segment,
+            "segment_origin_ns": self.origin_ns,
+            "segment_first_sample": self.seg_k0,
+            "stamp_rule": contract.STAMP_RULE,
+            "max_block_samples": self.max_block_samples,
+            "frame_id": frame_id,
+            "channels": {n: {"dtype": c, "unit": u} for n, c, u in contract.BLOCK_FIELDS},
+            "impact_fields": {n: {"dtype": c, "unit": u} for n, c, u in contract.IMPACT_FIELDS},
+            "parameters": self.model_params.to_flat(),
+            "daq": self.daq_params.to_flat(),
+            **extra,
+        })
