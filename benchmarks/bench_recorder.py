@@ -24,10 +24,11 @@ from pathlib import Path
 
 import numpy as np
 
-from bearing_sim_ros.bag.cdr import decode_pointcloud2
-from bearing_sim_ros.bag.reader import iter_messages
+from bearing_sim_ros.config.scenario import Scenario
+from bearing_sim_ros.config.settings import NodeSettings
 from bearing_sim_ros.daq.parameters import DaqParameters
-from bearing_sim_ros.offline.record import ACCEL, generate
+from bearing_sim_ros.offline.readback import read_stream
+from bearing_sim_ros.offline.record import generate
 from bearing_sim_ros.physics.parameters import ModelParameters
 from bearing_sim_ros.procstat import cpu_seconds
 
@@ -35,12 +36,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def block_stamps(bag: Path) -> tuple[np.ndarray, np.ndarray]:
-    stamps, widths = [], []
-    for _, message in iter_messages(bag, topics=[ACCEL]):
-        stamp, _, rows = decode_pointcloud2(message.data)
-        stamps.append(stamp)
-        widths.append(len(rows))
-    return np.array(stamps, dtype=np.int64), np.array(widths)
+    s = read_stream(bag, max_samples=0)
+    return s.stamps, s.widths
 
 
 def main() -> None:
@@ -73,8 +70,8 @@ def main() -> None:
     wall = t1 - t0
     t_gen = time.perf_counter()
     gen_s = 5.0
-    generate(out.with_name(out.name + "_offline"), ModelParameters(),
-             DaqParameters(daq_rate=a.rate), gen_s)
+    generate(out.with_name(out.name + "_offline"),
+             Scenario(ModelParameters(), DaqParameters(daq_rate=a.rate), NodeSettings()), gen_s)
     gen_rtf = gen_s / (time.perf_counter() - t_gen)
     shutil.rmtree(out.with_name(out.name + "_offline"), ignore_errors=True)
     size = sum(f.stat().st_size for f in out.glob("*.mcap"))

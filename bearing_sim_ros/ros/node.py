@@ -174,7 +174,7 @@ class BearingSimNode(Node):
             self._pub_impacts.publish(messages.table_message(i.stamp_ns, frame, i.rows))
         self._stats["impacts"] += len(impacts)
         if self._pub_clock is not None and blocks:
-            end_ns = self.stream.stamp_ns(self.stream.daq.n_out)
+            end_ns = self.stream.stamp_ns(self.stream.virtual_daq.n_out)
             self._pub_clock.publish(Clock(clock=messages.ns_to_time(end_ns)))
 
     # -- parameters -----------------------------------------------------------

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from fractions import Fraction
 
+from ..config.settings import NodeSettings
 from ..daq.parameters import DaqParameters
 from ..daq.virtual_daq import VirtualDaq
 from ..physics.parameters import ModelParameters
@@ -16,35 +17,37 @@ from ..physics.simulator import Simulator
 from . import contract
 from .tables import Table, block_rows, impact_row, sample_offset_ns
 
+_NODE = NodeSettings()  # the defaults of the node's settings, one source
+
 
 class SampleStream:
     """Runs the model through the DAQ and cuts the result into stamped tables."""
 
     def __init__(self, model: ModelParameters, daq: DaqParameters, *,
-                 max_block_samples: int = 20000, origin_ns: int = 0) -> None:
+                 max_block_samples: int = _NODE.max_block_samples, origin_ns: int = 0) -> None:
         self.model_params, self.daq_params = model, daq
         self.max_block_samples = max_block_samples
         self.sim = Simulator(model, record="accel")
-        self.daq = VirtualDaq(daq, model.dt)
-        self.rate: Fraction = self.daq.rate
+        self.virtual_daq = VirtualDaq(daq, model.dt)
+        self.rate: Fraction = self.virtual_daq.rate
         self.segment = 0
         self.start_segment(origin_ns)
 
     @property
     def lookahead_steps(self) -> int:
-        return self.daq.lookahead_steps
+        return self.virtual_daq.lookahead_steps
 
     def start_segment(self, origin_ns: int) -> None:
         """From now on, the next DAQ sample is stamped ``origin_ns``."""
         self.segment += 1
-        self.seg_k0 = self.daq.n_out
+        self.seg_k0 = self.virtual_daq.n_out
         self.seg_step0 = self.sim.step_index
         self.seg_t_sim = self.sim.time
         self.origin_ns = origin_ns
 
     def reset(self, origin_ns: int) -> None:
         self.sim.reset()
-        self.daq = VirtualDaq(self.daq_params, self.model_params.dt)
+        self.virtual_daq = VirtualDaq(self.daq_params, self.model_params.dt)
         self.start_segment(origin_ns)
 
     def update(self, model: ModelParameters) -> None:
@@ -56,12 +59,12 @@ class SampleStream:
 
     def published_time(self) -> float:
         """Simulated time up to which samples have come out (s)."""
-        return self.seg_t_sim + (self.daq.n_out - self.seg_k0) / float(self.rate)
+        return self.seg_t_sim + (self.virtual_daq.n_out - self.seg_k0) / float(self.rate)
 
     def step(self, n: int) -> tuple[list[Table], list[Table]]:
         """Simulate n steps: (sample blocks, impacts) that became complete."""
         chunk = self.sim.step(n)
-        block = self.daq.process(chunk.housing_accel, chunk.shaft_accel, chunk.n_lz)
+        block = self.virtual_daq.process(chunk.housing_accel, chunk.shaft_accel, chunk.n_lz)
         blocks = []
         for start in range(0, len(block), self.max_block_samples):
             stop = min(len(block), start + self.max_block_samples)
