@@ -13,5 +13,7 @@ bearing_sim:
       edge_radius: 1.0e-5
     contact:
       calibration: paper
+    bearing:
+      ball_mass: 0.0027   # Table 1
     daq_rate: 51200.0
     scenario: fig13a_healthy_500rpm

@@ -90,11 +90,14 @@ def main(args: argparse.Namespace) -> int:
     print(f"node: {cpu_share * 100:.0f} % of one core, i.e. {1 / max(cpu_share, 1e-9):.1f}x "
           "faster than real time; housing acceleration rms "
           f"{np.std(s.housing):.3g} m/s^2, peak {np.max(np.abs(s.housing)):.3g} m/s^2")
-    f_max = min(s.rate / 2, 10 * bpfo)
-    peaks = spectral_peaks(s.housing, s.rate, f_max, count=5)
-    print(f"strongest spectral peaks up to {f_max:.0f} Hz (10 x BPFO):")
-    for f, amp in peaks:
-        print(f"  {f:8.2f} Hz = {f / bpfo:5.2f} x BPFO   {amp:.4g} m/s^2")
+    if bpfo > 0:
+        f_max = min(s.rate / 2, 10 * bpfo)
+        peaks = spectral_peaks(s.housing, s.rate, f_max, count=5)
+        print(f"strongest spectral peaks up to {f_max:.0f} Hz (10 x BPFO):")
+        for f, amp in peaks:
+            print(f"  {f:8.2f} Hz = {f / bpfo:5.2f} x BPFO   {amp:.4g} m/s^2")
+    else:
+        print("standstill: no ball passes")
     size = sum(p.stat().st_size for p in out.glob("*.mcap"))
     print(f"bag: {out} ({size / 1e6:.1f} MB, MCAP + metadata.yaml); open it with rosbags, "
           "Foxglove or ros2 bag; docs/interfaces.md decodes a block into numpy")

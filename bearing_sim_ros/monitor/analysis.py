@@ -26,6 +26,9 @@ INDICATORS = ("rms", "peak", "crest_factor", "kurtosis", "bpfo_1x", "bpfo_2x", "
               "impulses_unexplained", "gaps")
 
 
+#: rms (m/s^2) below which the waveform's shape indicators are not evaluated: far below any
+#: accelerometer's noise floor (the default sensor's is 0.04 m/s^2 at 51.2 kHz)
+QUIET = 1e-6
 _DEFAULT = MonitorSettings()  # the node's parameters: one source of the default levels
 
 
@@ -199,6 +202,15 @@ class BlockAnalyzer:
         peak = float(np.max(np.abs(x)))
         v.update(rms=rms, peak=peak, crest_factor=peak / rms if rms > 0 else 0.0,
                  kurtosis=kurtosis(x))
+        if self.bpfo > 0.0:  # at standstill no ball passes: no BPFO lines to look at
+            self._spectral(x, v)
+        counts = self.attribute(x, n)
+        v.update(impulses_defect=counts[0], impulses_load_zone=counts[1],
+                 impulses_unexplained=counts[2])
+        return self._levels(v, x.size)
+
+    def _spectral(self, x: np.ndarray, v: dict[str, float]) -> None:
+        """Spectrum and envelope spectrum at the BPFO harmonics into ``v``."""
         f, spec = amplitude_spectrum(x, self.rate)
         for k, a in enumerate(harmonic_peaks(f, spec, self.bpfo), 1):
             v[f"bpfo_{k}x"] = a
@@ -216,11 +228,13 @@ class BlockAnalyzer:
             v["band_low_hz"], v["band_high_hz"] = band
             if np.nanmax(env) > 1e-3 * max(v["rms"], 1e-12):
                 v["dominant_hz"] = dominant_line(fe, se, 5.5 * self.bpfo)
-        counts = self.attribute(x, n)
-        v.update(impulses_defect=counts[0], impulses_load_zone=counts[1],
-                 impulses_unexplained=counts[2])
+
+    def _levels(self, v: dict[str, float], size: int) -> Report:
         level, reasons = 0, []
         th = self.thresholds
+        if v["rms"] < QUIET:  # rounding noise of a machine at rest: its shape means nothing
+            v["kurtosis"] = v["crest_factor"] = float("nan")
+            reasons.append(f"signal rms {v['rms']:.3g} m/s^2 below {QUIET:g}: at rest")
         for name, value, (warn, err) in (("kurtosis", v["kurtosis"], th.kurtosis),
                                           ("crest_factor", v["crest_factor"], th.crest_factor),
                                           ("envelope 1X BPFO", v["env_bpfo_1x"], th.env_bpfo_1x)):
@@ -233,7 +247,7 @@ class BlockAnalyzer:
             level = max(level, 1)
             reasons.append(f"{len(self.gaps)} gap(s) in the input stream, last at "
                            f"{self.gaps[-1].at_ns} ns: {self.gaps[-1].missing} samples missing")
-        return Report(v, level, reasons, x.size)
+        return Report(v, level, reasons, size)
 
     def attribute(self, x: np.ndarray, n: np.ndarray) -> tuple[int, int, int]:
         """(defect, load redistribution, unexplained) impulse counts in the window.
@@ -243,8 +257,9 @@ class BlockAnalyzer:
         the ball's sink, which unloads it and changes N_LZ, is part of the defect event. Else
         an N_LZ change within the same window makes it load redistribution.
         """
-        period = 1.0 / self.bpfo
-        idx = find_impulses(x, self.rate, refractory=period / 8)
+        # at most one onset per eighth of a ball pass (1 ms at standstill)
+        refractory = 1.0 / (8.0 * self.bpfo) if self.bpfo > 0.0 else 1e-3
+        idx = find_impulses(x, self.rate, refractory=refractory)
         if idx.size == 0:
             return 0, 0, 0
         t = self._t0 + np.round(idx * 1e9 / self.rate).astype(np.int64)

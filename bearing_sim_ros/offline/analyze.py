@@ -45,8 +45,9 @@ def format_report(report: Report, analyzer: BlockAnalyzer) -> str:
                  f"{v[f'bpfo_{k}x']:.4g}" for k in range(1, 5)),
              f"envelope ({v['band_low_hz']:.0f}-{v['band_high_hz']:.0f} Hz) at 1X..4X BPFO: "
              + "  ".join(f"{v[f'env_bpfo_{k}x']:.4g}" for k in range(1, 5)),
-             f"strongest line (envelope if computed) {v['dominant_hz']:.2f} Hz = "
-             f"{v['dominant_hz'] / analyzer.bpfo:.3f} x BPFO",
+             (f"strongest line (envelope if computed) {v['dominant_hz']:.2f} Hz = "
+              f"{v['dominant_hz'] / analyzer.bpfo:.3f} x BPFO" if analyzer.bpfo > 0 else
+              "standstill: no ball passes, no BPFO lines"),
              f"impulses: {int(v['impulses_defect'])} at defect impacts, "
              f"{int(v['impulses_load_zone'])} at load-zone changes (varying compliance), "
              f"{int(v['impulses_unexplained'])} unexplained",

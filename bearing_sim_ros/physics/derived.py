@@ -15,7 +15,7 @@ import numpy as np
 from . import contact, formulations, lubrication
 from .faults import Fault, OuterRaceDefect
 from .faults.outer_race import ABSENT
-from .kernels.quasi_static import ball_loads
+from .kernels.quasi_static import ball_loads, quasi_static
 from .kernels.types import BearingConstants, DynamicsConstants
 from .kinematics import Kinematics, kinematics
 from .parameters import ModelParameters
@@ -25,8 +25,9 @@ from .parameters import ModelParameters
 #: model's film thickness; see docs/validation.md for the fit.
 PAPER_KN = 1.1703e11
 #: 'paper' calibration: K_n of the ball on the defect edge that gives
-#: x_c,max = 7.173 um in Fig. 14 (1500 rpm, 1000 N) with this model's v_0 and F_co.
-PAPER_KN_EDGE = 8.219e10
+#: x_c,max = 7.173 um in Fig. 14 (1500 rpm, 1000 N) with this model's v_0 and F_co
+#: (omega_b = omega_c in Eq. 8-9; tests/physics/test_defect.py refits it).
+PAPER_KN_EDGE = 7.914e10
 
 
 @dataclass(frozen=True)
@@ -100,10 +101,11 @@ def derive(params: ModelParameters) -> DerivedConstants:
     # boundary ill-defined (docs/model.md).
     film_load = 5.0 * params.radial_load / b.n_balls
     film = sum(lubrication.film_thickness(c, el, e_eff, lub.viscosity, lub.pressure_viscosity,
-                                          kin.rolling_speed, film_load)
+                                          kin.rolling_speed, film_load, lub.min_film)
                for c, el in ((ci, ei), (co, eo)))
     damping = lubrication.damping_coefficient([(ci, ei), (co, eo)], e_eff, lub.viscosity,
-                                              lub.pressure_viscosity, kin.rolling_speed)
+                                              lub.pressure_viscosity, kin.rolling_speed,
+                                              film_load, lub.min_film)
     offset = b.clearance / 2.0 + film
     spacing = 2.0 * math.pi / b.n_balls
 
@@ -116,11 +118,20 @@ def derive(params: ModelParameters) -> DerivedConstants:
                                 lambda psi: _ball_force(healthy, psi))
         faults = (outer,)
         bearing = healthy._replace(outer=outer.constants)
+    x_q0 = _approach(bearing, 0.0)
     dynamics = DynamicsConstants(formulation.code, 1.0 / s.shaft_mass, 1.0 / s.housing_mass,
                                  s.shaft_stiffness, s.shaft_damping, s.housing_damping,
-                                 params.radial_load)
+                                 params.radial_load, s.housing_stiffness,
+                                 x_q0 + params.radial_load / s.housing_stiffness,
+                                 1.5 * kn ** (2.0 / 3.0))
     return DerivedConstants(params, kin, e_eff, kn_i, kn_o, kn_e, kn, kn_def, kn_edge, film,
                             film_load, offset, damping, formulation, faults, bearing, dynamics)
+
+
+def _approach(k: BearingConstants, psi: float) -> float:
+    """Ring approach x_q (m) of Eq. 22 at cage angle psi."""
+    n = k.n_balls
+    return float(quasi_static(psi, k, -1.0, np.empty(n), np.empty(n), np.empty(n))[0])
 
 
 def _ball_force(k: BearingConstants, psi: float) -> float:

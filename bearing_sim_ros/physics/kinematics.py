@@ -1,7 +1,7 @@
 """Rolling kinematics of a radial ball bearing with a stationary outer ring.
 
 Pure rolling (assumption 14), zero contact angle. Frequencies in Hz, angular
-speeds in rad/s.
+speeds in rad/s. At standstill every frequency is 0 and the ball-pass period infinite.
 """
 
 from __future__ import annotations
@@ -18,8 +18,8 @@ class Kinematics:
     bpfi: float     # ball pass frequency, inner race
     bsf: float      # ball spin frequency about its own axis, relative to the cage
     cage_speed: float  # omega_c, rad/s
-    ball_spin_speed: float  # omega_b of Eq. 8-9, rad/s (= 2 pi bsf)
-    ball_pass_period: float  # 1 / bpfo, s
+    ball_spin_speed: float  # 2 pi bsf, rad/s
+    ball_pass_period: float  # 1 / bpfo, s (inf at standstill)
     rolling_speed: float  # mean entrainment velocity u_x of Eq. 33, m/s
 
 
@@ -36,5 +36,5 @@ def kinematics(speed_rpm: float, pitch_diameter: float, ball_diameter: float,
     return Kinematics(
         shaft_hz=fs, ftf=ftf, bpfo=bpfo, bpfi=bpfi, bsf=bsf,
         cage_speed=2.0 * math.pi * ftf, ball_spin_speed=2.0 * math.pi * bsf,
-        ball_pass_period=1.0 / bpfo,
+        ball_pass_period=1.0 / bpfo if bpfo > 0.0 else math.inf,
         rolling_speed=omega_s * pitch_diameter * (1.0 - g * g) / 4.0)

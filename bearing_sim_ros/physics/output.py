@@ -56,6 +56,9 @@ class Chunk:
     housing_vel: np.ndarray | None = None   # m/s
     shaft_vel: np.ndarray | None = None
     squeeze_damping: np.ndarray | None = None  # total C_e on the load line (N s/m)
+    #: steps whose accelerations were not finite, set to 0 (rest) before the simulator
+    #: restarted at equilibrium (Simulator.step); 0 in every healthy run
+    nonfinite: int = 0
 
     def __len__(self) -> int:
         return int(self.housing_accel.shape[0])
@@ -70,7 +73,8 @@ class Chunk:
         arrays = {f: None if getattr(first, f) is None
                   else np.concatenate([getattr(c, f) for c in chunks]) for f in ARRAYS}
         return Chunk(first.t0, first.dt, first.step0, **arrays,
-                     impacts=ImpactEvents.concatenate([c.impacts for c in chunks]))
+                     impacts=ImpactEvents.concatenate([c.impacts for c in chunks]),
+                     nonfinite=sum(c.nonfinite for c in chunks))
 
 
 #: per-step arrays of a Chunk, in output order

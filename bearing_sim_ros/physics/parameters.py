@@ -24,7 +24,12 @@ from ..specs import param as _p
 TABLE1 = "paper Table 1 (SKF BB1B420204)"
 #: names of the formulations (physics/formulations/, whose registry a test checks against
 #: this list; kept here so that parameters import without the compiled kernels)
-FORMULATIONS = ("rig",)
+FORMULATIONS = ("rig", "grounded", "paper")
+#: geometry of Table 1, to which the 'paper' contact calibration is fitted
+TABLE1_GEOMETRY = {"bearing.pitch_diameter": 32.94e-3, "bearing.ball_diameter": 8.7e-3,
+                   "bearing.n_balls": 7, "bearing.clearance": 10e-6,
+                   "bearing.inner_groove_curvature": 0.52,
+                   "bearing.outer_groove_curvature": 0.52, "defect.edge_radius": 1e-5}
 TABLE2 = "paper Table 2"
 
 
@@ -36,7 +41,10 @@ class BearingGeometry:
     ball_diameter: float = _p(8.7e-3, "Ball diameter d_b", "m", 1e-4, 0.5, TABLE1)
     n_balls: int = _p(7, "Number of balls Z", "1", 3, 60, TABLE1)
     clearance: float = _p(10e-6, "Diametral clearance p_d", "m", 0.0, 1e-3, TABLE1)
-    ball_mass: float = _p(0.0027, "Mass of one ball m_b", "kg", 1e-6, 50.0, TABLE1)
+    ball_mass: float = _p(
+        0.0, "Mass of one ball m_b; 0: from the ball diameter and material.density "
+        "(2.707 g for Table 1's 8.7 mm ball, whose mass Table 1 gives as 2.7 g)", "kg", 0.0, 50.0,
+        "derived; " + TABLE1 + " gives 0.0027 for its ball (the paper's scenarios set it)")
     inner_groove_curvature: float = _p(
         0.52, "Inner groove radius / ball diameter f_i", "1", 0.5, 0.6,
         "not in the paper; 0.52 is the usual deep-groove value (Harris & Kotzalas, "
@@ -56,6 +64,11 @@ class Material:
     poisson_ratio: float = _p(
         0.3, "Poisson ratio nu of rings and balls", "1", 0.0, 0.5,
         "not in the paper; AISI 52100 bearing steel (Harris & Kotzalas, Vol. 1, Table 5.1)")
+    density: float = _p(
+        7830.0, "Density of the balls (bearing.ball_mass = 0 derives the mass from it)",
+        "kg/m^3", 1000.0, 20000.0,
+        "not in the paper; AISI 52100 bearing steel, 7.83 g/cm^3 (Harris & Kotzalas, Vol. 1, "
+        "Table 5.1)")
 
 
 @dataclass(frozen=True)
@@ -71,6 +84,12 @@ class Lubricant:
         2.2e-8, "Pressure-viscosity coefficient xi", "m^2/N", 1e-9, 1e-7,
         "not in the paper; mineral oil, Hamrock, Schmid & Jacobson, Fundamentals of Machine "
         "Elements (1.5-2.5e-8 m^2/N)")
+    min_film: float = _p(
+        0.1e-6, "Smallest film thickness of one contact in Eq. 32-33: the film does not thin "
+        "below the composite surface roughness, so the squeeze-film damping stays finite as "
+        "the speed goes to zero (docs/model.md, standstill)", "m", 1e-9, 1e-5,
+        "not in the paper; composite roughness of ground races and balls, 0.05-0.2 um "
+        "(Harris & Kotzalas, Vol. 2, Ch. 4)")
 
 
 @dataclass(frozen=True)
@@ -92,9 +111,9 @@ class Defect:
 class Structure:
     """Lumped shaft and housing of the 2-DOF model (Fig. 7b, Table 1).
 
-    Table 1's housing stiffness k_h = 1.451e10 N/m is not a parameter: the housing
-    carries the dead load F_r, and a support spring in series with a dead load
-    transmits a constant force (docs/model.md, Eq. 30).
+    The housing stiffness k_h ties the housing to the ground in the 'grounded' and 'paper'
+    formulations; in the 'rig' the housing carries the dead load F_r and hangs on the balls,
+    and k_h has no effect there (docs/model.md, Eq. 30).
     """
 
     shaft_mass: float = _p(0.375, "Mass m_s of inner ring and overhung shaft", "kg",
@@ -102,6 +121,9 @@ class Structure:
     housing_mass: float = _p(1.335, "Mass m_h of outer ring and housing", "kg",
                              1e-3, 1e4, TABLE1 + ": 0.445 + 0.890")
     shaft_stiffness: float = _p(4.667e8, "Shaft stiffness k_s", "N/m", 1e3, 1e13, TABLE1)
+    housing_stiffness: float = _p(
+        1.451e10, "Housing stiffness k_h to the ground (formulations 'grounded' and 'paper')",
+        "N/m", 1e3, 1e14, TABLE1)
     shaft_damping: float = _p(24.76, "Shaft material damping c_s (Eq. 31)", "N s/m",
                               0.0, 1e7, TABLE1)
     housing_damping: float = _p(769.78, "Housing material damping c_h (Eq. 31)", "N s/m",
@@ -128,15 +150,17 @@ class Contact:
 class ModelParameters:
     """Every input of the physics model. Construct, then it is valid."""
 
-    speed_rpm: float = _p(1500.0, "Shaft (inner ring) speed N_s", "rpm", 0.0, 20000.0,
-                          TABLE1, lo_open=True)
+    speed_rpm: float = _p(1500.0, "Shaft (inner ring) speed N_s; 0 is standstill (static load, "
+                          "no impacts)", "rpm", 0.0, 20000.0, TABLE1)
     radial_load: float = _p(100.0, "Radial load F_r on the housing", "N", 0.0, 1e6,
                             TABLE1, lo_open=True)
     dt: float = _p(5e-7, "RK4 time step", "s", 1e-9, 5e-7, "paper Sec. 3")
     formulation: str = _p(
-        "rig", "Equations of motion (docs/model.md, Eq. 30): 'rig', the paper's dead-weight "
-        "rig with the housing hanging on the balls and the Hertz forces linearised about "
-        "Eq. 22", "", choices=FORMULATIONS, source="docs/model.md")
+        "rig", "Equations of motion and load path (docs/model.md, Eq. 30): 'rig', the paper's "
+        "dead-weight rig, the housing hanging on the balls; 'grounded', the housing on k_h to "
+        "the ground and F_r through the shaft (most machines); 'paper', Eq. 30 as printed, "
+        "switched linear ball springs (paper replication, not physical)", "",
+        choices=FORMULATIONS, source="docs/model.md")
     bearing: BearingGeometry = field(default_factory=BearingGeometry)
     material: Material = field(default_factory=Material)
     lubricant: Lubricant = field(default_factory=Lubricant)
@@ -183,7 +207,24 @@ def critical_depth(ball_diameter: float, length: float, edge_radius: float) -> f
     return (rb + edge_radius) * (1.0 - math.cos(eta))
 
 
+def ball_mass(p: ModelParameters) -> float:
+    """m_b (kg): bearing.ball_mass, or from the diameter and the density when it is 0."""
+    b = p.bearing
+    if b.ball_mass > 0.0:
+        return b.ball_mass
+    return p.material.density * math.pi * b.ball_diameter ** 3 / 6.0
+
+
 def _check_consistency(p: ModelParameters) -> None:
+    if p.contact.calibration == "paper":
+        for name, value in TABLE1_GEOMETRY.items():
+            got = specs.get_flat(p, name)
+            if not math.isclose(got, value, rel_tol=1e-9):
+                raise ParameterError(
+                    "contact.calibration", "paper",
+                    f"'hertz' with {name} = {got:g} (the 'paper' constants are fits to "
+                    f"Table 1's bearing, {name} = {value:g})",
+                    "they mean nothing for another geometry")
     b = p.bearing
     if b.ball_diameter >= b.pitch_diameter / 2.0:
         raise ParameterError(

@@ -62,7 +62,10 @@ class CageSchedule:
     def crossings(self, angle: float, spacing: float, n_a: int, n_b: int
                   ) -> tuple[np.ndarray, np.ndarray]:
         """(j, t) of every crossing of ``angle + j spacing`` by the cage angle whose
-        instant t (s) lies in [n_a dt, n_b dt): the balls reaching a fixed place."""
+        instant t (s) lies in [n_a dt, n_b dt): the balls reaching a fixed place (none while
+        the cage stands still)."""
+        if self.omega_c <= 0.0:
+            return np.zeros(0, dtype=np.int64), np.zeros(0)
         psi_a = self.angle(n_a)
         psi_b = self.angle(n_b)
         j0 = math.ceil((psi_a - angle) / spacing) - 1

@@ -17,9 +17,9 @@ import numpy as np
 
 from ..errors import ParameterError
 from .derived import DerivedConstants, derive
-from .formulations import DIRECT, EXPLICIT, LINEAR_MAP
+from .formulations import DIRECT, EXPLICIT, LINEAR_MAP, MODULES
 from .kernels.linear_map import MAP_COLUMNS, build_map, integrate_map
-from .kernels.quasi_static import build_table, quasi_static
+from .kernels.quasi_static import build_table, coefficients
 from .kernels.rk4 import integrate_explicit
 from .kernels.types import Outputs, Pulses, Tables
 from .output import IMPACT_ARRAYS, Chunk, ImpactEvents
@@ -64,9 +64,9 @@ class Simulator:
         self._step = 0
         self._schedule = CageSchedule(self._dt, 0, 0.0, self._derived.kin.cage_speed)
         self._pending = Pulses.empty()
-        xq = self._approach_at(0.0)
-        xs = -self._params.radial_load / self._params.structure.shaft_stiffness
-        self._state = np.array([xs, 0.0, xs - xq, 0.0, xq])
+        self._state = self._equilibrium(0.0)
+        #: steps replaced since the start because the integration was not finite
+        self.nonfinite_steps = 0
 
     @property
     def params(self) -> ModelParameters:
@@ -138,7 +138,8 @@ class Simulator:
 
     def _tables_for(self, d: DerivedConstants) -> Tables:
         k = d.bearing
-        period = k.spacing / d.kin.cage_speed
+        # at standstill the phase never moves: the smallest grid
+        period = k.spacing / d.kin.cage_speed if d.kin.cage_speed > 0.0 else 0.0
         n_grid = int(min(MAX_GRID, max(MIN_GRID, math.ceil(period / (self._dt / 2.0)))))
         w_dt = d.kin.cage_speed * self._dt
         key = (k, n_grid, w_dt, d.dynamics, self._method)
@@ -146,7 +147,7 @@ class Simulator:
             self._tables.move_to_end(key)
             return self._tables[key]
         table = np.empty((n_grid + 1, 4))
-        build_table(k, n_grid, table)
+        build_table(k, d.dynamics, n_grid, table)
         n_map = int(min(MAX_GRID, max(MIN_GRID // 2, math.ceil(period / self._dt))))
         tab = Tables(k.spacing, table, n_grid, np.empty((n_map + 1, MAP_COLUMNS)), n_map)
         if self._method == LINEAR_MAP:
@@ -156,11 +157,14 @@ class Simulator:
             self._tables.popitem(last=False)
         return tab
 
-    def _approach_at(self, psi: float) -> float:
-        n = self._derived.bearing.n_balls
-        x, *_ = quasi_static(psi, self._derived.bearing, -1.0, np.empty(n), np.empty(n),
-                             np.empty(n))
-        return float(x)
+    def _equilibrium(self, psi: float) -> np.ndarray:
+        """[x_s, v_s, x_h, v_h, x_q] at rest at cage angle ``psi`` (the formulation's)."""
+        d = self._derived
+        n = d.bearing.n_balls
+        c0, c1, _, _, x = coefficients(psi, d.bearing, d.dynamics, -1.0, np.empty(n),
+                                       np.empty(n), np.empty(n))
+        xs, xh = MODULES[d.formulation.name].equilibrium(d.dynamics, c0, c1)
+        return np.array([xs, 0.0, xh, 0.0, x])
 
     # -- stepping -----------------------------------------------------------
     def advance(self, duration: float) -> Chunk:
@@ -190,10 +194,29 @@ class Simulator:
         self._step = n0 + n_steps
         keep = pulses.t0 + pulses.duration > self._step * dt
         self._pending = Pulses(*(a[keep] for a in pulses))
+        nonfinite = self._guard(out)
         full = dict(housing_disp=xh, shaft_disp=xs, housing_vel=vh, shaft_vel=vs,
                     squeeze_damping=ce) if self._full else {}
         return Chunk(n0 * dt, dt, n0, housing_accel=a_h, shaft_accel=a_s, n_lz=nlz,
-                     cage_angle=self._schedule.angles(n0, n_steps), impacts=events, **full)
+                     cage_angle=self._schedule.angles(n0, n_steps), impacts=events,
+                     nonfinite=nonfinite, **full)
+
+    def _guard(self, out: Outputs) -> int:
+        """No non-finite sample leaves the simulator: should the integration ever diverge,
+        the bad steps read 0 (rest), the state restarts at equilibrium at the current cage
+        angle and the count is returned (reported by the node on /diagnostics)."""
+        ok = np.isfinite(out.a_s) & np.isfinite(out.a_h)
+        if ok.all() and np.isfinite(self._state[:4]).all():
+            return 0
+        bad = ~ok
+        for a in (out.a_s, out.a_h, *((out.xs, out.vs, out.xh, out.vh, out.ce) if out.full
+                                      else ())):
+            a[bad | ~np.isfinite(a)] = 0.0
+        self._state = self._equilibrium(self.cage_angle)
+        self._pending = Pulses.empty()
+        n = max(1, int(bad.sum()))
+        self.nonfinite_steps += n
+        return n
 
     def _new_impacts(self, n_a: int, n_b: int) -> tuple[ImpactEvents, Pulses]:
         """The faults' impacts whose contact starts in steps [n_a, n_b), in time order."""

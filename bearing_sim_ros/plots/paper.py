@@ -17,7 +17,7 @@ from ..monitor.analysis import amplitude_spectrum, harmonic_peaks
 from ..physics.derived import derive
 from ..physics.faults.outer_race import Impact
 from ..physics.kernels.quasi_static import quasi_static
-from ..physics.parameters import ModelParameters
+from ..physics.parameters import ModelParameters, ball_mass
 from .common import daq_signal, mark_events, mark_harmonics, plt_module, save, simulate, waveform
 
 PAPER = ModelParameters().with_updates({"contact.calibration": "paper"})
@@ -103,7 +103,7 @@ def fig14_15(out: Path) -> list[Path]:
     p = PAPER.with_updates({"radial_load": 1000.0})
     m = derive(p)
     imp = m.outer_race.impact
-    t, x, v = impact_trajectory(imp, p.bearing.ball_mass, m.outer_race.geometry.eta, m.kn_edge)
+    t, x, v = impact_trajectory(imp, ball_mass(p), m.outer_race.geometry.eta, m.kn_edge)
     fig, ax = plt.subplots(1, 3, figsize=(13, 3.6))
     ax[0].plot(t * 1e6, x * 1e6)
     ax[0].set(xlabel="time from contact ($\\mu$s)", ylabel="compression x ($\\mu$m)",

@@ -163,7 +163,13 @@ class BearingSimNode(Node):
 
     def _run_chunk(self, n: int) -> None:
         self._apply_pending()
+        before = self.stream.sim.nonfinite_steps
         blocks, impacts = self.stream.step(n)
+        if self.stream.sim.nonfinite_steps != before:
+            self.get_logger().error(
+                f"the integration was not finite in {self.stream.sim.nonfinite_steps - before}"
+                " steps: they read 0 and the model restarted at equilibrium (no non-finite "
+                "sample was published)")
         self._stats["simulated"] += n * self.model_params.dt
         frame = self.node_params.frame_id
         for b in blocks:
@@ -243,7 +249,13 @@ class BearingSimNode(Node):
             level, message = DiagnosticStatus.ERROR, f"{s['lag']:.2f} s behind the clock"
         elif s["lag"] > 2 * self.node_params.chunk_period:
             level, message = DiagnosticStatus.WARN, f"{s['lag'] * 1e3:.0f} ms behind the clock"
-        values = {"real_time_factor": f"{rtf:.2f}", "lag_s": f"{s['lag']:.6f}",
+        nonfinite = self.stream.sim.nonfinite_steps
+        if nonfinite and level < DiagnosticStatus.ERROR:
+            level = DiagnosticStatus.ERROR
+            message = (f"the integration was not finite in {nonfinite} steps (replaced by 0, "
+                       "model restarted at equilibrium)")
+        values = {"nonfinite_steps": str(nonfinite), "real_time_factor": f"{rtf:.2f}",
+                  "lag_s": f"{s['lag']:.6f}",
                   "max_lag_s": f"{s['max_lag']:.6f}", "overruns": str(s["overruns"]),
                   "samples_published": str(s["samples"]), "blocks_published": str(s["blocks"]),
                   "impacts_published": str(s["impacts"]), "daq_rate_hz": f"{float(self.rate):g}",

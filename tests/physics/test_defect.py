@@ -8,7 +8,7 @@ from scipy.integrate import solve_ivp
 
 from bearing_sim_ros.physics.derived import PAPER_KN_EDGE, derive
 from bearing_sim_ros.physics.faults.outer_race import defect_geometry, sink_depth
-from bearing_sim_ros.physics.parameters import ModelParameters, critical_depth
+from bearing_sim_ros.physics.parameters import ModelParameters, ball_mass, critical_depth
 
 RB, RO = 4.35e-3, (32.94e-3 + 8.7e-3) / 2
 
@@ -53,7 +53,7 @@ def _impact(**upd):
 def test_eq16_root_and_eq15_energy():
     imp = _impact(radial_load=1000.0)
     m = derive(ModelParameters().with_updates({"radial_load": 1000.0}))
-    eta, mb = m.outer_race.geometry.eta, 0.0027
+    eta, mb = m.outer_race.geometry.eta, ball_mass(m.params)
     a = 10 * imp.contact_force * math.cos(eta) / (7 * mb)
     b = 4 * m.kn_edge / (7 * mb)
     residual = imp.velocity ** 2 + a * imp.x_cmax - b * imp.x_cmax ** 2.5

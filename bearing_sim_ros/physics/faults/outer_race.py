@@ -16,11 +16,14 @@ from scipy import optimize
 from ..kernels.types import OuterRaceConstants, Pulses
 from ..kinematics import Kinematics
 from ..output import ImpactEvents
+from ..parameters import ball_mass
 from ..schedule import CageSchedule
 from .base import BallForce, Fault
 
 #: the constants of a bearing without this defect
 ABSENT = OuterRaceConstants(0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+#: largest s T of Eq. 29 (beyond it the profile is the same to double precision)
+SINK_ST_MAX = 700.0
 
 
 @dataclass(frozen=True)
@@ -105,11 +108,13 @@ class Impact:
 
 
 def impact(contact_force: float, ball_mass: float, ball_radius: float, outer_race_radius: float,
-           pitch_diameter: float, cage_speed: float, ball_spin_speed: float,
+           pitch_diameter: float, cage_speed: float, omega_b: float,
            geometry: DefectGeometry, edge_constant: float) -> Impact:
     """Impact kinematics and force of a ball arriving at the defect centre.
 
-    Eq. 9: omega_f^2 = omega_b^2 + rf (theta_d/2)^2, rf = F_co R_o / J, J = 2/5 m_b R_b^2.
+    Eq. 9: omega_f^2 = omega_b^2 + rf (theta_d/2)^2, rf = F_co R_o / J, J = 2/5 m_b R_b^2;
+    omega_b = d theta / dt outside the defect, theta about the bearing centre as Eq. 4-8
+    define it, i.e. the cage speed omega_c (docs/model.md).
     Eq. 12-14: v_0 = v_net cos(theta_net + pi/2 - 2 eta), v_1 = omega_f R_b,
     v_2 = omega_c D_p / 2. Eq. 16: 0 = v_0^2 + A x - B x^2.5 with
     A = 10 F_co cos(eta) / (7 m_b), B = 4 k_c / (7 m_b); F_imp = k_c x_cmax^1.5.
@@ -118,7 +123,7 @@ def impact(contact_force: float, ball_mass: float, ball_radius: float, outer_rac
     eta = geometry.eta
     j = 0.4 * ball_mass * ball_radius ** 2
     rf = contact_force * outer_race_radius / j
-    omega_f = math.sqrt(ball_spin_speed ** 2 + rf * (geometry.theta_d / 2.0) ** 2)
+    omega_f = math.sqrt(omega_b ** 2 + rf * (geometry.theta_d / 2.0) ** 2)
     v1 = omega_f * ball_radius
     v2 = cage_speed * pitch_diameter / 2.0
     v_net = math.sqrt(v1 * v1 + v2 * v2 + 2.0 * v1 * v2 * math.cos(eta))
@@ -164,10 +169,14 @@ class OuterRaceDefect(Fault):
         self.geometry = defect_geometry(b.ball_diameter, r_o, d.length, d.edge_radius)
         entry = alpha - self.geometry.theta_d / 2.0
         f_co = ball_force(entry)
-        self.impact = impact(f_co, b.ball_mass, b.ball_diameter / 2.0, r_o, b.pitch_diameter,
-                             kin.cage_speed, kin.ball_spin_speed, self.geometry, kn_edge)
-        t_half = self.geometry.theta_d / 2.0 / kin.cage_speed
-        s_t = math.sqrt(self.impact.rf) * t_half if f_co > 0.0 else 0.0
+        self.impact = impact(f_co, ball_mass(params), b.ball_diameter / 2.0, r_o,
+                             b.pitch_diameter, kin.cage_speed, kin.cage_speed, self.geometry,
+                             kn_edge)
+        # Eq. 29 over the cage time from entry to centre; at standstill the ball does not
+        # move: the profile is its limit (no sink before the centre), capped to stay finite
+        t_half = (self.geometry.theta_d / 2.0 / kin.cage_speed if kin.cage_speed > 0.0
+                  else math.inf)
+        s_t = min(math.sqrt(self.impact.rf) * t_half, SINK_ST_MAX) if f_co > 0.0 else 0.0
         self._constants = OuterRaceConstants(1, kn_defect, entry, self.geometry.theta_d, s_t,
                                              self.geometry.sink_ratio,
                                              self.geometry.sink_radius)
@@ -180,6 +189,8 @@ class OuterRaceDefect(Fault):
 
     @property
     def crossing_time(self) -> float:
+        if self.cage_speed <= 0.0:
+            return 0.0
         return self.geometry.theta_d / 2.0 / self.cage_speed
 
     def impacts(self, schedule: CageSchedule, n_a: int, n_b: int
@@ -188,7 +199,7 @@ class OuterRaceDefect(Fault):
         at the centre when psi = alpha + j phi_s, ball number ((-j) mod Z) + 1. A ball
         that carries no load at the entry does not strike."""
         imp = self.impact
-        if imp.force <= 0.0 or imp.contact_force <= 0.0 or n_b <= n_a:
+        if imp.force <= 0.0 or imp.contact_force <= 0.0 or n_b <= n_a or self.cage_speed <= 0:
             return ImpactEvents.empty(), Pulses.empty()
         js, t = schedule.crossings(self.center, self.spacing, n_a, n_b)
         k = len(t)

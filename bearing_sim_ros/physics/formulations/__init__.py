@@ -7,13 +7,16 @@
 from __future__ import annotations
 
 from ...errors import ParameterError
+from . import grounded, paper, rig
 from .base import DIRECT, EXPLICIT, LINEAR_MAP, Formulation
-from .rig import RIG
 
 #: every formulation by name, in the order `bearing-sim params` lists them
-REGISTRY: dict[str, Formulation] = {f.name: f for f in (RIG,)}
+REGISTRY: dict[str, Formulation] = {f.name: f for f in (rig.RIG, grounded.GROUNDED,
+                                                        paper.PAPER)}
+#: the Python side of each (equilibrium, stiffness matrix), by name
+MODULES = {"rig": rig, "grounded": grounded, "paper": paper}
 
-__all__ = ["DIRECT", "EXPLICIT", "LINEAR_MAP", "REGISTRY", "Formulation", "get"]
+__all__ = ["DIRECT", "EXPLICIT", "LINEAR_MAP", "MODULES", "REGISTRY", "Formulation", "get"]
 
 
 def get(name: str) -> Formulation:

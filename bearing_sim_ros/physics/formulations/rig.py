@@ -3,15 +3,19 @@ balls and carries the dead load F_r; the ball forces are the Hertz forces of Eq.
 linearised about the quasi-static solution.
 
 With x = x_s - x_h and the quasi-static x_q, K_b = sum K_i cos^2 psi_i (Eq. 19) and
-C_e = sum c_e,i cos^2 psi_i (Eq. 32) at the cage angle:
+C_e = sum c_e,i cos^2 psi_i (Eq. 32) at the cage angle (coefficients c0, c1, c2):
 
     f       = F_r + K_b (x - x_q)                   bearing force on the housing
-    m_s a_s = -c_s v_s - C_e (v_s - v_h) - k_s x_s - f
+    m_s a_s = -c_s v_s - C_e (v_s - v_h) - k_s x_s - f - F_imp
     m_h a_h = -c_h v_h + C_e (v_s - v_h) + f - F_r + F_imp
+
+F_imp acts between the rings through the striking ball (outward on the housing, inward on
+the shaft): an internal force, so it changes the momentum of neither mass pair.
 """
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 from .base import DIRECT, EXPLICIT, LINEAR_MAP, Formulation
@@ -26,6 +30,12 @@ RIG = Formulation(
 
 
 @njit(cache=True)
+def coefficients(dyn, x, kb, ce, nlz, s_cos):
+    """(x_q, K_b, C_e) from the quasi-static solution."""
+    return x, kb, ce
+
+
+@njit(cache=True)
 def rows(xq, kb, ce, fimp, st):
     """The equations of motion as a_s = s . y + s0, a_h = h . y + h0, y = (x_s, v_s, x_h, v_h).
 
@@ -37,10 +47,21 @@ def rows(xq, kb, ce, fimp, st):
     s2 = -(st.cs + ce) * ims
     s3 = kb * ims
     s4 = ce * ims
-    s0 = (kb * xq - st.fr) * ims
+    s0 = (kb * xq - st.fr - fimp) * ims
     h1 = kb * imh
     h2 = ce * imh
     h3 = -kb * imh
     h4 = -(st.ch + ce) * imh
     h0 = (fimp - kb * xq) * imh
     return s0, s1, s2, s3, s4, h0, h1, h2, h3, h4
+
+
+def equilibrium(dyn, c0: float, c1: float) -> tuple[float, float]:
+    """(x_s, x_h) at rest: the shaft support carries F_r, the rings at x_q."""
+    xs = -dyn.fr / dyn.ks
+    return xs, xs - c0
+
+
+def stiffness(dyn, c1: float) -> np.ndarray:
+    """Stiffness matrix on (x_s, x_h): the housing has no spring to the ground."""
+    return np.array([[dyn.ks + c1, -c1], [-c1, c1]])

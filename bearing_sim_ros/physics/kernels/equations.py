@@ -8,13 +8,30 @@ from __future__ import annotations
 
 from numba import njit
 
-from ..formulations import rig
+from ..formulations import grounded, paper, rig
+
+RIG, GROUNDED, PAPER = rig.RIG.code, grounded.GROUNDED.code, paper.PAPER.code
 
 
 @njit(cache=True)
-def rows(dyn, xq, kb, ce, fimp):
+def coefficients(dyn, x, kb, ce, nlz, s_cos):
+    """The formulation's (c0, c1, c2) from Eq. 22's solution: x_q, K_b, C_e (rig, grounded)
+    or 0, the switched springs' K, C_e (paper)."""
+    if dyn.formulation == PAPER:
+        return paper.coefficients(dyn, x, kb, ce, nlz, s_cos)
+    if dyn.formulation == GROUNDED:
+        return grounded.coefficients(dyn, x, kb, ce, nlz, s_cos)
+    return rig.coefficients(dyn, x, kb, ce, nlz, s_cos)
+
+
+@njit(cache=True)
+def rows(dyn, c0, c1, c2, fimp):
     """(s0..s4, h0..h4): a_s = s . y + s0, a_h = h . y + h0 for y = (x_s, v_s, x_h, v_h)."""
-    return rig.rows(xq, kb, ce, fimp, dyn)
+    if dyn.formulation == PAPER:
+        return paper.rows(c0, c1, c2, fimp, dyn)
+    if dyn.formulation == GROUNDED:
+        return grounded.rows(c0, c1, c2, fimp, dyn)
+    return rig.rows(c0, c1, c2, fimp, dyn)
 
 
 @njit(cache=True)

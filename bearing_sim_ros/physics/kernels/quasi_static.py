@@ -12,6 +12,7 @@ import numpy as np
 from numba import njit
 
 from ..faults.outer_race import ball_in_defect
+from . import equations
 
 
 @njit(cache=True)
@@ -64,9 +65,11 @@ def quasi_static(psi, k, x_guess, cosv, offv, knv):
     """Quasi-static state at cage angle ``psi`` (rad, ball 1 from the load line).
 
     ``k`` is a BearingConstants. Returns (x_q (m), K_b (N/m), C_e (N s/m), N_LZ, h_s (m)
-    and F (N) of the ball in the defect, index of that ball or -1); ``cosv``, ``offv``,
-    ``knv`` (length Z) receive every ball's cos psi_i, offset and K_n. Ball i (0-based)
-    sits at psi + i phi_s (Sec. 3.1: ball 1 moves towards ball 2's place).
+    and F (N) of the ball in the defect, index of that ball or -1, S = sum of cos psi_i over
+    the loaded balls); ``cosv``, ``offv``, ``knv`` (length Z) receive every ball's cos psi_i,
+    offset and K_n. Ball i (0-based) sits at psi + i phi_s (Sec. 3.1: ball 1 moves towards
+    ball 2's place). K_b = sum K_i cos^2 psi_i with K_i of Eq. 19 at the ball's load;
+    C_e = sum c_e,i cos^2 psi_i (Eq. 32).
     """
     n = k.n_balls
     outer = k.outer
@@ -89,6 +92,7 @@ def quasi_static(psi, k, x_guess, cosv, offv, knv):
     ce = 0.0
     nlz = 0
     f_def = 0.0
+    s_cos = 0.0
     for i in range(n):
         d = x * cosv[i] - offv[i]
         if cosv[i] > 0.0 and d > 0.0:
@@ -98,15 +102,16 @@ def quasi_static(psi, k, x_guess, cosv, offv, knv):
             kb += 1.5 * knv[i] * sq * c2
             ce += k.damping_coef * f ** k.damping_exp * c2
             nlz += 1
+            s_cos += cosv[i]
             if i == in_defect:
                 f_def = f
-    return x, kb, ce, nlz, hs, f_def, in_defect
+    return x, kb, ce, nlz, hs, f_def, in_defect, s_cos
 
 
 @njit(cache=True)
 def ball_loads(psi, k, cosv, offv, knv, out_force):
     """Per-ball contact force (N) at cage angle ``psi`` into ``out_force``; returns x."""
-    x, kb, ce, nlz, hs, f_def, idx = quasi_static(psi, k, -1.0, cosv, offv, knv)
+    x = quasi_static(psi, k, -1.0, cosv, offv, knv)[0]
     for i in range(k.n_balls):
         d = x * cosv[i] - offv[i]
         out_force[i] = knv[i] * d * math.sqrt(d) if (cosv[i] > 0.0 and d > 0.0) else 0.0
@@ -114,10 +119,19 @@ def ball_loads(psi, k, cosv, offv, knv, out_force):
 
 
 @njit(cache=True)
-def build_table(k, n_grid, table):
-    """Quasi-static x_q, K_b, C_e, N_LZ in the rows of ``table`` (n_grid + 1, 4) on a
-    uniform grid of cage phases over one ball spacing [0, phi_s]: at steady
-    conditions (and with stationary faults) the solution repeats with phi_s."""
+def coefficients(psi, k, dyn, x_guess, cosv, offv, knv):
+    """The formulation's coefficients (c0, c1, c2 = C_e) and N_LZ at cage angle ``psi``,
+    from Eq. 22 solved there (kernels/equations.py picks them from the solution)."""
+    x, kb, ce, nlz, hs, fd, idx, s_cos = quasi_static(psi, k, x_guess, cosv, offv, knv)
+    c0, c1, c2 = equations.coefficients(dyn, x, kb, ce, nlz, s_cos)
+    return c0, c1, c2, np.int64(nlz), x
+
+
+@njit(cache=True)
+def build_table(k, dyn, n_grid, table):
+    """The formulation's coefficients c0, c1, c2 and N_LZ in the rows of ``table``
+    (n_grid + 1, 4) on a uniform grid of cage phases over one ball spacing [0, phi_s]: at
+    steady conditions (and with stationary faults) the solution repeats with phi_s."""
     n = k.n_balls
     cosv = np.empty(n)
     offv = np.empty(n)
@@ -125,17 +139,17 @@ def build_table(k, n_grid, table):
     h = k.spacing / n_grid
     x = -1.0
     for j in range(n_grid + 1):
-        x, kb, ce, nlz, hs, fd, idx = quasi_static(j * h, k, x, cosv, offv, knv)
-        table[j, 0] = x
-        table[j, 1] = kb
-        table[j, 2] = ce
+        c0, c1, c2, nlz, x = coefficients(j * h, k, dyn, x, cosv, offv, knv)
+        table[j, 0] = c0
+        table[j, 1] = c1
+        table[j, 2] = c2
         table[j, 3] = nlz
 
 
 @njit(cache=True)
 def table_coefficients(psi, tab):
-    """x_q, K_b, C_e (linear interpolation) and N_LZ (nearest) at cage angle ``psi`` from
-    the phase table of ``tab`` (a Tables)."""
+    """The formulation's c0, c1, c2 (linear interpolation) and N_LZ (nearest) at cage angle
+    ``psi`` from the phase table of ``tab`` (a Tables)."""
     table, n_grid = tab.table, tab.n_grid
     u = psi * (n_grid / tab.spacing)
     u -= n_grid * math.floor(u * (1.0 / n_grid))

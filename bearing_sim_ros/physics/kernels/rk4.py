@@ -15,7 +15,7 @@ from numba import njit
 
 from ..schedule import half_step_angle
 from . import equations
-from .quasi_static import quasi_static, table_coefficients
+from .quasi_static import coefficients, table_coefficients
 
 #: steps per block: the coefficients of a block are filled before it is integrated
 BLOCK = 2048
@@ -84,7 +84,7 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, pulses, out, direc
     ckb = np.empty(2 * BLOCK + 1)
     cce = np.empty(2 * BLOCK + 1)
     cnlz = np.empty(2 * BLOCK + 1, dtype=np.int64)
-    xs, vs, xh, vh, xg = state[0], state[1], state[2], state[3], state[4]
+    xs, vs, xh, vh, xg = state[0], state[1], state[2], state[3], state[4]  # xg: Eq. 22 guess
     half = 0.5 * dt
     p = 0
     done = 0
@@ -93,14 +93,12 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, pulses, out, direc
         for j in range(2 * nb + 1):
             psi = half_step_angle(ph, 2 * (n0 + done) + j)
             if direct:
-                xq, kb, ce, nl, hs, fd, idx = quasi_static(psi, brg, xg, cosv, offv, knv)
-                nlz = np.int64(nl)
+                c0, c1, c2, nlz, xg = coefficients(psi, brg, dyn, xg, cosv, offv, knv)
             else:
-                xq, kb, ce, nlz = table_coefficients(psi, tab)
-            xg = xq
-            cx[j] = xq
-            ckb[j] = kb
-            cce[j] = ce
+                c0, c1, c2, nlz = table_coefficients(psi, tab)
+            cx[j] = c0
+            ckb[j] = c1
+            cce[j] = c2
             cnlz[j] = nlz
         t_blk = (n0 + done) * dt
         f1, p = pulse(t_blk, p, pulses)

@@ -46,6 +46,9 @@ class DynamicsConstants(NamedTuple):
     cs: float
     ch: float
     fr: float
+    kh: float         # housing stiffness to the ground (grounded, paper)
+    x_ref: float      # shaft position at which its support carries no force (grounded), m
+    k_ball: float     # 1.5 K_n^(2/3): the switched ball spring is k_ball (F_r/N_LZ)^(1/3) (paper)
 
 
 class Phase(NamedTuple):
@@ -82,7 +85,7 @@ class Tables(NamedTuple):
     """Quasi-static coefficients on a phase grid, and the RK4 step maps (linear_map)."""
 
     spacing: float          # phi_s: the tables cover one ball spacing
-    table: np.ndarray       # (n_grid + 1, 4): x_q, K_b, C_e, N_LZ
+    table: np.ndarray       # (n_grid + 1, 4): the formulation's c0, c1, c2 (= C_e), N_LZ
     n_grid: int
     maps: np.ndarray        # (n_map + 1, MAP_COLUMNS)
     n_map: int
