@@ -22,7 +22,7 @@ import time
 import numpy as np
 from scipy import integrate, optimize
 
-from bearing_sim_ros.physics.parameters import ModelParameters
+from bearing_sim_ros.physics.parameters import FORMULATIONS, ModelParameters
 from bearing_sim_ros.physics.simulator import Simulator
 
 
@@ -184,7 +184,14 @@ def main() -> None:
     t0 = time.perf_counter()
     Simulator(params)
     print(f"start-up (derive + table, numba cache warm): {time.perf_counter() - t0:.3f} s")
-    rtf_accel = real_time_factor(Simulator(params, record="accel"), a.seconds, 0.05)
+    # every formulation, interleaved three times: the best of each (the machine drifts)
+    per_formulation = {f: 0.0 for f in FORMULATIONS}
+    for _ in range(3):
+        for f in FORMULATIONS:
+            sim = Simulator(params.with_updates({"formulation": f}), record="accel")
+            per_formulation[f] = max(per_formulation[f],
+                                     real_time_factor(sim, a.seconds / 3, 0.05))
+    rtf_accel = per_formulation[params.formulation]
     rtf_all = real_time_factor(Simulator(params), a.seconds, 0.05)
     rtf_direct = real_time_factor(Simulator(params, method="direct"), 0.2, 0.05)
     rtf_ivp, calls = scipy_baseline(params, a.baseline_ms * 1e-3)
@@ -192,6 +199,8 @@ def main() -> None:
     print(f"linear-map path, 50 ms chunks, accelerations only : {rtf_accel:8.2f} x real time "
           f"({1e9 / (rtf_accel * 2e6):.1f} ns/step)")
     print(f"linear-map path, 50 ms chunks, all outputs        : {rtf_all:8.2f} x real time")
+    print("linear-map path per formulation (accelerations only, best of 3): " + ", ".join(
+        f"{f} {v:.2f}x" for f, v in per_formulation.items()))
     print(f"direct path (Eq. 22 at every RK4 stage)      : {rtf_direct:8.2f} x real time")
     print(f"kernels alone: map {ns_map:.1f} ns/step ({500 / ns_map:.1f}x), explicit RK4 on the "
           f"same table {ns_explicit:.1f} ns/step ({500 / ns_explicit:.1f}x): "

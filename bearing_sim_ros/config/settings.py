@@ -42,6 +42,7 @@ class NodeSettings:
 
 #: NodeSettings and DAQ names that cannot change while the node runs (reason in the rejection)
 READ_ONLY = {"dt": "the time step is fixed while running",
+             "formulation": "the load path is fixed while running; restart the node",
              "daq_rate": "the DAQ rate is fixed while running; restart the node",
              "chunk_period": "fixed while running", "max_block_samples": "fixed while running",
              "time_mode": "fixed while running", "reliable": "QoS is fixed while running",

@@ -68,6 +68,16 @@ def amplitude_spectrum(x: np.ndarray, rate: float) -> tuple[np.ndarray, np.ndarr
             np.abs(np.fft.rfft((x - x.mean()) * w)) * 2.0 / w.sum())
 
 
+def line_amplitude(x: np.ndarray, rate: float, f0: float) -> float:
+    """Amplitude (the signal's units) of the sinusoid at exactly ``f0`` Hz: the Hann-windowed
+    Fourier sum at that frequency, not at the nearest bin (a line between two bins reads up
+    to 15 % low there)."""
+    w = np.hanning(x.size)
+    t = np.arange(x.size) / rate
+    return float(2.0 * np.abs(np.sum((x - x.mean()) * w * np.exp(-2j * np.pi * f0 * t)))
+                 / w.sum())
+
+
 def harmonic_peaks(f: np.ndarray, spec: np.ndarray, f0: float, n: int = 4) -> list[float]:
     """Largest amplitude within one bin (or 1 %) of k f0, k = 1..n."""
     df = f[1] - f[0] if f.size > 1 else 1.0

@@ -118,11 +118,11 @@ def derive(params: ModelParameters) -> DerivedConstants:
                                 lambda psi: _ball_force(healthy, psi))
         faults = (outer,)
         bearing = healthy._replace(outer=outer.constants)
-    x_q0 = _approach(bearing, 0.0)
+    kh, static_s, static_h, reaction = formulations.MODULES[formulation.name].load_path(
+        params.radial_load, s.shaft_stiffness, s.housing_stiffness, _approach(bearing, 0.0))
     dynamics = DynamicsConstants(formulation.code, 1.0 / s.shaft_mass, 1.0 / s.housing_mass,
                                  s.shaft_stiffness, s.shaft_damping, s.housing_damping,
-                                 params.radial_load, s.housing_stiffness,
-                                 x_q0 + params.radial_load / s.housing_stiffness,
+                                 params.radial_load, kh, static_s, static_h, reaction,
                                  1.5 * kn ** (2.0 / 3.0))
     return DerivedConstants(params, kin, e_eff, kn_i, kn_o, kn_e, kn, kn_def, kn_edge, film,
                             film_load, offset, damping, formulation, faults, bearing, dynamics)

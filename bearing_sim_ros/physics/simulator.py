@@ -124,6 +124,10 @@ class Simulator:
         if new.dt != self._dt:
             raise ParameterError("dt", new.dt, f"{self._dt:g} s (fixed while running; reset "
                                  "with a new Simulator to change it)")
+        if new.formulation != self._params.formulation:
+            raise ParameterError("formulation", new.formulation,
+                                 f"'{self._params.formulation}' (the load path is fixed while "
+                                 "running: a new Simulator changes it)")
         self._set_model(new)
         self._params = new
         self._schedule = self._schedule.rebased(self._step, self._derived.kin.cage_speed)

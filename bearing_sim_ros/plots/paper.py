@@ -13,15 +13,19 @@ from pathlib import Path
 
 import numpy as np
 
-from ..monitor.analysis import amplitude_spectrum, harmonic_peaks
+from ..monitor.analysis import amplitude_spectrum, line_amplitude
 from ..physics.derived import derive
 from ..physics.faults.outer_race import Impact
 from ..physics.kernels.quasi_static import quasi_static
 from ..physics.parameters import ModelParameters, ball_mass
 from .common import daq_signal, mark_events, mark_harmonics, plt_module, save, simulate, waveform
 
-PAPER = ModelParameters().with_updates({"contact.calibration": "paper"})
+#: the paper's scenarios: Table 1/2 with the 'paper' contact constants and Table 1's ball mass
+PAPER = ModelParameters().with_updates({"contact.calibration": "paper",
+                                        "bearing.ball_mass": 0.0027})
 HEALTHY = PAPER.with_updates({"defect.enabled": False})
+#: Figs. 11-19 are drawn for the default (physical) formulation and for Eq. 30 as printed
+FORMULATION_SETS = (("rig", ""), ("paper", "_paper_formulation"))
 
 
 def fig10(out: Path) -> Path:
@@ -61,27 +65,30 @@ def fig10(out: Path) -> Path:
     return save(fig, out / "fig10_configuration.png")
 
 
-def fig11_13(out: Path) -> list[Path]:
+def fig11_13(out: Path, formulation: str = "rig", suffix: str = "") -> list[Path]:
     plt = plt_module()
     paths = []
-    c = simulate(HEALTHY, 0.05, settle=0.04)
+    healthy = HEALTHY.with_updates({"formulation": formulation})
+    tag = f" [{formulation} formulation]"
+    c = simulate(healthy, 0.05, settle=0.04)
     fig, ax = plt.subplots(figsize=(11, 3.5))
-    waveform(ax, c, "Fig. 11: healthy bearing, 1500 rpm, 100 N")
+    waveform(ax, c, "Fig. 11: healthy bearing, 1500 rpm, 100 N" + tag)
     ax.set_xlabel("time (s)")
-    paths.append(save(fig, out / "fig11_healthy_100N.png"))
+    paths.append(save(fig, out / f"fig11_healthy_100N{suffix}.png"))
     fig, axs = plt.subplots(3, 1, figsize=(11, 9), sharex=True)
     for ax, load in zip(axs, (100.0, 500.0, 1000.0)):
-        waveform(ax, simulate(HEALTHY.with_updates({"radial_load": load}), 0.05, 0.04),
-                 f"Fig. 12: healthy, 1500 rpm, {load:g} N")
+        waveform(ax, simulate(healthy.with_updates({"radial_load": load}), 0.05, 0.04),
+                 f"Fig. 12: healthy, 1500 rpm, {load:g} N" + tag)
     axs[-1].set_xlabel("time (s)")
-    paths.append(save(fig, out / "fig12_healthy_loads.png"))
+    paths.append(save(fig, out / f"fig12_healthy_loads{suffix}.png"))
     fig, axs = plt.subplots(4, 1, figsize=(11, 11))
     for ax, rpm in zip(axs, (500.0, 1000.0, 1500.0, 2000.0)):
-        p = HEALTHY.with_updates({"radial_load": 1000.0, "speed_rpm": rpm})
+        p = healthy.with_updates({"radial_load": 1000.0, "speed_rpm": rpm})
         period = derive(p).kin.ball_pass_period
-        waveform(ax, simulate(p, 3 * period, 2 * period), f"Fig. 13: healthy, 1000 N, {rpm:g} rpm")
+        waveform(ax, simulate(p, 3 * period, 2 * period),
+                 f"Fig. 13: healthy, 1000 N, {rpm:g} rpm" + tag)
         ax.set_xlabel("time (s)")
-    paths.append(save(fig, out / "fig13_healthy_speeds.png"))
+    paths.append(save(fig, out / f"fig13_healthy_speeds{suffix}.png"))
     return paths
 
 
@@ -145,20 +152,20 @@ def fig14_15(out: Path) -> list[Path]:
     return paths
 
 
-def fig16_19(out: Path) -> list[Path]:
+def fig16_19(out: Path, formulation: str = "rig", suffix: str = "") -> list[Path]:
     plt = plt_module()
     paths = []
     for name, upd in (("fig16_defect_100N", {}), ("fig17_defect_500N", {"radial_load": 500.0}),
                       ("fig18_defect_1000N", {"radial_load": 1000.0}),
                       ("fig19_defect_1p9deg", {"defect.angle_deg": 1.9})):
-        p = PAPER.with_updates(upd)
+        p = PAPER.with_updates({**upd, "formulation": formulation})
         c = simulate(p, 0.035, settle=0.04)
         fig, ax = plt.subplots(figsize=(11, 3.6))
         waveform(ax, c, f"{name.split('_')[0].replace('fig', 'Fig. ')}: defect at "
                         f"{p.defect.angle_deg:g} deg, 1500 rpm, {p.radial_load:g} N "
-                        "(red: impacts, dotted: N$_{LZ}$ changes)")
+                        f"[{formulation}] (red: impacts, dotted: N$_{{LZ}}$ changes)")
         ax.set_xlabel("time (s)")
-        paths.append(save(fig, out / f"{name}.png"))
+        paths.append(save(fig, out / f"{name}{suffix}.png"))
     return paths
 
 
@@ -178,7 +185,8 @@ def spectra_22_27(out: Path, seconds: float = 2.0) -> tuple[list[Path], dict]:
         x = daq_signal(c, rate, p.dt)
         f, spec = amplitude_spectrum(x, rate)
         label = "healthy" if size is None else f"a_d = {size * 1e3:g} mm"
-        table[label] = harmonic_peaks(f, spec, bpfo)
+        # at the exact line frequencies: the lines fall between the bins of 2 s
+        table[label] = [line_amplitude(x, rate, k * bpfo) for k in range(1, 5)]
         fig, ax = plt.subplots(figsize=(9, 3.4))
         ax.plot(f, spec, lw=0.8)
         mark_harmonics(ax, bpfo, rate / 2)
@@ -204,7 +212,9 @@ def spectra_22_27(out: Path, seconds: float = 2.0) -> tuple[list[Path], dict]:
 def make_all(out: str | Path) -> tuple[list[Path], dict]:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    paths = [fig10(out), *fig11_13(out), *fig14_15(out), *fig16_19(out)]
+    paths = [fig10(out), *fig14_15(out)]
+    for formulation, suffix in FORMULATION_SETS:
+        paths += [*fig11_13(out, formulation, suffix), *fig16_19(out, formulation, suffix)]
     spec_paths, table = spectra_22_27(out)
     return paths + spec_paths, table
 

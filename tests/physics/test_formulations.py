@@ -172,3 +172,11 @@ def test_a_diverging_integration_is_caught_and_restarted():
     after = sim.advance(0.01)
     assert np.isfinite(after.housing_accel).all() and after.nonfinite == 0
     assert sim.nonfinite_steps == c.nonfinite
+
+
+def test_the_load_path_is_fixed_while_running():
+    sim = Simulator(ModelParameters())
+    sim.advance(0.001)
+    with pytest.raises(ParameterError, match="formulation"):
+        sim.update({"formulation": "grounded"})
+    sim.update({"radial_load": 200.0})  # other changes still apply

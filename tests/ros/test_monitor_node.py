@@ -39,6 +39,7 @@ def test_monitor_publishes_diagnostics_and_indicators():
     last = statuses[-1]
     values = {kv.key: float(kv.value) for kv in last.values}
     assert last.level == b"\x02"  # the default scenario has the defect: ERROR
-    assert values["impulses_defect"] > 10 and values["kurtosis"] > 10
+    # kurtosis ~10 at 25.6 kHz in the rig (the impact force between the rings, issue 10)
+    assert values["impulses_defect"] > 10 and values["kurtosis"] > 5
     labels = [d.label for d in indicators[-1].layout.dim]
     assert "env_bpfo_1x" in labels and len(indicators[-1].data) == len(labels)

@@ -290,3 +290,34 @@ def test_hardware_in_the_loop_inputs_and_services():
         rclpy.shutdown()
         code, _, err = stop(node)
     assert code == 0, err
+
+
+def test_standstill_then_a_speed_command_from_a_rig(tmp_path):
+    # a hardware-in-the-loop motor ramp starts at 0 rpm: the node streams finite samples at
+    # standstill (no impacts), then follows ~/speed_rpm_cmd up; nothing non-finite anywhere
+    import rclpy
+    from std_msgs.msg import Float64
+
+    node = start_node("-p", "speed_rpm:=0.0", "-p", "daq_rate:=12000.0")
+    try:
+        time.sleep(1.0)
+        rec0 = listen(tmp_path, 1.5)
+        rclpy.init()
+        me = rclpy.create_node("test_speed_cmd")
+        pub = me.create_publisher(Float64, "/bearing_sim/speed_rpm_cmd", 10)
+        end = time.monotonic() + 3.0
+        while time.monotonic() < end and pub.get_subscription_count() == 0:
+            rclpy.spin_once(me, timeout_sec=0.05)
+        for rpm in (0.5, 30.0, 1500.0):
+            pub.publish(Float64(data=rpm))
+            rclpy.spin_once(me, timeout_sec=0.3)
+        me.destroy_node()
+        rclpy.shutdown()
+        time.sleep(0.5)
+        rec1 = listen(tmp_path, 1.5)
+    finally:
+        code, _, err = stop(node)
+    assert code == 0, err
+    assert np.isfinite(rec0["housing"]).all() and len(rec0["impact_t"]) == 0
+    assert np.abs(rec0["housing"]).max() < 1e-6  # at rest
+    assert np.isfinite(rec1["housing"]).all() and len(rec1["impact_t"]) > 10

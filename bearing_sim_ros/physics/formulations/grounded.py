@@ -35,27 +35,17 @@ def coefficients(dyn, x, kb, ce, nlz, s_cos):
     return x, kb, ce
 
 
-@njit(cache=True)
-def rows(xq, kb, ce, fimp, st):
-    """a_s = s . y + s0, a_h = h . y + h0 for y = (x_s, v_s, x_h, v_h)."""
-    ims, imh = st.inv_ms, st.inv_mh
-    s1 = -(st.ks + kb) * ims
-    s2 = -(st.cs + ce) * ims
-    s3 = kb * ims
-    s4 = ce * ims
-    s0 = (st.ks * st.x_ref + kb * xq - fimp) * ims
-    h1 = kb * imh
-    h2 = ce * imh
-    h3 = -(st.kh + kb) * imh
-    h4 = -(st.ch + ce) * imh
-    h0 = (st.fr - kb * xq + fimp) * imh
-    return s0, s1, s2, s3, s4, h0, h1, h2, h3, h4
+def load_path(fr: float, ks: float, kh: float, x_q0: float) -> tuple[float, float, float, float]:
+    """(k_h, S_s, S_h, rho): the housing on k_h; the shaft's support spring about
+    x_ref = x_q(0) + F_r / k_h (S_s = k_s x_ref); F_r reaches the housing through the balls
+    (S_h = F_r from f); F_imp between the rings."""
+    return kh, ks * (x_q0 + fr / kh), fr, 1.0
 
 
 def equilibrium(dyn, c0: float, c1: float) -> tuple[float, float]:
     """(x_s, x_h) at rest: the housing support carries F_r."""
     xh = dyn.fr / dyn.kh
-    return c0 + xh, xh
+    return c0 + xh, xh  # x_s = x_ref
 
 
 def stiffness(dyn, c1: float) -> np.ndarray:

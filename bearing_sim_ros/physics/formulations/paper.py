@@ -39,20 +39,10 @@ def coefficients(dyn, x, kb, ce, nlz, s_cos):
     return 0.0, dyn.k_ball * (dyn.fr / nlz) ** (1.0 / 3.0) * s_cos, ce
 
 
-@njit(cache=True)
-def rows(c0, k, ce, fimp, st):
-    """a_s = s . y + s0, a_h = h . y + h0 for y = (x_s, v_s, x_h, v_h)."""
-    ims, imh = st.inv_ms, st.inv_mh
-    s1 = -(st.ks + k) * ims
-    s2 = -(st.cs + ce) * ims
-    s3 = k * ims
-    s4 = ce * ims
-    h1 = k * imh
-    h2 = ce * imh
-    h3 = -(st.kh + k) * imh
-    h4 = -(st.ch + ce) * imh
-    h0 = (fimp - st.fr) * imh
-    return 0.0, s1, s2, s3, s4, h0, h1, h2, h3, h4
+def load_path(fr: float, ks: float, kh: float, x_q0: float) -> tuple[float, float, float, float]:
+    """(k_h, S_s, S_h, rho): springs through the origin (c0 = 0, no constant on the shaft),
+    F_r on the housing (S_h = -F_r), F_imp on the housing alone."""
+    return kh, 0.0, -fr, 0.0
 
 
 def stiffness(dyn, c1: float) -> np.ndarray:

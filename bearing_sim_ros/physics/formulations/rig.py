@@ -35,25 +35,11 @@ def coefficients(dyn, x, kb, ce, nlz, s_cos):
     return x, kb, ce
 
 
-@njit(cache=True)
-def rows(xq, kb, ce, fimp, st):
-    """The equations of motion as a_s = s . y + s0, a_h = h . y + h0, y = (x_s, v_s, x_h, v_h).
-
-    The rows depend on the coefficients only, so they are computed off the
-    integrator's critical path; the RK4 stages are then short dot products.
-    """
-    ims, imh = st.inv_ms, st.inv_mh
-    s1 = -(st.ks + kb) * ims
-    s2 = -(st.cs + ce) * ims
-    s3 = kb * ims
-    s4 = ce * ims
-    s0 = (kb * xq - st.fr - fimp) * ims
-    h1 = kb * imh
-    h2 = ce * imh
-    h3 = -kb * imh
-    h4 = -(st.ch + ce) * imh
-    h0 = (fimp - kb * xq) * imh
-    return s0, s1, s2, s3, s4, h0, h1, h2, h3, h4
+def load_path(fr: float, ks: float, kh: float, x_q0: float) -> tuple[float, float, float, float]:
+    """(k_h, S_s, S_h, rho) of kernels/equations.py: no spring holds the housing;
+    f = F_r + K_b (x - x_q) brings F_r to the housing, where the dead load cancels it
+    (S_h = 0), and takes it from the shaft (S_s = -F_r); F_imp between the rings."""
+    return 0.0, -fr, 0.0, 1.0
 
 
 def equilibrium(dyn, c0: float, c1: float) -> tuple[float, float]:

@@ -1,7 +1,16 @@
-"""The equations of motion of every formulation behind one compiled dispatch.
+"""The equations of motion, written once, and the one dispatch to a formulation's force law.
 
-``dyn.formulation`` is the code of a :mod:`..formulations` record; each branch calls that
-formulation's own compiled functions, so the equations are written once, in its module.
+Every formulation (``..formulations``) is a linear two-mass system once its coefficients
+c0, c1, c2 are known at the cage angle; with y = (x_s, v_s, x_h, v_h):
+
+    m_s a_s = -(k_s + c1) x_s - (c_s + c2) v_s + c1 x_h + c2 v_h + S_s + c1 c0 - rho F_imp
+    m_h a_h =  c1 x_s + c2 v_s - (k_h + c1) x_h - (c_h + c2) v_h + S_h - c1 c0 + F_imp
+
+c1 is the ball stiffness on the load line, c2 the squeeze-film damping C_e, c0 the
+quasi-static approach the ball springs act about (0 for springs through the origin); k_h the
+housing's spring to the ground (0 in the rig), S_s and S_h the constant forces of the load
+path, rho 1 when F_imp acts between the rings. Each formulation's module says what they are
+(its load path) and computes c0, c1, c2 from Eq. 22's solution (its force law).
 """
 
 from __future__ import annotations
@@ -26,12 +35,23 @@ def coefficients(dyn, x, kb, ce, nlz, s_cos):
 
 @njit(cache=True)
 def rows(dyn, c0, c1, c2, fimp):
-    """(s0..s4, h0..h4): a_s = s . y + s0, a_h = h . y + h0 for y = (x_s, v_s, x_h, v_h)."""
-    if dyn.formulation == PAPER:
-        return paper.rows(c0, c1, c2, fimp, dyn)
-    if dyn.formulation == GROUNDED:
-        return grounded.rows(c0, c1, c2, fimp, dyn)
-    return rig.rows(c0, c1, c2, fimp, dyn)
+    """(s0..s4, h0..h4): a_s = s . y + s0, a_h = h . y + h0 for y = (x_s, v_s, x_h, v_h).
+
+    The rows depend on the coefficients only, so they are computed off the integrator's
+    critical path; the RK4 stages are then short dot products.
+    """
+    ims, imh = dyn.inv_ms, dyn.inv_mh
+    s1 = -(dyn.ks + c1) * ims
+    s2 = -(dyn.cs + c2) * ims
+    s3 = c1 * ims
+    s4 = c2 * ims
+    s0 = (dyn.static_s + c1 * c0 - dyn.reaction * fimp) * ims
+    h1 = c1 * imh
+    h2 = c2 * imh
+    h3 = -(dyn.kh + c1) * imh
+    h4 = -(dyn.ch + c2) * imh
+    h0 = (dyn.static_h - c1 * c0 + fimp) * imh
+    return s0, s1, s2, s3, s4, h0, h1, h2, h3, h4
 
 
 @njit(cache=True)

@@ -46,8 +46,10 @@ class DynamicsConstants(NamedTuple):
     cs: float
     ch: float
     fr: float
-    kh: float         # housing stiffness to the ground (grounded, paper)
-    x_ref: float      # shaft position at which its support carries no force (grounded), m
+    kh: float         # housing's spring to the ground (0 in the rig)
+    static_s: float   # constant force on the shaft (N): -F_r (rig), k_s x_ref (grounded), 0
+    static_h: float   # constant force on the housing (N): 0 (rig), F_r (grounded), -F_r (paper)
+    reaction: float   # 1: F_imp acts between the rings; 0: on the housing alone (paper)
     k_ball: float     # 1.5 K_n^(2/3): the switched ball spring is k_ball (F_r/N_LZ)^(1/3) (paper)
 
 
