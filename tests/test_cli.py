@@ -83,7 +83,7 @@ def test_record_writes_a_bag_and_refuses_overwrite(tmp_path, capsys):
 
 @pytest.mark.parametrize("argv,message", [
     (["--split-size", "0.1"], "split size"),
-    (["--chunk-size", "0.5"], "chunk size"),
+    (["--chunk-size", "0.5"], "--chunk-size"),
     (["--set", "daq_rate=10"], "daq_rate"),
     (["--duration", "-1"], "--duration"),
 ])

@@ -20,9 +20,9 @@ from mcap.records import Channel, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader
 from mcap.writer import Writer
 
-from ..errors import BagError
+from ..errors import BagError, WriteError
 from .qos import from_dicts
-from .writer import TopicInfo, build_metadata, write_metadata
+from .writer import EARLY_METADATA, TopicInfo, build_metadata, write_metadata
 
 _INDEX = re.compile(r"_(\d+)\.mcap$")
 
@@ -40,8 +40,34 @@ def _summary(path: Path):
         return None
 
 
+#: the first bytes of every MCAP file
+MAGIC = b"\x89MCAP0\r\n"
+
+
+def _check_mcap(path: Path) -> None:
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(len(MAGIC))
+    except OSError as e:
+        raise BagError(f"cannot read {path}: {e.strerror}") from None
+    if head != MAGIC:
+        raise BagError(f"{path} is not an MCAP file (it starts with {head[:8]!r}, not the MCAP "
+                       "magic): nothing to repair; move it out of the bag")
+
+
 def repair(path: Path) -> int:
-    """Rewrite a truncated MCAP from its complete records; returns the messages kept."""
+    """Rewrite a truncated MCAP from its complete records; returns the messages kept. On a
+    write error (a full disk) nothing is changed: the partial copy is removed."""
+    fixed = path.with_suffix(".mcap.repairing")
+    try:
+        return _repair(path, fixed)
+    except OSError as e:
+        fixed.unlink(missing_ok=True)
+        raise WriteError(f"repairing {path} failed: {e.strerror}; the file is unchanged "
+                         "(free some space and run `bearing-sim bag reindex` again)") from None
+
+
+def _repair(path: Path, fixed: Path) -> int:
     schemas: dict[int, Schema] = {}
     channels: dict[int, Channel] = {}
     metadata: list[Metadata] = []
@@ -60,7 +86,6 @@ def repair(path: Path) -> int:
                     metadata.append(rec)
         except Exception:  # noqa: BLE001 - the truncated tail ends the readable part
             pass
-    fixed = path.with_suffix(".mcap.repairing")
     with open(fixed, "wb") as out:
         w = Writer(out)
         w.start(profile="ros2", library="bearing_sim_ros (repaired)")
@@ -84,24 +109,33 @@ def repair(path: Path) -> int:
 
 
 def _recorded_custom_data(path: Path) -> dict[str, str]:
-    """custom_data of the rosbag2 metadata record a file carries, if any."""
+    """custom_data of the rosbag2 metadata record a file carries at its end, else of the
+    record the writer puts at its start (a file cut short has only that one)."""
+    found: dict[str, dict[str, str]] = {}
     try:
         with open(path, "rb") as fh:
             for rec in make_reader(fh).iter_metadata():
                 if rec.name == "rosbag2":
                     inner = yaml.safe_load(rec.metadata.get("serialized_metadata", "")) or {}
-                    return {str(k): str(v) for k, v in (inner.get("custom_data") or {}).items()}
+                    found["rosbag2"] = {str(k): str(v)
+                                        for k, v in (inner.get("custom_data") or {}).items()}
+                elif rec.name == EARLY_METADATA:
+                    found["early"] = {str(k): str(v) for k, v in rec.metadata.items()}
     except (McapError, OSError, ValueError, EOFError):
         pass
-    return {}
+    return found.get("rosbag2", found.get("early", {}))
 
 
 def reindex(bag: str | Path, log=print) -> dict:
     """Repair what needs it and write metadata.yaml; returns the metadata."""
     bag = Path(bag)
+    if not bag.is_dir():
+        raise BagError(f"{bag} is not a bag directory")
     files = _files(bag)
     if not files:
         raise BagError(f"{bag} holds no <name>_<n>.mcap file")
+    for path in files:
+        _check_mcap(path)
     topics: dict[str, TopicInfo] = {}
     counts: dict[str, int] = {}
     stats = []

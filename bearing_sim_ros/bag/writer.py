@@ -28,6 +28,8 @@ from .qos import Qos, profiles_list, profiles_text
 _COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4,
                 "none": CompressionType.NONE}
 METADATA_VERSION = 9
+#: name of the Metadata record written first in every file (custom_data)
+EARLY_METADATA = "bearing_sim_ros"
 
 
 @dataclass(frozen=True)
@@ -72,6 +74,9 @@ class BagWriter:
         self._schemas: dict[str, int] = {}
         self._channels: dict[str, int] = {}
         self._closed = False
+        self._failed: WriteError | None = None
+        self._flushed_at: int | None = None   # log time (ns) of the last flush
+        self._safe_until: int | None = None   # log time up to which messages are on disk
         self._open_file()
 
     # -- files ----------------------------------------------------------------
@@ -84,6 +89,10 @@ class BagWriter:
         self._writer = Writer(self._fh, chunk_size=self.options.chunk_size,
                               compression=_COMPRESSION[self.options.compression])
         self._guard(lambda: self._writer.start(profile="ros2", library="bearing_sim_ros"))
+        # the bag's custom data at the start of every file too: a file cut short by a crash
+        # or a full disk (no closing rosbag2 record) still says what it holds (reindex)
+        custom = {**self.options.custom_data, "mcap_chunk_compression": self.options.compression}
+        self._guard(lambda: self._writer.add_metadata(EARLY_METADATA, custom))
         self._files.append(_FileStats(name))
         self._schemas, self._channels = {}, {}
         for stats in self._topics.values():
@@ -100,7 +109,7 @@ class BagWriter:
             writer.finish()
             fh.close()
         except OSError as e:
-            fh.close()
+            _close_quietly(fh)
             raise self._write_error(e) from None
 
     def _register(self, info: TopicInfo) -> None:
@@ -114,6 +123,8 @@ class BagWriter:
                       "topic_type_hash": info.type_hash}))
 
     def _guard(self, fn):
+        if self._failed is not None:
+            raise self._failed
         try:
             return fn()
         except OSError as e:
@@ -121,9 +132,28 @@ class BagWriter:
 
     def _write_error(self, e: OSError) -> WriteError:
         what = "the disk is full" if e.errno == errno.ENOSPC else e.strerror
-        return WriteError(f"writing {self.path} failed: {what}. What was written is readable up to "
-                        f"its last complete chunk; `bearing-sim bag reindex {self.path}` repairs "
-                        "the files and rebuilds metadata.yaml")
+        kept = ""
+        if self._safe_until is not None and self._files and self._files[0].start is not None:
+            kept = (f" Every chunk completed before it is in the files: the first "
+                    f"{(self._safe_until - self._files[0].start) * 1e-9:.2f} s of the recording"
+                    " at least.")
+        self._failed = WriteError(
+            f"writing {self.path} failed: {what}.{kept} After freeing space, "
+            f"`bearing-sim bag reindex {self.path}` repairs the files and rebuilds metadata.yaml")
+        return self._failed
+
+    def _maybe_flush(self, log_time: int) -> None:
+        """Finish the chunk once ``flush_interval`` of log time has passed since the last
+        flush (and fsync it when asked), so that a kill or a power cut loses at most that
+        much of the stream, whatever the rate and the chunk size."""
+        o = self.options
+        if self._flushed_at is None:
+            self._flushed_at = log_time
+        if o.flush_interval and log_time - self._flushed_at >= o.flush_interval * 1e9:
+            self._guard(self._writer.flush)
+            if o.fsync:
+                self._guard(lambda: os.fsync(self._fh.fileno()))
+            self._flushed_at = self._safe_until = log_time
 
     # -- public ---------------------------------------------------------------
     def add_topic(self, info: TopicInfo) -> None:
@@ -146,6 +176,7 @@ class BagWriter:
         f = self._files[-1]
         self._guard(lambda: self._writer.add_message(self._channels[topic], log_time, data,
                                                      publish_time, sequence))
+        self._maybe_flush(log_time)
         f.count += 1
         f.start = log_time if f.start is None else min(f.start, log_time)
         f.end = log_time if f.end is None else max(f.end, log_time)
@@ -162,10 +193,16 @@ class BagWriter:
             self._open_file()
 
     def close(self) -> None:
-        """Finish the last file and write metadata.yaml."""
+        """Finish the last file and write metadata.yaml. After a write error it only closes
+        the file (what is on disk stays; `bearing-sim bag reindex` completes it)."""
         if self._closed:
             return
         self._closed = True
+        if self._failed is not None:
+            if self._fh is not None:
+                _close_quietly(self._fh)
+            self._writer = self._fh = None
+            return
         self._finish_file()
         write_metadata(self.path, self._metadata())
 
@@ -214,11 +251,21 @@ def build_metadata(topics: list[tuple[TopicInfo, int]],
     }}
 
 
+def _close_quietly(fh) -> None:
+    """Close a file whose writing already failed: a second error says nothing new."""
+    try:
+        fh.close()
+    except OSError:
+        pass
+
+
 def write_metadata(path: Path, metadata: dict) -> None:
+    """metadata.yaml, replaced atomically (a crash or a full disk keeps the old one)."""
     tmp = path / "metadata.yaml.tmp"
     try:
         tmp.write_text(yaml.safe_dump(metadata, sort_keys=False, default_flow_style=False))
         tmp.replace(path / "metadata.yaml")
     except OSError as e:
+        tmp.unlink(missing_ok=True)
         raise WriteError(f"cannot write {path / 'metadata.yaml'}: {e.strerror}; "
                        f"`bearing-sim bag reindex {path}` rebuilds it") from None

@@ -18,10 +18,11 @@ Exit status: 0 done, 1 a failure while running, 2 bad input (errors.py).
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from typing import Sequence
 
-from ..errors import BearingSimError
+from ..errors import EXIT_FAILURE, EXIT_OK, BearingSimError
 from . import analyze, bag, figures, params, plot, record, run, simulate, warmup
 
 #: the commands, in the order of --help
@@ -39,6 +40,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(args: Sequence[str] | None = None) -> int:
+    """Run one command; a user sees a message and an exit status, never a traceback
+    (BEARING_SIM_DEBUG=1 shows it for an internal error)."""
     parser = build_parser()
     ns = parser.parse_args(args)
     try:
@@ -46,6 +49,21 @@ def main(args: Sequence[str] | None = None) -> int:
     except BearingSimError as e:
         print(f"bearing-sim: error: {e}", file=sys.stderr)
         return e.exit_status
+    except KeyboardInterrupt:
+        print("bearing-sim: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:  # `bearing-sim params | head`
+        sys.stderr.close()
+        return EXIT_OK
+    except OSError as e:
+        print(f"bearing-sim: error: {e.filename or ''}: {e.strerror or e}", file=sys.stderr)
+        return EXIT_FAILURE
+    except Exception as e:  # noqa: BLE001 - the promise above, with a way to see more
+        if os.environ.get("BEARING_SIM_DEBUG"):
+            raise
+        print(f"bearing-sim: internal error: {type(e).__name__}: {e} (a bug: please report "
+              "it; BEARING_SIM_DEBUG=1 shows the traceback)", file=sys.stderr)
+        return EXIT_FAILURE
 
 
 if __name__ == "__main__":

@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import math
+
+from ..errors import BearingSimError
+from .common import new_file, positive_seconds
 
 
 def add_parser(sub) -> None:
@@ -13,17 +17,23 @@ def add_parser(sub) -> None:
                                                             "WINDOW seconds of the bag)")
     p.add_argument("--band", type=float, nargs=2, metavar=("LOW", "HIGH"),
                    help="envelope band in Hz (default: chosen by spectral kurtosis)")
-    p.add_argument("--plot", metavar="FILE.png", help="also draw the recording")
+    p.add_argument("--plot", metavar="FILE.png", help="also draw the recording (never "
+                                                      "overwritten)")
     p.set_defaults(func=main)
 
 
 def main(args: argparse.Namespace) -> int:
     from ..offline.analyze import analyze_bag, format_report
 
+    positive_seconds(args.window, "--window")
+    plot = new_file(args.plot, option="--plot") if args.plot else None
     band = tuple(args.band) if args.band else None
+    if band and not (0 < band[0] < band[1] and all(math.isfinite(b) for b in band)):
+        raise BearingSimError(f"--band {band[0]:g} {band[1]:g} is invalid: valid is "
+                              "0 < LOW < HIGH (Hz), at most half the sample rate")
     report, analyzer, _ = analyze_bag(args.bag, window=args.window, band=band)
     print(format_report(report, analyzer))
-    if args.plot:
+    if plot:
         from ..plots.recording import plot_recording
-        print(f"wrote {plot_recording(args.bag, args.plot)}")
+        print(f"wrote {plot_recording(args.bag, plot)}")
     return 0

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from .common import writable_dir
+
 
 def add_parser(sub) -> None:
     p = sub.add_parser("figures", help="regenerate the paper's simulated figures as PNG")
@@ -14,7 +16,7 @@ def add_parser(sub) -> None:
 def main(args: argparse.Namespace) -> int:
     from ..plots.paper import make_all
 
-    paths, table = make_all(args.out)
+    paths, table = make_all(writable_dir(args.out))
     for p in paths:
         print(f"  wrote {p}")
     print("BPFO harmonic amplitudes at 640 Hz sampling (m/s^2), 1X..4X:")

@@ -4,17 +4,22 @@ from __future__ import annotations
 
 import argparse
 
+from .common import new_file
+
 
 def add_parser(sub) -> None:
     p = sub.add_parser("plot", help="waveform, spectrum and envelope spectrum of a bag or "
                                     "a simulate .npz")
     p.add_argument("recording", help="bag directory or .npz")
-    p.add_argument("--out", required=True, help="PNG file to write")
+    p.add_argument("--out", required=True, help="PNG file to write (never overwritten "
+                                                 "without --force)")
+    p.add_argument("--force", action="store_true", help="overwrite --out if it exists")
     p.set_defaults(func=main)
 
 
 def main(args: argparse.Namespace) -> int:
     from ..plots.recording import plot_recording
 
-    print(f"wrote {plot_recording(args.recording, args.out)}")
+    out = new_file(args.out, args.force)
+    print(f"wrote {plot_recording(args.recording, out)}")
     return 0

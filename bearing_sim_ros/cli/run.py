@@ -14,7 +14,7 @@ import numpy as np
 
 from ..config.files import parse_assignment
 from ..errors import BearingSimError, WriteError
-from .common import add_scenario_options, scenario_of
+from .common import add_scenario_options, positive_seconds, scenario_of
 
 
 def add_parser(sub) -> None:
@@ -34,6 +34,7 @@ def main(args: argparse.Namespace) -> int:
     from ..procstat import cpu_seconds
 
     scenario = scenario_of(args)  # bad input stops us here
+    positive_seconds(args.duration)
     model, name = scenario.model, scenario.node.scenario
     out = Path(args.out) if args.out else default_bag_path(name)
     if out.exists():

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import BearingSimError
-from .common import add_scenario_options, positive_seconds, scenario_of
+from .common import add_scenario_options, new_file, positive_seconds, scenario_of
 
 #: simulated seconds per call of the simulator
 CHUNK = 0.05
@@ -32,14 +32,16 @@ def main(args: argparse.Namespace) -> int:
     params = scenario_of(args).model
     positive_seconds(args.duration)
     out = Path(args.out)
+    if out.is_dir():
+        raise BearingSimError(f"--out {out} is a directory; give a file name (.npz)")
     if out.suffix != ".npz":
         out = out.with_suffix(out.suffix + ".npz")
-    if out.exists() and not args.force:
-        raise BearingSimError(f"{out} exists; choose another --out or pass --force")
-    if not out.parent.exists():
-        raise BearingSimError(f"directory {out.parent} does not exist")
-    sim = Simulator(params)
+    new_file(out, args.force)
     n_total = int(round(args.duration / params.dt))
+    if n_total < 1:
+        raise BearingSimError(f"--duration {args.duration:g} s is shorter than one time step "
+                              f"(dt = {params.dt:g} s)")
+    sim = Simulator(params)
     chunk_steps = max(1, int(round(CHUNK / params.dt)))
     chunks, t0 = [], time.perf_counter()
     done = 0

@@ -18,6 +18,8 @@ from ..stream.contract import NODE_NAME
 def flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
     out: dict[str, Any] = {}
     for key, value in tree.items():
+        if not isinstance(key, str):
+            raise ConfigFileError(f"parameter name {prefix}{key!r} is not a string")
         name = f"{prefix}{key}"
         if isinstance(value, Mapping):
             out.update(flatten(value, name + "."))
@@ -30,9 +32,12 @@ def read_parameter_file(path: str | Path, node: str = NODE_NAME) -> dict[str, An
     """Parameters for ``node`` from one file; ``/**`` wildcard sections apply too."""
     p = Path(path)
     try:
-        doc = yaml.safe_load(p.read_text())
+        doc = yaml.safe_load(p.read_bytes().decode("utf-8"))
     except OSError as e:
         raise ConfigFileError(f"cannot read parameter file {p}: {e.strerror}") from None
+    except UnicodeDecodeError:
+        raise ConfigFileError(f"parameter file {p} is not text (UTF-8): a YAML file of the "
+                              f"ROS layout '{node}: ros__parameters: ...' is expected") from None
     except yaml.YAMLError as e:
         raise ConfigFileError(f"parameter file {p} is not valid YAML: {e}") from None
     if not isinstance(doc, Mapping):
@@ -45,7 +50,11 @@ def read_parameter_file(path: str | Path, node: str = NODE_NAME) -> dict[str, An
             continue
         if not isinstance(section, Mapping) or "ros__parameters" not in section:
             raise ConfigFileError(f"parameter file {p}: section '{key}' has no ros__parameters")
-        out.update(flatten(section["ros__parameters"] or {}))
+        params = section["ros__parameters"] or {}
+        if not isinstance(params, Mapping):
+            raise ConfigFileError(f"parameter file {p}: '{key}: ros__parameters' holds "
+                                  f"{type(params).__name__} {params!r}, not name: value pairs")
+        out.update(flatten(params))
         found = True
     if not found:
         raise ConfigFileError(f"parameter file {p} has no section for node '{node}' "

@@ -8,13 +8,23 @@ nodes declare their ROS parameters from these classes and validate with them.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 from .. import specs
 from ..bag.options import COMPRESSIONS, BagOptions
+from ..errors import ParameterError
 from ..specs import param as _p
 
 _BAG = BagOptions()
+_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")
+
+
+def check_scenario_name(value: str) -> None:
+    """A scenario names the default bag directory: a plain name, no path."""
+    if not _NAME.fullmatch(value) or value in (".", ".."):
+        raise ParameterError("scenario", value, "a plain name of letters, digits, '_', '-' and "
+                             "'.' (it names the default bag directory bags/<scenario>_<time>)")
 
 
 @dataclass(frozen=True)
@@ -38,6 +48,7 @@ class NodeSettings:
 
     def __post_init__(self) -> None:
         specs.validate_ranges(self)
+        check_scenario_name(self.scenario)
 
 
 #: NodeSettings and DAQ names that cannot change while the node runs (reason in the rejection)
@@ -66,11 +77,15 @@ class RecorderSettings:
                                "MiB; 0: no split", "MiB", 0.0, 1e7)
     split_duration: float = _p(_BAG.split_duration, "Start a new file after this many "
                                "seconds; 0: no split", "s", 0.0, 1e7)
+    flush_interval: float = _p(_BAG.flush_interval, "Write the chunk in progress (and fsync it) "
+                               "after this much time: what a kill -9 or a power cut can lose",
+                               "s", 0.05, 3600.0)
     discovery_period: float = _p(0.5, "How often new topics are looked for", "s", 0.01, 60.0)
     scenario: str = _p("default", "Scenario name (bag name and custom_data)", "")
 
     def __post_init__(self) -> None:
         specs.validate_ranges(self)
+        check_scenario_name(self.scenario)
 
 
 @dataclass(frozen=True)

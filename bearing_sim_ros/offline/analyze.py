@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..errors import StreamError
+from ..errors import ParameterError, StreamError
 from ..monitor.analysis import BlockAnalyzer, Report
 from ..monitor.configure import analyzer_for
 from .readback import BLOCK, INFO, iter_stream
@@ -18,6 +18,10 @@ def analyze_bag(bag: str | Path, window: float | None = None,
     for kind, stamp, payload in iter_stream(bag):
         if kind == INFO and not info:
             info = payload
+            if band is not None and band[1] > info["sample_rate_hz"] / 2:
+                raise ParameterError("--band", f"{band[0]:g} {band[1]:g}",
+                                     f"a band below the Nyquist frequency "
+                                     f"{info['sample_rate_hz'] / 2:g} Hz of this bag")
             analyzer = analyzer_for(info, window=window or 1.0, band=band)
         elif kind != INFO:
             pending.append((kind, stamp, payload))
@@ -30,6 +34,9 @@ def analyze_bag(bag: str | Path, window: float | None = None,
             pending = []
     if analyzer is None:
         raise StreamError(f"{bag} has no /bearing_sim/stream_info: not a bearing_sim bag")
+    if not analyzer.samples()[0].size:
+        raise StreamError(f"{bag} holds no samples (a stream_info but no /bearing_sim/accel "
+                          "block): nothing to analyse")
     return analyzer.report(), analyzer, info
 
 

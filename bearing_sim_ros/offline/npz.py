@@ -6,12 +6,14 @@ One place for the format (README, "Offline simulation"): :func:`write_npz` write
 
 from __future__ import annotations
 
+import errno
 import json
+import os
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import BearingSimError, StreamError
+from ..errors import StreamError, WriteError
 from ..physics.derived import DerivedConstants
 from ..physics.output import Chunk
 from ..physics.parameters import ModelParameters, from_flat
@@ -33,11 +35,20 @@ def write_npz(path: Path, chunk: Chunk, params: ModelParameters,
     arrays.update({key: getattr(chunk.impacts, attr) for key, attr in IMPACT_KEYS})
     arrays.update(params=np.array(json.dumps(params.to_flat(), sort_keys=True)),
                   bpfo=np.array(derived.kin.bpfo), dt=np.array(params.dt))
+    # written beside it and renamed: a failure (a full disk) leaves no partial file, and an
+    # existing file replaced with --force stays whole until the new one is complete
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
-        with open(path, "wb") as fh:
+        with open(tmp, "wb") as fh:
             np.savez(fh, **arrays)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
     except OSError as e:
-        raise BearingSimError(f"cannot write {path}: {e.strerror}") from None
+        tmp.unlink(missing_ok=True)
+        what = "the disk is full" if e.errno == errno.ENOSPC else e.strerror
+        raise WriteError(f"cannot write {path}: {what}; nothing was written"
+                         + (" (the existing file is unchanged)" if path.exists() else "")) from None
 
 
 def read_npz(path: Path) -> tuple[dict[str, np.ndarray], ModelParameters]:

@@ -14,6 +14,7 @@ from rclpy.node import Node
 
 from .. import specs
 from ..config.scenario import Scenario, all_entries, scenario_from_flat
+from ..errors import UnknownParameterError
 from ..specs import ParameterEntry
 
 
@@ -52,10 +53,22 @@ def current_values(node: Node, names: Iterable[str]) -> dict[str, Any]:
     return {n: node.get_parameter(n).value for n in names}
 
 
+def refuse_unknown_overrides(node: Node, declared: Iterable[str]) -> None:
+    """An override (``-p name:=value`` or a parameter file) that names no declared parameter
+    is refused with the closest valid name: rclpy would ignore it and run on the default.
+    ``use_sim_time`` and rclpy's QoS overrides are rclpy's own."""
+    known = set(declared) | {"use_sim_time"}
+    # rclpy keeps the overrides it parsed for this node in this attribute (no public getter)
+    for name in getattr(node, "_parameter_overrides", {}):
+        if name not in known and not name.startswith("qos_overrides."):
+            raise UnknownParameterError(name, sorted(known))
+
+
 def declare_scenario(node: Node) -> Scenario:
     """Declare every model, DAQ and node parameter of bearing_sim; the validated values."""
     entries = [e for _, e in all_entries()]
     declare_entries(node, entries)
+    refuse_unknown_overrides(node, [e.name for e in entries])
     return scenario_from_flat(current_values(node, [e.name for e in entries]))
 
 
@@ -63,4 +76,5 @@ def declare_settings(node: Node, cls: type) -> Any:
     """Declare the fields of a settings dataclass (config/settings.py); the validated values."""
     entries = specs.parameter_specs(cls)
     declare_entries(node, entries)
+    refuse_unknown_overrides(node, [e.name for e in entries])
     return specs.from_flat(current_values(node, [e.name for e in entries]), cls)

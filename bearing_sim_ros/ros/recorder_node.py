@@ -59,6 +59,7 @@ class RecorderNode(Node):
         options = BagOptions(compression=p.compression, chunk_size=p.chunk_size_kib * 1024,
                              split_size=int(p.split_size_mib * 1024 * 1024),
                              split_duration=p.split_duration,
+                             flush_interval=p.flush_interval,
                              custom_data={"scenario": p.scenario,
                                           "recorder": "bearing_sim_recorder"})
         self.writer = BagWriter(out, options)

@@ -16,12 +16,24 @@ from rclpy.node import Node
 from ..errors import EXIT_BAD_INPUT, BearingSimError
 
 
+def _rcl_message(e: Exception) -> str:
+    text = str(e).split(", at /")[0]  # rcl appends the C source locations
+    return text.replace("failed to initialize rcl: ", "") + (
+        " (a parameter file must be YAML of the ROS layout '<node>: ros__parameters: ...')"
+        if "params file" in text else "")
+
+
 def run(prog: str, factory: Callable[[], Node], args: list[str] | None,
         done: Callable[[Node], bool] = lambda n: False,
         close: Callable[[Node], int] = lambda n: 0) -> int:
     """Create the node (a bad parameter: message on stderr, its exit status), spin it until
     SIGINT/SIGTERM or ``done(node)``, then ``close(node)`` gives the exit status."""
-    rclpy.init(args=args)
+    try:
+        rclpy.init(args=args)
+    except Exception as e:  # noqa: BLE001 - rclpy raises its C layer's RCLError here
+        # a malformed --params-file or argument: rcl says which, not where in our terms
+        print(f"{prog}: error: {_rcl_message(e)}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     try:
         node = factory()
     except BearingSimError as e:

@@ -1,7 +1,6 @@
 """Bags: round trips through two independent readers (mcap and rosbags), rosbag2
 conventions, crash recovery, refusals and write errors."""
 
-import errno
 import json
 import signal
 import subprocess
@@ -150,9 +149,11 @@ def test_rosbag2_conventions(tmp_path):
         for ch in summary.channels.values():
             qos = yaml.safe_load(ch.metadata["offered_qos_profiles"])
             assert qos[0]["history"] == "keep_last"
-        recs = list(r.iter_metadata())
-        assert recs[0].name == "rosbag2"
-        inner = yaml.safe_load(recs[0].metadata["serialized_metadata"])
+        recs = {rec.name: rec for rec in r.iter_metadata()}
+        # rosbag2's record at the end; ours at the start (custom data of a file cut short)
+        assert set(recs) == {"rosbag2", "bearing_sim_ros"}
+        assert recs["bearing_sim_ros"].metadata["scenario"] == "default"
+        inner = yaml.safe_load(recs["rosbag2"].metadata["serialized_metadata"])
         assert inner["storage_identifier"] == "mcap"
         assert summary.chunk_indexes and summary.chunk_indexes[0].compression == "zstd"
 
@@ -184,25 +185,8 @@ def test_bad_options(kw, match):
         BagOptions(**kw)
 
 
-def test_full_disk_is_a_clear_error_and_keeps_the_data(tmp_path, monkeypatch):
-    real_open = open
-    budget = {"left": 3_000_000}
-
-    class Filling:
-        def __init__(self, fh):
-            self.fh = fh
-
-        def write(self, b):
-            if budget["left"] - len(b) < 0:
-                raise OSError(errno.ENOSPC, "No space left on device")
-            budget["left"] -= len(b)
-            return self.fh.write(b)
-
-        def __getattr__(self, name):
-            return getattr(self.fh, name)
-
-    monkeypatch.setattr(bag_module, "open", lambda p, m: Filling(real_open(p, m)),
-                        raising=False)
+def test_full_disk_is_a_clear_error_and_keeps_the_data(tmp_path, monkeypatch, full_disk):
+    full_disk(bag_module, 3_000_000)
     out = tmp_path / "full"
     with pytest.raises(BagError, match="disk is full.*bag reindex"):
         generate(out, scenario(daq_rate=2e6), 2.0,

@@ -151,19 +151,32 @@ def test_bad_and_good_runtime_parameters(tmp_path):
     assert np.max(np.abs(np.diff(stamps) - step)) <= 1
 
 
+BAD_FILES = {"typo.yaml": "bearing_sim:\n  ros__parameters:\n    defect:\n      lenght: 0.001\n",
+             "broken.yaml": "bearing_sim:\n  ros__parameters:\n    radial_load: [1, {a: 2}\n"}
+
+
 @pytest.mark.parametrize("args,message", [
     (("-p", "radial_load:=-1.0"), "radial_load"),
     (("-p", "defect.depth:=0.00001"), "critical depth"),
     (("-p", "daq_rate:=100.0"), "daq_rate"),
     (("-p", "contact.calibration:=magic"), "contact.calibration"),
+    # names the node does not declare: refused with the closest valid one
+    (("-p", "radial_lod:=500.0"), "did you mean radial_load"),
+    (("--params-file", "{tmp}/typo.yaml"), "did you mean defect.length"),
+    # a parameter file rcl cannot parse
+    (("--params-file", "{tmp}/broken.yaml"), "parse params file"),
+    (("--params-file", "{tmp}/missing.yaml"), "parse params file"),
 ])
-def test_bad_startup_parameters_exit_2(args, message):
+def test_bad_startup_parameters_exit_2(tmp_path, args, message):
+    for name, text in BAD_FILES.items():
+        (tmp_path / name).write_text(text)
+    args = [a.replace("{tmp}", str(tmp_path)) for a in args]
     # the one exit rule (errors.py): bad input is status 2, for the nodes as for the CLI
     node = start_node(*args)
     _, err = node.communicate(timeout=60)
     code = node.returncode
     assert code == 2
-    assert message in err
+    assert message in err and "Traceback" not in err
 
 
 def test_sigterm_and_sigint_stop_cleanly():
