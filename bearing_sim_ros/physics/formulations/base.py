@@ -1,8 +1,10 @@
 """What a formulation is: one set of equations of motion with its load path and force law.
 
 A formulation is one module of this package: a :class:`Formulation` record (name, the
-integer code the compiled dispatch in ``kernels/equations.py`` uses, what it supports) and
-its compiled equations. It is chosen with the ``formulation`` parameter.
+integer code the compiled dispatch in ``kernels/equations.py`` uses, what it supports), its
+compiled ``coefficients`` (its force law: c0, c1, c2 from Eq. 22's solution), its
+``load_path`` (the constants of the one generic form of the equations of motion), its rest
+state and stiffness matrix. It is chosen with the ``formulation`` parameter.
 """
 
 from __future__ import annotations

@@ -19,7 +19,7 @@ from . import equations
 from .quasi_static import table_coefficients
 from .rk4 import pulse, step_linear
 
-#: columns of a map-table row: M (4x4, row major), g (4), x_q, K_b, C_e, N_LZ at the step start
+#: columns of a map-table row: M (4x4, row major), g (4), c0, c1, c2, N_LZ at the step start
 MAP_COLUMNS = 24
 #: steps whose maps are interpolated together before they are applied
 MAP_BLOCK = 1024
@@ -34,7 +34,7 @@ def _unforced(r):
 def build_map(dyn, tab, w_dt, dt):
     """Fill ``tab.maps`` (n_map + 1, MAP_COLUMNS): for a step starting at cage phase
     j phi_s / n_map, the RK4 step as a linear map y_next = M y + g (M, g are the RK4 step
-    applied to the unit vectors and to zero), and x_q, K_b, C_e, N_LZ at the step start.
+    applied to the unit vectors and to zero), and c0, c1, c2, N_LZ at the step start.
     Without impact force: steps with a pulse are integrated explicitly."""
     out, n_map = tab.maps, tab.n_map
     for j in range(n_map + 1):

@@ -1,8 +1,9 @@
 """Classical RK4 of the equations of motion (kernels/equations.py).
 
-The coefficients x_q, K_b, C_e come from the quasi-static solve at the stage times
-(t, t + dt/2, t + dt), as Fig. 8's per-step algorithm does: solved directly (Eq. 22 at
-every stage, the reference path) or interpolated from the phase table. Impact force
+The formulation's coefficients c0, c1, c2 (x_q, K_b, C_e in the physical ones) come from the
+quasi-static solve at the stage times (t, t + dt/2, t + dt), as Fig. 8's per-step algorithm
+does: solved directly (Eq. 22 at every stage, the reference path) or interpolated from the
+phase table. Impact force
 pulses are half sines evaluated at the stage times.
 """
 
