@@ -8,3 +8,13 @@ ros/ (the only rclpy user); cli/ (the bearing-sim command).
 from ._numba_cache import configure as _configure_numba_cache
 
 _configure_numba_cache()
+
+#: the Python API's entry points, loaded on first use
+__all__ = ["iter_blocks", "load_bag"]
+
+
+def __getattr__(name: str):
+    if name in __all__:
+        from .offline import load
+        return getattr(load, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

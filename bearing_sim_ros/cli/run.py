@@ -88,6 +88,9 @@ def main(args: argparse.Namespace) -> int:
     print(f"DAQ {s.rate:g} Hz: recorded {s.span:.2f} s, {int(s.widths.sum()):,} samples in "
           f"{len(s.widths)} blocks, {s.gaps} gaps; {len(s.impact_stamps)} impacts"
           + (f" (F_imp {s.impact_force.mean():.0f} N)" if len(s.impact_force) else ""))
+    print(f"  ({args.duration:g} s were asked: the node's CPU is measured over them; the bag "
+          f"also holds the {s.span - args.duration:.2f} s the recorder ran before and after, "
+          "from the node's first sample to the stop)")
     print(f"node: {cpu_share * 100:.0f} % of one core, i.e. {1 / max(cpu_share, 1e-9):.1f}x "
           "faster than real time; housing acceleration rms "
           f"{np.std(s.housing):.3g} m/s^2, peak {np.max(np.abs(s.housing)):.3g} m/s^2")
