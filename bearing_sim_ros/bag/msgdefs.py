@@ -76,3 +76,25 @@ def full_definition(type_name: str) -> str:
         return out
 
     return rec(type_name, 50)
+
+
+@lru_cache(maxsize=None)
+def type_hash(type_name: str) -> str:
+    """The RIHS01 type description hash of ``type_name`` (``RIHS01_<sha256>``), from the
+    ament index's ``share/<pkg>/msg/<Type>.json`` as rosidl generates it; "" if absent."""
+    import json
+
+    m = _TYPENAME.match(type_name)
+    if not m:
+        raise DefinitionNotFound(f"type name '{type_name}' is not pkg/msg/Type")
+    package, sub, typ = m.group(1), m.group(2) or "msg", m.group(3)
+    try:
+        path = _share_dir(package) / sub / f"{typ}.json"
+        doc = json.loads(path.read_text())
+    except (DefinitionNotFound, OSError, ValueError):
+        return ""
+    full = f"{package}/{sub}/{typ}"
+    for entry in doc.get("type_hashes", []):
+        if entry.get("type_name") == full:
+            return str(entry.get("hash_string", ""))
+    return ""

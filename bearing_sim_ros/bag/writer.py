@@ -75,6 +75,7 @@ class BagWriter:
         self._channels: dict[str, int] = {}
         self._closed = False
         self._failed: WriteError | None = None
+        self._latched: dict[str, tuple[bytes, int, int, int]] = {}
         self._flushed_at: int | None = None   # log time (ns) of the last flush
         self._safe_until: int | None = None   # log time up to which messages are on disk
         self._open_file()
@@ -97,6 +98,12 @@ class BagWriter:
         self._schemas, self._channels = {}, {}
         for stats in self._topics.values():
             self._register(stats.info)
+        # a latched (transient local) topic's last message starts every further file, so a
+        # split file opened alone has it (the bearing stream's sample rate, for one)
+        for topic, (data, log_time, publish_time, seq) in self._latched.items():
+            self._guard(lambda: self._writer.add_message(self._channels[topic], log_time, data,
+                                                         publish_time, seq))
+            self._count(topic, log_time)
 
     def _finish_file(self) -> None:
         if self._writer is None:
@@ -173,10 +180,15 @@ class BagWriter:
         if topic not in self._topics:
             raise BagError(f"topic {topic} was not added")
         self._maybe_split(log_time)
-        f = self._files[-1]
         self._guard(lambda: self._writer.add_message(self._channels[topic], log_time, data,
                                                      publish_time, sequence))
         self._maybe_flush(log_time)
+        self._count(topic, log_time)
+        if any(q.durability == "transient_local" for q in self._topics[topic].info.qos):
+            self._latched[topic] = (data, log_time, publish_time, sequence)
+
+    def _count(self, topic: str, log_time: int) -> None:
+        f = self._files[-1]
         f.count += 1
         f.start = log_time if f.start is None else min(f.start, log_time)
         f.end = log_time if f.end is None else max(f.end, log_time)

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Callable
 
 from ..bag import cdr
+from ..bag.msgdefs import type_hash
 from ..bag.options import BagOptions
 from ..bag.pointfields import point_fields
 from ..bag.writer import BagWriter, TopicInfo
@@ -40,7 +41,7 @@ def topics(accel_depth: int) -> list[TopicInfo]:
     out = []
     for spec in contract.RECORDED:
         qos = spec.qos if spec is not contract.ACCEL else spec.qos.with_depth(accel_depth)
-        out.append(TopicInfo(spec.absolute(), spec.type, (qos,)))
+        out.append(TopicInfo(spec.absolute(), spec.type, (qos,), type_hash(spec.type)))
     return out
 
 

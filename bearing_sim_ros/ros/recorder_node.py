@@ -36,9 +36,14 @@ def message_class(type_name: str):
     return getattr(importlib.import_module(f"{pkg}.{sub}"), name)
 
 
+_HISTORY = {HistoryPolicy.KEEP_ALL: "keep_all", HistoryPolicy.KEEP_LAST: "keep_last",
+            HistoryPolicy.SYSTEM_DEFAULT: "system_default"}
+
+
 def _qos_of(profile) -> Qos:
-    return Qos("keep_all" if profile.history == HistoryPolicy.KEEP_ALL else "keep_last",
-               int(profile.depth),
+    """The offered QoS as rosbag2 writes it: a publisher's endpoint does not tell its history
+    (DDS does not carry it), so that is 'unknown' with depth 0, as in `ros2 bag record`."""
+    return Qos(_HISTORY.get(profile.history, "unknown"), int(profile.depth),
                "best_effort" if profile.reliability == ReliabilityPolicy.BEST_EFFORT
                else "reliable",
                "transient_local" if profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
@@ -63,6 +68,7 @@ class RecorderNode(Node):
                              custom_data={"scenario": p.scenario,
                                           "recorder": "bearing_sim_recorder"})
         self.writer = BagWriter(out, options)
+        self._sim_time = bool(self.get_parameter("use_sim_time").value)
         self.failed: str | None = None
         self.count = 0
         self._subs: dict[str, Any] = {}
@@ -103,7 +109,8 @@ class RecorderNode(Node):
                              else DurabilityPolicy.VOLATILE)
             try:
                 cls = message_class(type_name)
-                self.writer.add_topic(TopicInfo(name, type_name, offered))
+                self.writer.add_topic(TopicInfo(name, type_name, offered,
+                                                str(infos[0].topic_type_hash)))
             except (BearingSimError, ImportError, AttributeError, ValueError) as e:
                 self.get_logger().error(f"cannot record {name} ({type_name}): {e}")
                 self._subs[name] = None
@@ -116,7 +123,11 @@ class RecorderNode(Node):
     def _on_message(self, topic: str, data: bytes, info: Any) -> None:
         if self.failed:
             return
-        recv = self.get_clock().now().nanoseconds
+        # log_time: when the middleware received it (rosbag2 does the same), on the system
+        # clock; on simulated time the node's clock
+        recv = (int(info.get("received_timestamp", 0))
+                if isinstance(info, dict) and not self._sim_time else 0)
+        recv = recv or self.get_clock().now().nanoseconds
         sent = int(info.get("source_timestamp", recv)) if isinstance(info, dict) else recv
         try:
             self.writer.write(topic, data, recv, sent, self.count)

@@ -13,6 +13,7 @@ import pytest
 import yaml
 from mcap.reader import make_reader
 
+from bearing_sim_ros.bag import cdr
 from bearing_sim_ros.bag import writer as bag_module
 from bearing_sim_ros.bag.options import BagOptions
 from bearing_sim_ros.bag.pointfields import table_dtype
@@ -226,3 +227,29 @@ def test_topic_type_conflict(tmp_path):
     with pytest.raises(BagError, match="already has type"):
         w.add_topic(TopicInfo("/x", "sensor_msgs/msg/PointCloud2"))
     w.close()
+
+
+def test_type_hashes_and_stream_info_in_every_split_file(tmp_path):
+    # rosbag2 to the letter: RIHS01 type hashes from the ament index (the channel metadata
+    # and metadata.yaml), and the latched stream_info at the start of every split file, so a
+    # file opened alone has the sample rate
+    from bearing_sim_ros.bag.msgdefs import type_hash
+
+    out = tmp_path / "split"
+    generate(out, scenario(daq_rate=51200.0), 1.0,
+             options=BagOptions(split_duration=0.3, chunk_size=64 * 1024))
+    meta = yaml.safe_load((out / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    h = type_hash("sensor_msgs/msg/PointCloud2")
+    assert h.startswith("RIHS01_") and len(h) == 7 + 64
+    for t in meta["topics_with_message_count"]:
+        assert t["topic_metadata"]["type_description_hash"] == type_hash(
+            t["topic_metadata"]["type"])
+    assert len(meta["relative_file_paths"]) >= 3
+    for name in meta["relative_file_paths"]:
+        with open(out / name, "rb") as fh:
+            r = make_reader(fh)
+            assert {c.metadata["topic_type_hash"] for c in r.get_summary().channels.values()} \
+                == {h, type_hash("std_msgs/msg/String")}
+            infos = [m for _, c, m in r.iter_messages(topics=[INFO])]
+        assert len(infos) == 1 and json.loads(cdr.decode_string(infos[0].data))[
+            "sample_rate_hz"] == 51200.0

@@ -66,6 +66,14 @@ def test_live_recording_at_2mhz_is_continuous(tmp_path):
     # log time is the receive time, publish time the sender's, which comes first
     assert all(log >= pub for log, pub, _ in blocks)
     assert len(got[IMPACTS]) > 64 and INFO in got and "/diagnostics" in got
+    # rosbag2 to the letter: the publisher's type hash, its QoS as offered (DDS does not
+    # carry the history: 'unknown', depth 0, as `ros2 bag record` writes it)
+    from bearing_sim_ros.bag.msgdefs import type_hash
+
+    for t in meta["topics_with_message_count"]:
+        tm = t["topic_metadata"]
+        assert tm["type_description_hash"] == type_hash(tm["type"]) != ""
+        assert tm["offered_qos_profiles"][0]["history"] == "unknown"
 
 
 def test_live_and_offline_paths_give_identical_payloads(tmp_path):
