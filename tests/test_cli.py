@@ -101,3 +101,36 @@ def test_bag_reindex_cli(tmp_path, capsys):
     assert (out / "metadata.yaml").is_file()
     assert "/bearing_sim/accel" in capsys.readouterr().out
     assert main(["bag", "reindex", str(tmp_path)]) == 2
+
+
+class _Tty:
+    """A stderr that says it is a terminal."""
+
+    def __init__(self):
+        import io
+        self.buf = io.StringIO()
+
+    def isatty(self):
+        return True
+
+    def write(self, s):
+        return self.buf.write(s)
+
+    def flush(self):
+        pass
+
+
+@pytest.mark.parametrize("quiet", [False, True])
+def test_progress_bar_on_a_terminal_only(tmp_path, monkeypatch, capsys, quiet):
+    import sys
+
+    tty = _Tty()
+    monkeypatch.setattr(sys, "stderr", tty)
+    argv = ["record", "--duration", "0.3", "--out", str(tmp_path / "b")] + (
+        ["--quiet"] if quiet else [])
+    assert main(argv) == 0
+    assert ("recording" in tty.buf.getvalue()) is not quiet
+    monkeypatch.undo()
+    # piped (not a terminal): no bar whatever the option
+    assert main(["analyze", str(tmp_path / "b")]) == 0
+    assert "reading" not in capsys.readouterr().err

@@ -7,6 +7,7 @@ import math
 
 from ..errors import BearingSimError
 from .common import new_file, positive_seconds
+from .progress import add_quiet_option, fraction_bar
 
 
 def add_parser(sub) -> None:
@@ -19,6 +20,7 @@ def add_parser(sub) -> None:
                    help="envelope band in Hz (default: chosen by spectral kurtosis)")
     p.add_argument("--plot", metavar="FILE.png", help="also draw the recording (never "
                                                       "overwritten)")
+    add_quiet_option(p)
     p.set_defaults(func=main)
 
 
@@ -31,7 +33,9 @@ def main(args: argparse.Namespace) -> int:
     if band and not (0 < band[0] < band[1] and all(math.isfinite(b) for b in band)):
         raise BearingSimError(f"--band {band[0]:g} {band[1]:g} is invalid: valid is "
                               "0 < LOW < HIGH (Hz), at most half the sample rate")
-    report, analyzer, _ = analyze_bag(args.bag, window=args.window, band=band)
+    with fraction_bar("reading", args.quiet) as show:
+        report, analyzer, _ = analyze_bag(args.bag, window=args.window, band=band,
+                                          progress=show)
     print(format_report(report, analyzer))
     if plot:
         from ..plots.recording import plot_recording

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from .common import new_file
+from .progress import add_quiet_option, fraction_bar
 
 
 def add_parser(sub) -> None:
@@ -14,6 +15,7 @@ def add_parser(sub) -> None:
     p.add_argument("--out", required=True, help="PNG file to write (never overwritten "
                                                  "without --force)")
     p.add_argument("--force", action="store_true", help="overwrite --out if it exists")
+    add_quiet_option(p)
     p.set_defaults(func=main)
 
 
@@ -21,5 +23,7 @@ def main(args: argparse.Namespace) -> int:
     from ..plots.recording import plot_recording
 
     out = new_file(args.out, args.force)
-    print(f"wrote {plot_recording(args.recording, out)}")
+    with fraction_bar("reading", args.quiet) as show:
+        path = plot_recording(args.recording, out, progress=show)
+    print(f"wrote {path}")
     return 0

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 from .common import (
@@ -13,6 +12,7 @@ from .common import (
     positive_seconds,
     scenario_of,
 )
+from .progress import add_quiet_option, fraction_bar
 
 
 def add_parser(sub) -> None:
@@ -22,20 +22,21 @@ def add_parser(sub) -> None:
     p.add_argument("--out", help="bag directory (default bags/<scenario>_<timestamp>); "
                                  "never overwritten")
     add_bag_options(p)
+    add_quiet_option(p)
     p.set_defaults(func=main)
 
 
 def main(args: argparse.Namespace) -> int:
     from ..offline.paths import default_bag_path
-    from ..offline.record import generate, progress_bar
+    from ..offline.record import generate
 
     scenario = scenario_of(args)
     positive_seconds(args.duration)
     name = scenario.node.scenario
     out = Path(args.out) if args.out else default_bag_path(name)
     options = bag_options(args, {"scenario": name})
-    show = progress_bar() if (args.duration >= 2.0 and sys.stderr.isatty()) else None
-    r = generate(out, scenario, args.duration, options=options, progress=show)
+    with fraction_bar("recording", args.quiet) as show:
+        r = generate(out, scenario, args.duration, options=options, progress=show)
     print(f"recorded {r.simulated:g} s at {scenario.daq.daq_rate:g} Hz in {r.elapsed:.2f} s "
           f"({r.simulated / r.elapsed:.1f}x real time): {r.samples} samples in {r.blocks} "
           f"blocks, {r.impacts} impacts")

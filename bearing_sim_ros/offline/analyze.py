@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Callable
 
 from ..errors import ParameterError, StreamError
 from ..monitor.analysis import BlockAnalyzer, Report
@@ -11,11 +12,13 @@ from .readback import BLOCK, INFO, iter_stream
 
 
 def analyze_bag(bag: str | Path, window: float | None = None,
-                band: tuple[float, float] | None = None) -> tuple[Report, BlockAnalyzer, dict]:
+                band: tuple[float, float] | None = None,
+                progress: Callable[[float], None] | None = None
+                ) -> tuple[Report, BlockAnalyzer, dict]:
     """Feed a bag's blocks and impacts, in file order, to a :class:`BlockAnalyzer`."""
     analyzer, info = None, {}
     pending: list = []
-    for kind, stamp, payload in iter_stream(bag):
+    for kind, stamp, payload in iter_stream(bag, progress=progress):
         if kind == INFO and not info:
             info = payload
             if band is not None and band[1] > info["sample_rate_hz"] / 2:

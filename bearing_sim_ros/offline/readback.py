@@ -9,25 +9,35 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterator
+from typing import Callable, Iterator
 
 import numpy as np
 
 from ..bag.cdr import decode_pointcloud2, decode_string
-from ..bag.reader import iter_messages
+from ..bag.reader import bag_metadata, iter_messages
 from ..stream import contract
 
 INFO, BLOCK, IMPACT = "info", "block", "impact"
 
 
-def iter_stream(bag: str | Path, node_fqn: str = "/" + contract.NODE_NAME
+def iter_stream(bag: str | Path, node_fqn: str = "/" + contract.NODE_NAME,
+                progress: Callable[[float], None] | None = None
                 ) -> Iterator[tuple[str, int, object]]:
     """(kind, stamp ns, payload): ('info', 0, dict), ('block', stamp, rows) and
-    ('impact', stamp, rows), in file order."""
+    ('impact', stamp, rows), in file order; ``progress`` gets the fraction read."""
     names = {contract.STREAM_INFO.absolute(node_fqn): INFO,
              contract.ACCEL.absolute(node_fqn): BLOCK,
              contract.IMPACTS.absolute(node_fqn): IMPACT}
+    total = done = 0
+    if progress is not None:
+        meta = bag_metadata(bag)
+        total = sum(t.get("message_count", 0) for t in meta.get("topics_with_message_count", [])
+                    if t.get("topic_metadata", {}).get("name") in names)
     for topic, msg in iter_messages(bag, topics=list(names)):
+        if progress is not None and total:
+            done += 1
+            if done % 64 == 0 or done == total:
+                progress(done / total)
         kind = names[topic]
         if kind == INFO:
             yield INFO, 0, contract.parse_info(decode_string(msg.data))
@@ -62,11 +72,12 @@ class StreamRecord:
         return (self.stamps[-1] - self.stamps[0]) * 1e-9 + self.widths[-1] / self.rate
 
 
-def read_stream(bag: str | Path, max_samples: int = 4_000_000) -> StreamRecord:
+def read_stream(bag: str | Path, max_samples: int = 4_000_000,
+                progress: Callable[[float], None] | None = None) -> StreamRecord:
     """The sample stream of a bag (the first ``max_samples`` samples are kept)."""
     info, stamps, widths, h, n, it, imf = {}, [], [], [], [], [], []
     kept = 0
-    for kind, stamp, payload in iter_stream(bag):
+    for kind, stamp, payload in iter_stream(bag, progress=progress):
         if kind == INFO and not info:
             info = payload
         elif kind == BLOCK:

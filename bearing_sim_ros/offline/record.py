@@ -8,7 +8,6 @@ allows.
 
 from __future__ import annotations
 
-import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -90,24 +89,3 @@ def generate(out: Path, scenario: Scenario, duration: float, *,
     finally:
         writer.close()
     return GenerationResult(out, duration, time.perf_counter() - t0, samples, blocks, impacts)
-
-
-def progress_bar(stream=sys.stderr) -> Callable[[float], None]:
-    """A one-line progress bar that redraws at most every 0.2 s."""
-    state = {"last": 0.0, "t0": time.monotonic()}
-
-    def show(frac: float) -> None:
-        now = time.monotonic()
-        if frac < 1.0 and now - state["last"] < 0.2:
-            return
-        state["last"] = now
-        width = 30
-        done = int(frac * width)
-        eta = (now - state["t0"]) * (1 - frac) / frac if frac > 0 else 0.0
-        stream.write(f"\r  [{'#' * done}{'.' * (width - done)}] {frac * 100:5.1f} %  "
-                     f"eta {eta:5.1f} s")
-        if frac >= 1.0:
-            stream.write("\n")
-        stream.flush()
-
-    return show

@@ -209,13 +209,21 @@ def spectra_22_27(out: Path, seconds: float = 2.0) -> tuple[list[Path], dict]:
     return paths, table
 
 
-def make_all(out: str | Path) -> tuple[list[Path], dict]:
+def make_all(out: str | Path, progress=None) -> tuple[list[Path], dict]:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    paths = [fig10(out), *fig14_15(out)]
+    steps = [lambda: [fig10(out)], lambda: fig14_15(out)]
     for formulation, suffix in FORMULATION_SETS:
-        paths += [*fig11_13(out, formulation, suffix), *fig16_19(out, formulation, suffix)]
+        steps += [lambda f=formulation, s=suffix: fig11_13(out, f, s),
+                  lambda f=formulation, s=suffix: fig16_19(out, f, s)]
+    paths: list[Path] = []
+    for i, step in enumerate(steps):
+        paths += step()
+        if progress:
+            progress((i + 1) / (len(steps) + 1))
     spec_paths, table = spectra_22_27(out)
+    if progress:
+        progress(1.0)
     return paths + spec_paths, table
 
 

@@ -19,11 +19,11 @@ from ..physics.parameters import from_flat
 from .common import daq_signal, mark_events, mark_harmonics, plt_module, save
 
 
-def load_recording(path: str | Path) -> dict:
+def load_recording(path: str | Path, progress=None) -> dict:
     """Samples, rate, N_LZ, impacts and BPFO of a bag directory or a simulate .npz."""
     p = Path(path)
     if p.is_dir():
-        s = read_stream(p)
+        s = read_stream(p, progress=progress)
         if not s.info:
             raise BearingSimError(f"{p} has no /bearing_sim/stream_info: not a bearing_sim bag")
         params = from_flat(s.info["parameters"])
@@ -47,9 +47,9 @@ def load_recording(path: str | Path) -> dict:
     raise BearingSimError(f"{p} is neither a bag directory nor a bearing-sim simulate .npz")
 
 
-def plot_recording(path: str | Path, out: str | Path) -> Path:
+def plot_recording(path: str | Path, out: str | Path, progress=None) -> Path:
     plt = plt_module()
-    r = load_recording(path)
+    r = load_recording(path, progress)
     x, rate, bpfo = r["x"], r["rate"], r["bpfo"]
     if x.size < 64:
         raise BearingSimError(f"{path} holds too few samples to plot ({x.size})")
