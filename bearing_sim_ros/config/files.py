@@ -28,8 +28,29 @@ def flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
     return out
 
 
+#: names rclpy and rcl declare on every node (not the package's: the offline commands, which
+#: run on simulated time anyway, accept and ignore them)
+RCL_NAMES = ("use_sim_time",)
+RCL_PREFIXES = ("qos_overrides.",)
+
+
+def applies_to(key: str, node: str) -> bool:
+    """Whether a section key of a parameter file applies to ``node`` in some namespace, as rcl
+    matches it: ``/**``, ``node``, ``/node``, ``/**/node``, ``/ns/node``, ``ns/node``."""
+    if key in ("/**", "/**/" + node):
+        return True
+    parts = [p for p in str(key).split("/") if p]
+    return bool(parts) and parts[-1] == node and "*" not in "".join(parts[:-1]).replace("**", "")
+
+
+def without_rcl_names(flat: Mapping[str, Any]) -> dict[str, Any]:
+    return {k: v for k, v in flat.items()
+            if k not in RCL_NAMES and not k.startswith(RCL_PREFIXES)}
+
+
 def read_parameter_file(path: str | Path, node: str = NODE_NAME) -> dict[str, Any]:
-    """Parameters for ``node`` from one file; ``/**`` wildcard sections apply too."""
+    """Parameters for ``node`` from one file, as rcl reads it: ``/**`` wildcards and
+    namespaced node names apply too (in file order, later sections override)."""
     p = Path(path)
     try:
         doc = yaml.safe_load(p.read_bytes().decode("utf-8"))
@@ -44,9 +65,8 @@ def read_parameter_file(path: str | Path, node: str = NODE_NAME) -> dict[str, An
         raise ConfigFileError(f"parameter file {p}: expected '{node}: ros__parameters: ...'")
     out: dict[str, Any] = {}
     found = False
-    for key in ("/**", node, "/" + node):
-        section = doc.get(key)
-        if section is None:
+    for key, section in doc.items():
+        if not applies_to(str(key), node) or section is None:
             continue
         if not isinstance(section, Mapping) or "ros__parameters" not in section:
             raise ConfigFileError(f"parameter file {p}: section '{key}' has no ros__parameters")

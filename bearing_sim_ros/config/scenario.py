@@ -17,7 +17,7 @@ from ..daq.parameters import DaqParameters
 from ..errors import UnknownParameterError
 from ..physics.parameters import ModelParameters
 from ..specs import ParameterEntry
-from .files import parse_assignment, read_parameter_files
+from .files import parse_assignment, read_parameter_files, without_rcl_names
 from .settings import NodeSettings
 
 #: (dataclass, group) of every parameter of the bearing_sim node; names are unprefixed
@@ -59,4 +59,4 @@ def load_scenario(files: Iterable[str] = (), assignments: Sequence[str] = ()) ->
     for text in assignments:
         name, value = parse_assignment(text)
         flat[name] = value
-    return scenario_from_flat(flat)
+    return scenario_from_flat(without_rcl_names(flat))

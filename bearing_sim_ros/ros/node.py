@@ -35,6 +35,7 @@ from rclpy.qos import (
     ReliabilityPolicy,
     qos_profile_sensor_data,
 )
+from rclpy.qos_overriding_options import QoSOverridingOptions
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import Float64, String
@@ -81,10 +82,14 @@ class BearingSimNode(Node):
                              reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
         c = contract
-        self._pub_accel = self.create_publisher(PointCloud2, c.ACCEL.relative, qos)
+        # rclpy's QoS overriding: -p qos_overrides./bearing_sim/accel.publisher.depth:=500 ...
+        overridable = QoSOverridingOptions.with_default_policies()
+        self._pub_accel = self.create_publisher(PointCloud2, c.ACCEL.relative, qos,
+                                                qos_overriding_options=overridable)
         self._pub_impacts = self.create_publisher(
             PointCloud2, c.IMPACTS.relative,
-            QoSProfile(depth=c.IMPACTS.qos.depth, reliability=qos.reliability))
+            QoSProfile(depth=c.IMPACTS.qos.depth, reliability=qos.reliability),
+            qos_overriding_options=overridable)
         self._pub_info = self.create_publisher(String, c.STREAM_INFO.relative, latched)
         self._pub_diag = self.create_publisher(DiagnosticArray, c.DIAGNOSTICS.relative,
                                                c.DIAGNOSTICS.qos.depth)

@@ -7,27 +7,30 @@ dataclasses, so a bad value is an error naming field, value and range.
 
 from __future__ import annotations
 
-from typing import Any, Iterable
+from typing import Any, Container, Iterable
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 
 from .. import specs
 from ..config.scenario import Scenario, all_entries, scenario_from_flat
+from ..config.settings import READ_ONLY
 from ..errors import UnknownParameterError
 from ..specs import ParameterEntry
 
 
-def _descriptor(entry: ParameterEntry) -> ParameterDescriptor:
+def _descriptor(entry: ParameterEntry, read_only: bool = False) -> ParameterDescriptor:
     s = entry.spec
     text = s.description + (f" [{s.unit}]" if s.unit and s.unit != "1" else "")
     if s.choices:
         text += " (" + s.describe_range() + ")"
     if s.source:
         text += f" Default from: {s.source}."
-    # numbers accept int or float from files (coerced and checked by the dataclasses)
-    numeric = entry.type in (int, float)
-    d = ParameterDescriptor(description=text, read_only=False, dynamic_typing=numeric,
+    # integers accept a float from a file (2e4; checked by the dataclasses); a float is a
+    # float, an integer set at runtime is converted before rclpy checks the type
+    numeric = entry.type is int
+    d = ParameterDescriptor(description=text, read_only=read_only, dynamic_typing=numeric,
                             additional_constraints=s.describe_range() if (
                                 s.minimum is not None or s.choices) else "")
     if entry.type is float and s.minimum is not None:
@@ -43,10 +46,27 @@ def _default(entry: ParameterEntry) -> Any:
     return list(entry.default) if entry.type is tuple else entry.default
 
 
-def declare_entries(node: Node, entries: Iterable[ParameterEntry]) -> None:
-    """Declare each parameter with its default and descriptor."""
+def declare_entries(node: Node, entries: Iterable[ParameterEntry],
+                    read_only: Container[str] = ()) -> None:
+    """Declare each parameter with its default and descriptor (``read_only`` names cannot
+    change while the node runs); a float parameter given an integer stays a float."""
+    entries = list(entries)
+    floats = {e.name for e in entries if e.type is float}
+    # rclpy keeps the start-up overrides here (no public setter): an integer from a file or
+    # `-p` for a float parameter becomes the float it means before it is declared
+    overrides = getattr(node, "_parameter_overrides", {})
+    for name in floats & set(overrides):
+        if overrides[name].type_ == Parameter.Type.INTEGER:
+            overrides[name] = Parameter(name, Parameter.Type.DOUBLE, float(overrides[name].value))
     for e in entries:
-        node.declare_parameter(e.name, _default(e), _descriptor(e))
+        node.declare_parameter(e.name, _default(e), _descriptor(e, e.name in read_only))
+
+    def floats_stay_floats(params: list[Parameter]) -> list[Parameter]:
+        return [Parameter(p.name, Parameter.Type.DOUBLE, float(p.value))
+                if p.name in floats and p.type_ == Parameter.Type.INTEGER else p
+                for p in params]
+
+    node.add_pre_set_parameters_callback(floats_stay_floats)
 
 
 def current_values(node: Node, names: Iterable[str]) -> dict[str, Any]:
@@ -65,16 +85,20 @@ def refuse_unknown_overrides(node: Node, declared: Iterable[str]) -> None:
 
 
 def declare_scenario(node: Node) -> Scenario:
-    """Declare every model, DAQ and node parameter of bearing_sim; the validated values."""
-    entries = [e for _, e in all_entries()]
-    declare_entries(node, entries)
+    """Declare every model, DAQ and node parameter of bearing_sim; the validated values.
+    The DAQ and node settings and the names of READ_ONLY are read-only."""
+    groups = all_entries()
+    entries = [e for _, e in groups]
+    fixed = set(READ_ONLY) | {e.name for g, e in groups if g != "model"}
+    declare_entries(node, entries, fixed)
     refuse_unknown_overrides(node, [e.name for e in entries])
     return scenario_from_flat(current_values(node, [e.name for e in entries]))
 
 
 def declare_settings(node: Node, cls: type) -> Any:
-    """Declare the fields of a settings dataclass (config/settings.py); the validated values."""
+    """Declare the fields of a settings dataclass (config/settings.py), read-only (these
+    nodes take their settings at start-up); the validated values."""
     entries = specs.parameter_specs(cls)
-    declare_entries(node, entries)
+    declare_entries(node, entries, {e.name for e in entries})
     refuse_unknown_overrides(node, [e.name for e in entries])
     return specs.from_flat(current_values(node, [e.name for e in entries]), cls)

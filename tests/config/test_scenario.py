@@ -55,3 +55,17 @@ def test_loading_parameters_does_not_load_the_compiled_kernels():
             "print('numba' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_parameter_files_read_as_rcl_reads_them(tmp_path):
+    # what rcl accepts: /** wildcards, namespaced node names, use_sim_time and rclpy's QoS
+    # overrides (ignored offline)
+    f = tmp_path / "ros.yaml"
+    f.write_text("/**:\n  ros__parameters:\n    use_sim_time: true\n    radial_load: 300.0\n"
+                 "/plant/bearing_sim:\n  ros__parameters:\n    speed_rpm: 900.0\n"
+                 "/**/bearing_sim:\n  ros__parameters:\n    daq_rate: 12000.0\n"
+                 "    qos_overrides:\n      /bearing_sim/accel:\n        publisher:\n"
+                 "          reliability: best_effort\n"
+                 "other_node:\n  ros__parameters:\n    radial_load: 1.0\n")
+    s = load_scenario([str(f)])
+    assert (s.model.radial_load, s.model.speed_rpm, s.daq.daq_rate) == (300.0, 900.0, 12000.0)

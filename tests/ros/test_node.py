@@ -334,3 +334,46 @@ def test_standstill_then_a_speed_command_from_a_rig(tmp_path):
     assert np.isfinite(rec0["housing"]).all() and len(rec0["impact_t"]) == 0
     assert np.abs(rec0["housing"]).max() < 1e-6  # at rest
     assert np.isfinite(rec1["housing"]).all() and len(rec1["impact_t"]) > 10
+
+
+def test_parameters_the_ros_way():
+    # an integer for a float parameter stays a float (`ros2 param set /bearing_sim
+    # radial_load 200`); settings fixed while running are read-only in their descriptors
+    import rclpy
+    from rcl_interfaces.msg import Parameter as ParamMsg
+    from rcl_interfaces.msg import ParameterType, ParameterValue
+    from rcl_interfaces.srv import DescribeParameters, GetParameters, SetParameters
+
+    node = start_node("-p", "daq_rate:=12000.0", "-p", "radial_load:=150")
+    rclpy.init()
+    me = rclpy.create_node("test_param_types")
+    try:
+        def call(srv_type, name, req):
+            cli = me.create_client(srv_type, f"/bearing_sim/{name}")
+            assert cli.wait_for_service(timeout_sec=20.0)
+            fut = cli.call_async(req)
+            rclpy.spin_until_future_complete(me, fut, timeout_sec=10.0)
+            return fut.result()
+
+        got = call(GetParameters, "get_parameters", GetParameters.Request(names=["radial_load"]))
+        assert got.values[0].type == ParameterType.PARAMETER_DOUBLE  # -p ...:=150 (an int)
+        assert got.values[0].double_value == 150.0
+        as_int = ParameterValue(type=ParameterType.PARAMETER_INTEGER, integer_value=200)
+        res = call(SetParameters, "set_parameters", SetParameters.Request(
+            parameters=[ParamMsg(name="radial_load", value=as_int)]))
+        assert res.results[0].successful, res.results[0].reason
+        got = call(GetParameters, "get_parameters", GetParameters.Request(names=["radial_load"]))
+        assert got.values[0].type == ParameterType.PARAMETER_DOUBLE
+        assert got.values[0].double_value == 200.0
+        desc = call(DescribeParameters, "describe_parameters", DescribeParameters.Request(
+            names=["dt", "daq_rate", "chunk_period", "formulation", "radial_load"]))
+        assert [d.read_only for d in desc.descriptors] == [True, True, True, True, False]
+        res = call(SetParameters, "set_parameters", SetParameters.Request(
+            parameters=[ParamMsg(name="dt", value=ParameterValue(
+                type=ParameterType.PARAMETER_DOUBLE, double_value=1e-7))]))
+        assert not res.results[0].successful and "read-only" in res.results[0].reason
+    finally:
+        me.destroy_node()
+        rclpy.shutdown()
+        code, _, err = stop(node)
+    assert code == 0, err
