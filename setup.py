@@ -19,7 +19,8 @@ setup(
     python_requires=">=3.10",
     # Versions are pinned in requirements.txt (the one place); these are the names.
     install_requires=["numpy", "scipy", "numba", "pyyaml", "tqdm"],
-    extras_require={"recorder": ["mcap"], "figures": ["matplotlib"], "test": ["pytest"]},
+    extras_require={"recorder": ["mcap"], "figures": ["matplotlib"],
+                    "export": ["pyarrow", "soundfile", "h5py"], "test": ["pytest"]},
     zip_safe=True,
     maintainer="bearing_sim_ros developers",
     maintainer_email="bearing-sim@example.com",

@@ -9,6 +9,7 @@
     bearing-sim figures --out docs/figures   # the paper's simulated figures
     bearing-sim plot bags/NAME --out run.png  # waveform, spectrum, envelope spectrum
     bearing-sim analyze bags/NAME [--plot run.png]   # condition-monitoring indicators
+    bearing-sim export bags/NAME --format parquet --out run.parquet   # csv, wav, hdf5 too
     bearing-sim params            # every parameter with unit, range and source
     bearing-sim warmup            # compile the numba kernels into their cache
 
@@ -23,10 +24,10 @@ import sys
 from typing import Sequence
 
 from ..errors import EXIT_FAILURE, EXIT_OK, BearingSimError
-from . import analyze, bag, figures, params, plot, record, run, simulate, warmup
+from . import analyze, bag, export, figures, params, plot, record, run, simulate, warmup
 
 #: the commands, in the order of --help
-COMMANDS = (simulate, run, record, bag, figures, plot, analyze, warmup, params)
+COMMANDS = (simulate, run, record, bag, export, figures, plot, analyze, warmup, params)
 
 __all__ = ["COMMANDS", "build_parser", "main"]
 
