@@ -9,7 +9,7 @@ STAMP  := $(VENV)/.installed
 DURATION ?= 5
 SCENARIO ?= config/default.yaml
 
-.PHONY: venv run test lint bench clean clean-cache
+.PHONY: venv run test lint colcon bench clean clean-cache
 
 venv: $(STAMP)
 
@@ -26,8 +26,22 @@ run: $(STAMP)
 	mkdir -p bags
 	$(VENV)/bin/bearing-sim run --params $(SCENARIO) --duration $(DURATION)
 
-test: $(STAMP) lint
+test: $(STAMP) lint colcon
 	ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST $(PY) -m pytest -q tests
+
+# the package as a ROS user builds it: colcon build + colcon test in a temporary workspace
+# (a smoke subset of the tests there; the whole suite runs right after), and the installed
+# bearing-sim runs
+COLCON_WS ?= /tmp/bearing_sim_colcon_$(shell id -u)
+colcon: $(STAMP)
+	rm -rf $(COLCON_WS) && mkdir -p $(COLCON_WS)/src/bearing_sim_ros
+	git ls-files -z | xargs -0 cp --parents -t $(COLCON_WS)/src/bearing_sim_ros
+	cd $(COLCON_WS) && PATH=$(abspath $(VENV))/bin:$$PATH colcon build 2>&1 | tail -1
+	cd $(COLCON_WS) && PATH=$(abspath $(VENV))/bin:$$PATH colcon test \
+		--pytest-args tests/config tests/test_launch.py 2>&1 | tail -1
+	cd $(COLCON_WS) && PATH=$(abspath $(VENV))/bin:$$PATH colcon test-result --all
+	cd / && PYTHONPATH=$$(echo $(COLCON_WS)/install/bearing_sim_ros/lib/python3*/site-packages) \
+		$(COLCON_WS)/install/bearing_sim_ros/lib/bearing_sim_ros/bearing-sim params > /dev/null
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .

@@ -20,8 +20,17 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
+  <exec_depend>python3-numba</exec_depend>
+  <!-- rosdep's pip key; it pulls the mcap reader/writer the bags need -->
+  <exec_depend>mcap-ros2-support</exec_depend>
+  <!-- optional: figures and plots; export to WAV and HDF5 (Parquet's pyarrow has no rosdep
+       key: pip install pyarrow) -->
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-soundfile</exec_depend>
+  <exec_depend>python3-h5py</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-rosbags-pip</test_depend>
 
   <export>
     <build_type>ament_python</build_type>
