@@ -66,6 +66,9 @@ class BearingSimNode(Node):
                                    max_block_samples=np_.max_block_samples,
                                    origin_ns=0 if self._fast else self._now_ns())
         self.rate: Fraction = self.stream.rate
+        # on an external /clock (use_sim_time) the time is 0 until the first message: the
+        # stream starts at the first time the clock gives
+        self._clock_started = self._fast or self._now_ns() > 0
         self._chunk_steps = max(1, int(round(np_.chunk_period / self.model_params.dt)))
         self._pending: dict[str, Any] = {}
         self._paused = False
@@ -141,6 +144,13 @@ class BearingSimNode(Node):
             return
         t0 = time.perf_counter()
         st = self.stream
+        if not self._clock_started:
+            now = self._now_ns()
+            if now <= 0:
+                return
+            st.origin_ns = now  # nothing published yet: the first segment starts here
+            self._clock_started = True
+            self._publish_info()
         if self._fast:
             due = st.sim.step_index + self._chunk_steps
         else:

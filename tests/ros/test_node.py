@@ -377,3 +377,56 @@ def test_parameters_the_ros_way():
         rclpy.shutdown()
         code, _, err = stop(node)
     assert code == 0, err
+
+
+def test_following_an_external_clock(tmp_path):
+    # a co-simulation drives time through /clock: 1x, 2x, 0.5x, a stop, a jump back. The
+    # node starts at the first clock it gets, stamps every sample on it, never repeats or
+    # skips one (a clock that goes back makes it wait until the clock passes what it has
+    # published), and keeps up with the clock within a chunk or two
+    import rclpy
+    from rosgraph_msgs.msg import Clock
+
+    from bearing_sim_ros.ros.messages import ns_to_time
+
+    node = start_node("-p", "use_sim_time:=true", "-p", "daq_rate:=12000.0")
+    out = tmp_path / "clock.npz"
+    listener = subprocess.Popen([sys.executable, str(LISTENER), str(out), "7.0"], cwd=ROOT,
+                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    rclpy.init()
+    me = rclpy.create_node("test_clock_source")
+    pub = me.create_publisher(Clock, "/clock", 10)
+    t_sim, published = 100.0, []
+    try:
+        end = time.monotonic() + 10
+        while time.monotonic() < end and pub.get_subscription_count() < 1:
+            time.sleep(0.05)
+        time.sleep(1.0)
+        for speed, wall in ((1.0, 1.5), (2.0, 1.0), (0.5, 1.0), (0.0, 0.5), (-0.3, 0.0),
+                            (1.0, 2.0)):
+            if wall == 0.0:  # a jump
+                t_sim += speed
+                pub.publish(Clock(clock=ns_to_time(int(t_sim * 1e9))))
+                continue
+            until = time.monotonic() + wall
+            while time.monotonic() < until:
+                t_sim += speed * 0.01
+                pub.publish(Clock(clock=ns_to_time(int(round(t_sim * 1e9)))))
+                published.append(t_sim)
+                time.sleep(0.01)
+        listener.wait(timeout=30)
+    finally:
+        me.destroy_node()
+        rclpy.shutdown()
+        code, _, err = stop(node)
+    assert code == 0, err
+    z = np.load(out)
+    stamps, widths = z["stamps"], z["widths"]
+    assert len(stamps) > 20
+    step = np.round(widths[:-1] * 1e9 / 12000.0).astype(np.int64)
+    assert np.max(np.abs(np.diff(stamps) - step)) <= 1  # every sample once, in order
+    assert stamps[0] >= 100e9  # the stream starts on the external clock
+    last_end = (stamps[-1] + widths[-1] * 1e9 / 12000.0) * 1e-9
+    assert last_end <= max(published) + 0.01  # never ahead of the clock
+    # and up to the clock's last time, within a chunk (20 ms) and the DAQ look-ahead
+    assert last_end >= t_sim - 0.05
