@@ -76,6 +76,16 @@ def encode_pointcloud2(sec: int, nanosec: int, frame_id: str, height: int, width
     return b.bytes()
 
 
+def encode_vector3_stamped(sec: int, nanosec: int, frame_id: str, x: float, y: float,
+                           z: float) -> bytes:
+    """geometry_msgs/msg/Vector3Stamped."""
+    b = _Buffer()
+    _header(b, sec, nanosec, frame_id)
+    b.align(8)
+    b.raw(struct.pack("<ddd", x, y, z))
+    return b.bytes()
+
+
 def encode_string(text: str) -> bytes:
     """std_msgs/msg/String."""
     b = _Buffer()

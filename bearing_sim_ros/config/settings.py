@@ -44,6 +44,9 @@ class NodeSettings:
     qos_depth: int = _p(0, "History depth of the block topic; 0: enough for 2 s of blocks",
                         "", 0, 100000)
     frame_id: str = _p("bearing_housing", "frame_id of every message", "")
+    preview_rate: float = _p(0.0, "Rate of the plottable preview topics ~/preview/* "
+                             "(geometry_msgs/Vector3Stamped, for Foxglove and PlotJuggler); "
+                             "0: off", "Hz", 0.0, 5000.0)
     scenario: str = _p("default", "Scenario name, reported in /diagnostics and stream_info", "")
 
     def __post_init__(self) -> None:
@@ -57,7 +60,8 @@ READ_ONLY = {"dt": "the time step is fixed while running",
              "daq_rate": "the DAQ rate is fixed while running; restart the node",
              "chunk_period": "fixed while running", "max_block_samples": "fixed while running",
              "time_mode": "fixed while running", "reliable": "QoS is fixed while running",
-             "qos_depth": "QoS is fixed while running", "frame_id": "fixed while running"}
+             "qos_depth": "QoS is fixed while running", "frame_id": "fixed while running",
+             "preview_rate": "fixed while running"}
 
 
 @dataclass(frozen=True)

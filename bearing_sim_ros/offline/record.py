@@ -25,6 +25,7 @@ from ..stream.tables import Table, history_depth
 
 #: topics of the node with its default name, as recorded
 ACCEL, IMPACTS, INFO = (t.absolute() for t in contract.RECORDED)
+PREVIEW_TOPICS = tuple(t.absolute() for t in contract.PREVIEW)
 
 
 def encode_table(table: Table, frame_id: str) -> bytes:
@@ -35,10 +36,10 @@ def encode_table(table: Table, frame_id: str) -> bytes:
                                   rows.dtype.itemsize * rows.shape[0], rows.tobytes(), True)
 
 
-def topics(accel_depth: int) -> list[TopicInfo]:
+def topics(accel_depth: int, preview: bool = False) -> list[TopicInfo]:
     """The node's recorded topics with the QoS it offers (docs/interfaces.md)."""
     out = []
-    for spec in contract.RECORDED:
+    for spec in contract.RECORDED + (contract.PREVIEW if preview else ()):
         qos = spec.qos if spec is not contract.ACCEL else spec.qos.with_depth(accel_depth)
         out.append(TopicInfo(spec.absolute(), spec.type, (qos,), type_hash(spec.type)))
     return out
@@ -59,7 +60,8 @@ def generate(out: Path, scenario: Scenario, duration: float, *,
              progress: Callable[[float], None] | None = None) -> GenerationResult:
     """Write ``duration`` seconds of the scenario's stream into a new bag at ``out``."""
     model, daq, node = scenario.model, scenario.daq, scenario.node
-    stream = SampleStream(model, daq, max_block_samples=node.max_block_samples, origin_ns=0)
+    stream = SampleStream(model, daq, max_block_samples=node.max_block_samples, origin_ns=0,
+                          preview_rate=node.preview_rate)
     chunk_steps = max(1, int(round(node.chunk_period / model.dt)))
     opts = options or BagOptions()
     opts.custom_data.setdefault("scenario", node.scenario)
@@ -69,7 +71,8 @@ def generate(out: Path, scenario: Scenario, duration: float, *,
     samples = blocks = impacts = 0
     frame_id = node.frame_id
     try:
-        for info in topics(history_depth(stream.rate, node.chunk_period, node.max_block_samples)):
+        for info in topics(history_depth(stream.rate, node.chunk_period, node.max_block_samples),
+                           preview=node.preview_rate > 0):
             writer.add_topic(info)
         text = stream.info(frame_id, {"scenario": node.scenario, "time_mode": "fast"})
         writer.write(INFO, cdr.encode_string(text), 0, 0)
@@ -84,6 +87,15 @@ def generate(out: Path, scenario: Scenario, duration: float, *,
             for i in im:
                 writer.write(IMPACTS, encode_table(i, frame_id), i.stamp_ns, i.stamp_ns, impacts)
                 impacts += 1
+            if stream.preview is not None:
+                pv = stream.last_preview
+                for topic, tables in zip(PREVIEW_TOPICS, (pv.accel, pv.peak, pv.impacts)):
+                    for t in tables:
+                        r = t.rows[0]
+                        sec, nsec = divmod(t.stamp_ns, 1_000_000_000)
+                        writer.write(topic, cdr.encode_vector3_stamped(
+                            int(sec), int(nsec), frame_id, float(r["x"]), float(r["y"]),
+                            float(r["z"])), t.stamp_ns, t.stamp_ns)
             if progress:
                 progress(min(1.0, stream.sim.step_index / target))
     finally:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 from builtin_interfaces.msg import Time
+from geometry_msgs.msg import Vector3Stamped
 from sensor_msgs.msg import PointCloud2, PointField
 
 from ..bag.pointfields import point_fields, table_dtype
@@ -43,3 +44,12 @@ def decode_table(msg: PointCloud2) -> np.ndarray:
     dtype = table_dtype([(f.name, f.offset, f.datatype, f.count) for f in msg.fields],
                         msg.point_step)
     return np.frombuffer(bytes(msg.data), dtype=dtype, count=msg.width)
+
+
+def vector3_message(stamp_ns: int, frame_id: str, row) -> Vector3Stamped:
+    """A preview row (x, y, z; stream/preview.py) as geometry_msgs/Vector3Stamped."""
+    msg = Vector3Stamped()
+    msg.header.stamp = ns_to_time(stamp_ns)
+    msg.header.frame_id = frame_id
+    msg.vector.x, msg.vector.y, msg.vector.z = float(row["x"]), float(row["y"]), float(row["z"])
+    return msg

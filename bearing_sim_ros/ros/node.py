@@ -25,6 +25,7 @@ from fractions import Fraction
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Vector3Stamped
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -64,7 +65,8 @@ class BearingSimNode(Node):
         self._fast = np_.time_mode == "fast"
         self.stream = SampleStream(self.model_params, self.daq_params,
                                    max_block_samples=np_.max_block_samples,
-                                   origin_ns=0 if self._fast else self._now_ns())
+                                   origin_ns=0 if self._fast else self._now_ns(),
+                                   preview_rate=np_.preview_rate)
         self.rate: Fraction = self.stream.rate
         # on an external /clock (use_sim_time) the time is 0 until the first message: the
         # stream starts at the first time the clock gives
@@ -94,6 +96,8 @@ class BearingSimNode(Node):
             QoSProfile(depth=c.IMPACTS.qos.depth, reliability=qos.reliability),
             qos_overriding_options=overridable)
         self._pub_info = self.create_publisher(String, c.STREAM_INFO.relative, latched)
+        self._pub_preview = [self.create_publisher(Vector3Stamped, spec.relative, spec.qos.depth)
+                             for spec in c.PREVIEW] if np_.preview_rate > 0 else []
         self._pub_diag = self.create_publisher(DiagnosticArray, c.DIAGNOSTICS.relative,
                                                c.DIAGNOSTICS.qos.depth)
         self._pub_clock = (self.create_publisher(Clock, c.CLOCK_TOPIC.relative,
@@ -194,6 +198,11 @@ class BearingSimNode(Node):
         for i in impacts:
             self._pub_impacts.publish(messages.table_message(i.stamp_ns, frame, i.rows))
         self._stats["impacts"] += len(impacts)
+        if self._pub_preview:
+            pv = self.stream.last_preview
+            for pub, tables in zip(self._pub_preview, (pv.accel, pv.peak, pv.impacts)):
+                for t in tables:
+                    pub.publish(messages.vector3_message(t.stamp_ns, frame, t.rows[0]))
         if self._pub_clock is not None and blocks:
             end_ns = self.stream.stamp_ns(self.stream.virtual_daq.n_out)
             self._pub_clock.publish(Clock(clock=messages.ns_to_time(end_ns)))

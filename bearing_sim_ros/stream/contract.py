@@ -23,6 +23,7 @@ STRING = "std_msgs/msg/String"
 FLOAT64 = "std_msgs/msg/Float64"
 DIAGNOSTIC_ARRAY = "diagnostic_msgs/msg/DiagnosticArray"
 CLOCK = "rosgraph_msgs/msg/Clock"
+VECTOR3_STAMPED = "geometry_msgs/msg/Vector3Stamped"
 
 
 @dataclass(frozen=True)
@@ -53,6 +54,11 @@ SPEED_CMD = TopicSpec("speed_rpm_cmd", FLOAT64, Qos(depth=10))
 LOAD_CMD = TopicSpec("radial_load_cmd", FLOAT64, Qos(depth=10))
 DIAGNOSTICS = TopicSpec("/diagnostics", DIAGNOSTIC_ARRAY, Qos(depth=10))
 CLOCK_TOPIC = TopicSpec("/clock", CLOCK, Qos(depth=10))
+#: the plottable preview (stream/preview.py), published when preview_rate > 0
+PREVIEW_ACCEL = TopicSpec("preview/accel", VECTOR3_STAMPED, Qos(depth=1000))
+PREVIEW_PEAK = TopicSpec("preview/peak", VECTOR3_STAMPED, Qos(depth=1000))
+PREVIEW_IMPACTS = TopicSpec("preview/impacts", VECTOR3_STAMPED, Qos(depth=1000))
+PREVIEW = (PREVIEW_ACCEL, PREVIEW_PEAK, PREVIEW_IMPACTS)
 #: services of the node (relative names): std_srvs/SetBool pause, std_srvs/Trigger reset
 PAUSE_SERVICE, RESET_SERVICE = "~/pause", "~/reset"
 #: what a recording of the stream holds (offline bags: these three)

@@ -15,6 +15,7 @@ from ..daq.virtual_daq import VirtualDaq
 from ..physics.parameters import ModelParameters
 from ..physics.simulator import Simulator
 from . import contract
+from .preview import Preview, PreviewTables, impact_preview
 from .tables import Table, block_rows, impact_row, sample_offset_ns
 
 _NODE = NodeSettings()  # the defaults of the node's settings, one source
@@ -24,12 +25,17 @@ class SampleStream:
     """Runs the model through the DAQ and cuts the result into stamped tables."""
 
     def __init__(self, model: ModelParameters, daq: DaqParameters, *,
-                 max_block_samples: int = _NODE.max_block_samples, origin_ns: int = 0) -> None:
+                 max_block_samples: int = _NODE.max_block_samples, origin_ns: int = 0,
+                 preview_rate: float = 0.0) -> None:
         self.model_params, self.daq_params = model, daq
         self.max_block_samples = max_block_samples
         self.sim = Simulator(model, record="accel")
         self.virtual_daq = VirtualDaq(daq, model.dt)
         self.rate: Fraction = self.virtual_daq.rate
+        #: the plottable preview (stream/preview.py), None when off; the tables of the last
+        #: step are in :attr:`last_preview`
+        self.preview = Preview(self.rate, preview_rate) if preview_rate > 0 else None
+        self.last_preview = PreviewTables([], [], [])
         self.segment = 0
         self.start_segment(origin_ns)
 
@@ -40,6 +46,8 @@ class SampleStream:
     def start_segment(self, origin_ns: int) -> None:
         """From now on, the next DAQ sample is stamped ``origin_ns``."""
         self.segment += 1
+        if self.preview is not None:
+            self.preview.restart()
         self.seg_k0 = self.virtual_daq.n_out
         self.seg_step0 = self.sim.step_index
         self.seg_t_sim = self.sim.time
@@ -76,6 +84,11 @@ class SampleStream:
                          impact_row(imp.ball[i], imp.force[i], imp.x_cmax[i], imp.velocity[i],
                                     imp.duration[i]))
                    for i in range(len(imp))]
+        if self.preview is not None:
+            starts = [block.k0 + s - self.seg_k0
+                      for s in range(0, len(block), self.max_block_samples)]
+            accel, peak = self.preview.blocks(blocks, self.origin_ns, self.seg_k0, starts)
+            self.last_preview = PreviewTables(accel, peak, impact_preview(impacts))
         return blocks, impacts
 
     def info(self, frame_id: str, extra: dict) -> str:

@@ -30,3 +30,16 @@ def test_pointcloud2_matches_rclpy():
 def test_string_matches_rclpy():
     text = '{"sample_rate_hz": 51200.0}'
     assert cdr.encode_string(text) == serialize_message(String(data=text))
+
+
+def test_vector3_stamped_matches_rclpy():
+    from geometry_msgs.msg import Vector3Stamped
+
+    from bearing_sim_ros.ros.messages import vector3_message
+    from bearing_sim_ros.stream.preview import PREVIEW_DTYPE
+
+    row = np.array([(1.5, -2.25, 3.0)], dtype=PREVIEW_DTYPE)[0]
+    stamp = 1_797_182_293_384_137_110
+    ours = deserialize_message(cdr.encode_vector3_stamped(
+        stamp // 10**9, stamp % 10**9, "bearing_housing", 1.5, -2.25, 3.0), Vector3Stamped)
+    assert ours == vector3_message(stamp, "bearing_housing", row)

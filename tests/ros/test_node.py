@@ -430,3 +430,33 @@ def test_following_an_external_clock(tmp_path):
     assert last_end <= max(published) + 0.01  # never ahead of the clock
     # and up to the clock's last time, within a chunk (20 ms) and the DAQ look-ahead
     assert last_end >= t_sim - 0.05
+
+
+def test_preview_topics_for_foxglove_and_plotjuggler():
+    # preview_rate 200 Hz: one Vector3Stamped per preview sample on ~/preview/accel and
+    # ~/preview/peak, one per impact on ~/preview/impacts; none without the setting
+    import rclpy
+    from geometry_msgs.msg import Vector3Stamped
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+    node = start_node("-p", "preview_rate:=200.0", "-p", "daq_rate:=12000.0")
+    rclpy.init()
+    me = rclpy.create_node("test_preview")
+    got = {"accel": [], "peak": [], "impacts": []}
+    try:
+        qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+        for name, box in got.items():
+            me.create_subscription(Vector3Stamped, f"/bearing_sim/preview/{name}",
+                                   lambda m, box=box: box.append(m), qos)
+        end = time.monotonic() + 30
+        while time.monotonic() < end and len(got["accel"]) < 400:
+            rclpy.spin_once(me, timeout_sec=0.05)
+    finally:
+        me.destroy_node()
+        rclpy.shutdown()
+        code, _, err = stop(node)
+    assert code == 0, err
+    assert len(got["accel"]) >= 400 and len(got["peak"]) > 300 and len(got["impacts"]) > 50
+    stamps = [m.header.stamp.sec * 10**9 + m.header.stamp.nanosec for m in got["accel"]]
+    assert np.all(np.abs(np.diff(stamps) - 5_000_000) <= 1)  # 200 Hz on the sample timeline
+    assert all(m.vector.x > 50 for m in got["impacts"])  # F_imp (N)
