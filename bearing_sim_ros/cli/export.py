@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from .common import new_file
+from .progress import add_quiet_option, fraction_bar
 
 
 def add_parser(sub) -> None:
@@ -18,6 +19,7 @@ def add_parser(sub) -> None:
                                                 "--force); sidecars beside it for the impacts "
                                                 "and metadata where the format has no room")
     p.add_argument("--force", action="store_true", help="overwrite --out and its sidecars")
+    add_quiet_option(p)
     p.set_defaults(func=main)
 
 
@@ -28,7 +30,8 @@ def main(args: argparse.Namespace) -> int:
     for side in sidecars(out, args.format):
         new_file(side, args.force)
     _module(args.format)  # a missing extra is said before any work
-    data = from_source(args.source)
+    with fraction_bar("reading", args.quiet) as show:
+        data = from_source(args.source, show)
     for path in export(data, args.format, out):
         print(f"wrote {path}")
     print(f"  {len(data.t):,} samples at {data.rate:g} Hz, channels "

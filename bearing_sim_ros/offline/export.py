@@ -47,7 +47,7 @@ def from_source(source: str | Path, progress=None) -> ExportData:
     if p.is_dir():
         from .load import load_bag
 
-        rec = load_bag(p)
+        rec = load_bag(p, progress)
         if not len(rec):
             raise StreamError(f"{p} holds no samples")
         t0 = int(rec.stamps_ns[0])

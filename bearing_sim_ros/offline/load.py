@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterator
+from typing import Callable, Iterator
 
 import numpy as np
 
@@ -90,13 +90,14 @@ def iter_blocks(bag: str | Path) -> Iterator[Block]:
             yield Block(stamp, payload, _segment_of(origins, stamp))
 
 
-def load_bag(bag: str | Path) -> Recording:
-    """The whole recording of a bag in memory (every sample, every channel)."""
+def load_bag(bag: str | Path, progress: Callable[[float], None] | None = None) -> Recording:
+    """The whole recording of a bag in memory (every sample, every channel); ``progress``
+    gets the fraction read."""
     info: dict = {}
     segments: dict[int, Segment] = {}
     blocks: list[tuple[int, np.ndarray]] = []
     impacts: list[tuple[int, np.ndarray]] = []
-    for kind, stamp, payload in iter_stream(bag):
+    for kind, stamp, payload in iter_stream(bag, progress=progress):
         if kind == INFO:
             info = payload
             s = Segment(payload.get("segment", 0), payload.get("segment_origin_ns", 0),

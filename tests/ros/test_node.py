@@ -318,15 +318,16 @@ def test_standstill_then_a_speed_command_from_a_rig(tmp_path):
         rclpy.init()
         me = rclpy.create_node("test_speed_cmd")
         pub = me.create_publisher(Float64, "/bearing_sim/speed_rpm_cmd", 10)
-        end = time.monotonic() + 3.0
+        end = time.monotonic() + 20.0  # discovery can take a while on a loaded machine
         while time.monotonic() < end and pub.get_subscription_count() == 0:
             rclpy.spin_once(me, timeout_sec=0.05)
-        for rpm in (0.5, 30.0, 1500.0):
+        assert pub.get_subscription_count() > 0
+        for rpm in (0.5, 30.0, 1500.0, 1500.0, 1500.0):
             pub.publish(Float64(data=rpm))
             rclpy.spin_once(me, timeout_sec=0.3)
         me.destroy_node()
         rclpy.shutdown()
-        time.sleep(0.5)
+        time.sleep(1.0)
         rec1 = listen(tmp_path, 1.5)
     finally:
         code, _, err = stop(node)
