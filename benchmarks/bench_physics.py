@@ -175,7 +175,7 @@ def main() -> None:
     ap.add_argument("--rounds", type=int, default=5, help="alternations with --reference")
     ap.add_argument("--reference", metavar="GITREF",
                     help="also run the default path of this git revision, alternating with "
-                         "this tree in the same run (e.g. pre-restructure)")
+                         "this tree in the same run (e.g. 9432593, before the restructuring)")
     a = ap.parse_args()
     params = ModelParameters()
     cpu = platform.processor() or platform.machine()
