@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from bearing_sim_ros.monitor.analysis import amplitude_spectrum, dominant_line
 from bearing_sim_ros.physics.derived import derive
 from bearing_sim_ros.physics.modes import natural_frequencies
 from bearing_sim_ros.physics.parameters import FORMULATIONS, ModelParameters
@@ -18,11 +19,7 @@ from bearing_sim_ros.physics.simulator import Simulator
 
 
 def peak(x: np.ndarray, dt: float, lo: float, hi: float) -> float:
-    x = x - x.mean()
-    s = np.abs(np.fft.rfft(x * np.hanning(x.size)))
-    f = np.fft.rfftfreq(x.size, dt)
-    sel = (f > lo) & (f < hi)
-    return float(f[sel][np.argmax(s[sel])])
+    return dominant_line(*amplitude_spectrum(x, 1.0 / dt), hi, lo)
 
 
 def main() -> None:

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from bearing_sim_ros.errors import ParameterError
+from bearing_sim_ros.monitor.analysis import amplitude_spectrum, dominant_line
 from bearing_sim_ros.physics.derived import derive
 from bearing_sim_ros.physics.kernels import equations
 from bearing_sim_ros.physics.modes import natural_frequencies
@@ -20,11 +21,8 @@ PAPER_CAL = {"contact.calibration": "paper", "bearing.ball_mass": 0.0027}
 
 
 def spectrum_peak(x: np.ndarray, dt: float, f_lo: float, f_hi: float) -> float:
-    x = x - x.mean()
-    spec = np.abs(np.fft.rfft(x * np.hanning(x.size)))
-    f = np.fft.rfftfreq(x.size, dt)
-    sel = (f > f_lo) & (f < f_hi)
-    return float(f[sel][np.argmax(spec[sel])])
+    """Frequency of the strongest line of the Hann spectrum in (f_lo, f_hi)."""
+    return dominant_line(*amplitude_spectrum(x, 1.0 / dt), f_hi, f_lo)
 
 
 @pytest.mark.parametrize("form,channel,mode,band", [

@@ -16,9 +16,9 @@ F_imp acts between the rings (internal, as in the rig).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from .base import DIRECT, EXPLICIT, LINEAR_MAP, Formulation
+from .rig import coefficients  # noqa: F401 - the same force law: Hertz linearised about Eq. 22
 
 GROUNDED = Formulation(
     name="grounded",
@@ -27,12 +27,6 @@ GROUNDED = Formulation(
             "about Eq. 22 (docs/model.md, load paths)",
     supports=frozenset({LINEAR_MAP, EXPLICIT, DIRECT}),
 )
-
-
-@njit(cache=True)
-def coefficients(dyn, x, kb, ce, nlz, s_cos):
-    """(x_q, K_b, C_e) from the quasi-static solution."""
-    return x, kb, ce
 
 
 def load_path(fr: float, ks: float, kh: float, x_q0: float) -> tuple[float, float, float, float]:
