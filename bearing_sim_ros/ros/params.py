@@ -15,7 +15,7 @@ from rclpy.parameter import Parameter
 
 from .. import specs
 from ..config.scenario import Scenario, all_entries, scenario_from_flat
-from ..config.settings import READ_ONLY
+from ..config.settings import READ_ONLY, MonitorSettings, RecorderSettings
 from ..errors import UnknownParameterError
 from ..specs import ParameterEntry
 
@@ -76,11 +76,15 @@ def current_values(node: Node, names: Iterable[str]) -> dict[str, Any]:
 def refuse_unknown_overrides(node: Node, declared: Iterable[str]) -> None:
     """An override (``-p name:=value`` or a parameter file) that names no declared parameter
     is refused with the closest valid name: rclpy would ignore it and run on the default.
-    ``use_sim_time`` and rclpy's QoS overrides are rclpy's own."""
+    ``use_sim_time`` and rclpy's QoS overrides are rclpy's own; a name of one of the
+    package's other nodes is let through (a ``/**`` section of a file shared by the three
+    applies to each)."""
     known = set(declared) | {"use_sim_time"}
+    others = {e.name for _, e in all_entries()} | {
+        e.name for cls in (RecorderSettings, MonitorSettings) for e in specs.parameter_specs(cls)}
     # rclpy keeps the overrides it parsed for this node in this attribute (no public getter)
     for name in getattr(node, "_parameter_overrides", {}):
-        if name not in known and not name.startswith("qos_overrides."):
+        if name not in known | others and not name.startswith("qos_overrides."):
             raise UnknownParameterError(name, sorted(known))
 
 

@@ -461,3 +461,24 @@ def test_preview_topics_for_foxglove_and_plotjuggler():
     stamps = [m.header.stamp.sec * 10**9 + m.header.stamp.nanosec for m in got["accel"]]
     assert np.all(np.abs(np.diff(stamps) - 5_000_000) <= 1)  # 200 Hz on the sample timeline
     assert all(m.vector.x > 50 for m in got["impacts"])  # F_imp (N)
+
+
+def test_a_wildcard_file_shared_by_the_three_nodes(tmp_path):
+    # /** applies to every node: the recorder and the monitor let the simulator's names
+    # through (and the simulator theirs), while a typo is still refused
+    f = tmp_path / "shared.yaml"
+    f.write_text("/**:\n  ros__parameters:\n    radial_load: 200.0\n    window: 0.5\n")
+    env_args = ["--ros-args", "--params-file", str(f)]
+    for module in ("bearing_sim_ros.ros.monitor_node", "bearing_sim_ros.ros.node"):
+        proc = subprocess.Popen([sys.executable, "-m", module, *env_args], cwd=ROOT,
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        time.sleep(3.0)
+        assert proc.poll() is None, proc.stderr.read()
+        code, _, err = stop(proc)
+        assert code == 0, err
+    f.write_text("/**:\n  ros__parameters:\n    radial_lod: 200.0\n")
+    proc = subprocess.Popen([sys.executable, "-m", "bearing_sim_ros.ros.monitor_node",
+                             *env_args], cwd=ROOT, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 2 and "radial_lod" in err
