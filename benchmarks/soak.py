@@ -33,7 +33,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from bearing_sim_ros.bag.reindex import reindex  # noqa: E402
-from bearing_sim_ros.offline.readback import BLOCK, INFO, iter_stream  # noqa: E402
+from bearing_sim_ros.offline.load import iter_blocks  # noqa: E402
+from bearing_sim_ros.offline.readback import INFO, gaps_within_segments, iter_stream  # noqa: E402
 from bearing_sim_ros.procstat import cpu_seconds  # noqa: E402
 
 
@@ -44,33 +45,12 @@ def start(module: str, *args: str, env: dict) -> subprocess.Popen:
 
 
 def check_bag(bag: Path) -> dict:
-    """Blocks, samples and gaps inside segments of one bag."""
-    origins: list[tuple[int, int]] = []   # (origin ns, segment)
-    blocks: list[tuple[int, int]] = []    # (stamp ns, width)
-    rate = None
-    for kind, stamp, payload in iter_stream(bag):
-        if kind == INFO:
-            rate = payload["sample_rate_hz"]
-            origins.append((payload["segment_origin_ns"], payload["segment"]))
-        elif kind == BLOCK:
-            blocks.append((stamp, len(payload)))
-    origins.sort()
-    blocks.sort()
-
-    def segment_of(stamp: int) -> int:
-        seg = -1
-        for o, s in origins:
-            if o <= stamp:
-                seg = s
-        return seg
-
-    gaps = 0
-    for (s0, w0), (s1, _) in zip(blocks, blocks[1:]):
-        if segment_of(s0) == segment_of(s1):
-            if abs(s1 - s0 - round(w0 * 1e9 / rate)) > 1:
-                gaps += 1
-    return {"blocks": len(blocks), "samples": sum(w for _, w in blocks), "gaps": gaps,
-            "segments": len({s for _, s in origins})}
+    """Blocks, samples and gaps inside segments of one bag (read block by block)."""
+    info = next(p for k, _, p in iter_stream(bag) if k == INFO)
+    blocks = [(b.stamp_ns, len(b.rows), b.segment) for b in iter_blocks(bag)]
+    gaps = gaps_within_segments(blocks, info["sample_rate_hz"])
+    return {"blocks": len(blocks), "samples": sum(w for _, w, _ in blocks), "gaps": len(gaps),
+            "segments": len({g for _, _, g in blocks})}
 
 
 def main() -> None:

@@ -24,12 +24,12 @@ def add_parser(sub) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from ..offline.export import _module, export, from_source, sidecars
+    from ..offline.export import export, from_source, require_extra, sidecars
 
     out = new_file(args.out, args.force)
     for side in sidecars(out, args.format):
         new_file(side, args.force)
-    _module(args.format)  # a missing extra is said before any work
+    require_extra(args.format)  # a missing extra is said before any work
     with fraction_bar("reading", args.quiet) as show:
         data = from_source(args.source, show)
     for path in export(data, args.format, out):

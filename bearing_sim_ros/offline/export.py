@@ -74,7 +74,7 @@ def from_source(source: str | Path, progress=None) -> ExportData:
     raise BearingSimError(f"{p} is neither a bag directory nor a bearing-sim simulate .npz")
 
 
-def _module(fmt: str):
+def require_extra(fmt: str):
     name = _EXTRA.get(fmt)
     if name is None:
         return None
@@ -97,7 +97,7 @@ def sidecars(out: Path, fmt: str) -> list[Path]:
 
 def export(data: ExportData, fmt: str, out: Path) -> list[Path]:
     """Write ``data`` in ``fmt`` to ``out`` (and its sidecars); the paths written."""
-    mod = _module(fmt)
+    mod = require_extra(fmt)
     meta = {"sample_rate_hz": data.rate, "units": data.units, "metadata": data.metadata,
             "time_column": "t (s from the first sample)"}
     jobs = [(out, lambda tmp: _WRITERS[fmt](mod, data, meta, tmp))]

@@ -22,7 +22,7 @@ import numpy as np
 
 from ..errors import StreamError
 from ..stream import contract
-from .readback import BLOCK, IMPACT, INFO, iter_stream
+from .readback import BLOCK, IMPACT, INFO, gaps_within_segments, iter_stream
 
 #: per-sample channels of a recording, with their dtypes (the block table's)
 CHANNELS = tuple((n, c) for n, c, _ in contract.BLOCK_FIELDS)
@@ -114,11 +114,8 @@ def load_bag(bag: str | Path, progress: Callable[[float], None] | None = None) -
     blocks.sort(key=lambda b: b[0])
     impacts.sort(key=lambda b: b[0])
     origins = sorted(segments.values(), key=lambda s: s.origin_ns)
-    gaps = []
-    for (s0, r0), (s1, _) in zip(blocks, blocks[1:]):
-        expected = s0 + round(len(r0) * 1e9 / rate)
-        if abs(s1 - expected) > 1 and _segment_of(origins, s0) == _segment_of(origins, s1):
-            gaps.append((expected, int(round((s1 - expected) * 1e-9 * rate))))
+    gaps = gaps_within_segments([(s, len(r), _segment_of(origins, s)) for s, r in blocks],
+                                rate)
     stamps = [s + np.round(np.arange(len(r)) * 1e9 / rate).astype(np.int64) for s, r in blocks]
 
     def cat(parts, dtype):

@@ -46,6 +46,20 @@ def iter_stream(bag: str | Path, node_fqn: str = "/" + contract.NODE_NAME,
             yield kind, stamp, rows
 
 
+def gaps_within_segments(blocks: list[tuple[int, int, int]], rate: float
+                         ) -> list[tuple[int, int]]:
+    """(stamp ns where samples are missing, how many; negative: repeated) between
+    consecutive blocks (stamp ns, width, segment) of one segment, in stamp order: a new
+    segment (resume, reset) starts elsewhere on purpose."""
+    gaps = []
+    blocks = sorted(blocks)
+    for (s0, w0, g0), (s1, _, g1) in zip(blocks, blocks[1:]):
+        expected = s0 + round(w0 * 1e9 / rate)
+        if g0 == g1 and abs(s1 - expected) > 1:
+            gaps.append((expected, int(round((s1 - expected) * 1e-9 * rate))))
+    return gaps
+
+
 @dataclass
 class StreamRecord:
     info: dict
@@ -62,8 +76,9 @@ class StreamRecord:
 
     @property
     def gaps(self) -> int:
-        step = np.round(self.widths[:-1] * 1e9 / self.rate).astype(np.int64)
-        return int(np.sum(np.abs(np.diff(self.stamps) - step) > 1))
+        """Breaks in the block stamps (this reader does not follow segments)."""
+        return len(gaps_within_segments(
+            [(int(s), int(w), 0) for s, w in zip(self.stamps, self.widths)], self.rate))
 
     @property
     def span(self) -> float:

@@ -36,6 +36,14 @@ def encode_table(table: Table, frame_id: str) -> bytes:
                                   rows.dtype.itemsize * rows.shape[0], rows.tobytes(), True)
 
 
+def encode_vector3(table: Table, frame_id: str) -> bytes:
+    """A preview row (stream/preview.py) as geometry_msgs/Vector3Stamped CDR."""
+    r = table.rows[0]
+    sec, nsec = divmod(table.stamp_ns, 1_000_000_000)
+    return cdr.encode_vector3_stamped(int(sec), int(nsec), frame_id, float(r["x"]),
+                                      float(r["y"]), float(r["z"]))
+
+
 def topics(accel_depth: int, preview: bool = False) -> list[TopicInfo]:
     """The node's recorded topics with the QoS it offers (docs/interfaces.md)."""
     out = []
@@ -91,11 +99,7 @@ def generate(out: Path, scenario: Scenario, duration: float, *,
                 pv = stream.last_preview
                 for topic, tables in zip(PREVIEW_TOPICS, (pv.accel, pv.peak, pv.impacts)):
                     for t in tables:
-                        r = t.rows[0]
-                        sec, nsec = divmod(t.stamp_ns, 1_000_000_000)
-                        writer.write(topic, cdr.encode_vector3_stamped(
-                            int(sec), int(nsec), frame_id, float(r["x"]), float(r["y"]),
-                            float(r["z"])), t.stamp_ns, t.stamp_ns)
+                        writer.write(topic, encode_vector3(t, frame_id), t.stamp_ns, t.stamp_ns)
             if progress:
                 progress(min(1.0, stream.sim.step_index / target))
     finally:

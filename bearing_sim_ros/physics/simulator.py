@@ -152,10 +152,12 @@ class Simulator:
             return self._tables[key]
         table = np.empty((n_grid + 1, 4))
         build_table(k, d.dynamics, n_grid, table)
-        n_map = int(min(MAX_GRID, max(MIN_GRID // 2, math.ceil(period / self._dt))))
-        tab = Tables(k.spacing, table, n_grid, np.empty((n_map + 1, MAP_COLUMNS)), n_map)
         if self._method == LINEAR_MAP:
+            n_map = int(min(MAX_GRID, max(MIN_GRID // 2, math.ceil(period / self._dt))))
+            tab = Tables(k.spacing, table, n_grid, np.empty((n_map + 1, MAP_COLUMNS)), n_map)
             build_map(d.dynamics, tab, w_dt, self._dt)
+        else:  # the explicit loop reads the phase table only
+            tab = _NO_TABLES._replace(table=table, n_grid=n_grid, spacing=k.spacing)
         self._tables[key] = tab
         while len(self._tables) > 8:
             self._tables.popitem(last=False)

@@ -47,7 +47,7 @@ class Preview:
         self._h: list[np.ndarray] = []
         self._s: list[np.ndarray] = []
 
-    def blocks(self, tables: list[Table], origin_ns: int, seg_k0: int,
+    def blocks(self, tables: list[Table], origin_ns: int,
                first_k: list[int]) -> tuple[list[Table], list[Table]]:
         """Preview rows of sample blocks; ``first_k`` is each block's first sample index
         within the segment."""

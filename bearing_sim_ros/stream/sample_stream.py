@@ -73,21 +73,20 @@ class SampleStream:
         """Simulate n steps: (sample blocks, impacts) that became complete."""
         chunk = self.sim.step(n)
         block = self.virtual_daq.process(chunk.housing_accel, chunk.shaft_accel, chunk.n_lz)
-        blocks = []
+        blocks, starts = [], []  # starts: each block's first sample within the segment
         for start in range(0, len(block), self.max_block_samples):
             stop = min(len(block), start + self.max_block_samples)
             rows = block_rows(block.housing_accel[start:stop], block.shaft_accel[start:stop],
                               block.n_lz[start:stop], block.clipped[start:stop])
             blocks.append(Table(self.stamp_ns(block.k0 + start), rows))
+            starts.append(block.k0 + start - self.seg_k0)
         imp = chunk.impacts
         impacts = [Table(self.origin_ns + int(round((imp.t[i] - self.seg_t_sim) * 1e9)),
                          impact_row(imp.ball[i], imp.force[i], imp.x_cmax[i], imp.velocity[i],
                                     imp.duration[i]))
                    for i in range(len(imp))]
         if self.preview is not None:
-            starts = [block.k0 + s - self.seg_k0
-                      for s in range(0, len(block), self.max_block_samples)]
-            accel, peak = self.preview.blocks(blocks, self.origin_ns, self.seg_k0, starts)
+            accel, peak = self.preview.blocks(blocks, self.origin_ns, starts)
             self.last_preview = PreviewTables(accel, peak, impact_preview(impacts))
         return blocks, impacts
 

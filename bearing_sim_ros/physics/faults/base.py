@@ -12,7 +12,6 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from typing import Callable
 
-from ..kinematics import Kinematics
 from ..schedule import CageSchedule
 
 
@@ -40,8 +39,5 @@ class Fault(ABC):
 
 #: the healthy bearing's load on the ball at a cage angle, supplied by physics.derived
 BallForce = Callable[[float], float]
-#: signature of a fault type's constructor from the model: (params, kinematics,
-#: contact constants, ball force at a cage angle)
-FaultFactory = Callable[..., Fault]
 
-__all__ = ["BallForce", "Fault", "FaultFactory", "Kinematics"]
+__all__ = ["BallForce", "Fault"]
