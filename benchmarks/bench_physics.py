@@ -40,14 +40,15 @@ def kernel_ns_per_step(params: ModelParameters, steps: int = 1_000_000) -> tuple
     only (no Python, no allocation), interleaved three times; the best of each."""
     from bearing_sim_ros.physics.kernels.linear_map import integrate_map
     from bearing_sim_ros.physics.kernels.rk4 import integrate_explicit
-    from bearing_sim_ros.physics.kernels.types import Outputs, Pulses
+    from bearing_sim_ros.physics.kernels.types import Events, Outputs, Pulses, Windows
 
     sim = Simulator(params, record="accel")
     d, tab = sim.derived, sim.tables
     z = np.zeros(0)
     out = Outputs(False, z, z, z, z, np.empty(steps), np.empty(steps),
                   np.empty(steps, dtype=np.int8), z)
-    ph, pulses = sim.schedule.phase, Pulses.empty()
+    ph = sim.schedule.phase(0, steps)
+    pulses = Events(Pulses.empty(), Windows.empty(), Pulses.empty())
     start = np.concatenate([sim.state, [0.0]])
     best = {"map": math.inf, "explicit": math.inf}
     for _ in range(3):
@@ -55,7 +56,7 @@ def kernel_ns_per_step(params: ModelParameters, steps: int = 1_000_000) -> tuple
             state = start.copy()
             t0 = time.perf_counter()
             if name == "map":
-                integrate_map(state, 0, steps, ph, d.dynamics, tab, pulses, out)
+                integrate_map(state, 0, steps, ph, d.dynamics, tab, d.bearing, pulses, out)
             else:
                 integrate_explicit(state, 0, steps, ph, d.dynamics, d.bearing, tab, pulses, out,
                                    False)
@@ -119,9 +120,9 @@ def scipy_baseline(params: ModelParameters, span: float) -> tuple[float, int]:
 
     def sink(rel: float) -> float:
         half = o.theta_d / 2
-        if not (0 <= rel < o.theta_d) or o.sink_st <= 0:
+        if not (0 <= rel < o.theta_d) or o.sink_st[0] <= 0:
             return 0.0
-        theta = half * math.sinh(o.sink_st * rel / half) / math.sinh(o.sink_st) \
+        theta = half * math.sinh(o.sink_st[0] * rel / half) / math.sinh(o.sink_st[0]) \
             if rel < half else o.theta_d - rel
         sb = min(1.0, o.sink_ratio * math.sin(theta))
         return o.sink_radius * (1 - math.sqrt(1 - sb * sb))
@@ -129,7 +130,7 @@ def scipy_baseline(params: ModelParameters, span: float) -> tuple[float, int]:
     def quasi_static(psi: float):
         ang = psi + np.arange(k.n_balls) * k.spacing
         c = np.cos(ang)
-        rel = (ang - o.entry) % (2 * math.pi)
+        rel = (ang - o.entry[0]) % (2 * math.pi)
         inside = rel < o.theta_d
         off = k.offset + np.array([sink(r) for r in rel])
         kn = np.where(inside, o.kn, k.kn)

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import contact, formulations, lubrication
-from .faults import Fault, OuterRaceDefect
+from .faults import BallDefect, Fault, InnerRaceDefect, OuterRaceDefect
 from .faults.outer_race import ABSENT
 from .kernels.quasi_static import ball_loads, quasi_static
 from .kernels.types import BearingConstants, DynamicsConstants
@@ -65,6 +65,10 @@ class DerivedConstants:
     def outer_race(self) -> OuterRaceDefect | None:
         """The outer-race defect, if the parameters have one."""
         return next((f for f in self.faults if isinstance(f, OuterRaceDefect)), None)
+
+    def fault(self, name: str) -> Fault | None:
+        """The fault of registry name ``name`` (faults.REGISTRY), if the parameters have it."""
+        return next((f for f in self.faults if f.name == name), None)
 
 
 def derive(params: ModelParameters) -> DerivedConstants:
@@ -118,14 +122,63 @@ def derive(params: ModelParameters) -> DerivedConstants:
                                 lambda psi: _ball_force(healthy, psi))
         faults = (outer,)
         bearing = healthy._replace(outer=outer.constants)
+    faults += _moving_faults(params, kin, e_eff, kn_i, kn_o, kn, bearing)
     kh, static_s, static_h, reaction = formulations.MODULES[formulation.name].load_path(
         params.radial_load, s.shaft_stiffness, s.housing_stiffness, _approach(bearing, 0.0))
     dynamics = DynamicsConstants(formulation.code, 1.0 / s.shaft_mass, 1.0 / s.housing_mass,
                                  s.shaft_stiffness, s.shaft_damping, s.housing_damping,
                                  params.radial_load, kh, static_s, static_h, reaction,
-                                 1.5 * kn ** (2.0 / 3.0))
+                                 1.5 * kn ** (2.0 / 3.0), *_shaft_forcing(params, kin))
     return DerivedConstants(params, kin, e_eff, kn_i, kn_o, kn_e, kn, kn_def, kn_edge, film,
                             film_load, offset, damping, formulation, faults, bearing, dynamics)
+
+
+def _moving_faults(params: ModelParameters, kin: Kinematics, e_eff: float, kn_i: float,
+                   kn_o: float, kn: float, bearing: BearingConstants) -> tuple[Fault, ...]:
+    """The inner-race and ball defects: the load they meet is the bearing's (with its
+    stationary defects) at the ball's angle. K_n while in the defect: the edge contact in
+    series with the other race (Hertz), or the paper's constants (Sec. 2.2.3: the edge
+    changes K_n by under 5 %)."""
+    b, inner, ball = params.bearing, params.inner_defect, params.ball_defect
+    paper = params.contact.calibration == "paper"
+    def force(angle: float) -> float:
+        return _ball_force(bearing, angle)
+
+    out: list[Fault] = []
+
+    def edge(radius: float, groove: float) -> float:
+        c = contact.edge_curvature(b.ball_diameter, radius, groove)
+        return contact.load_deflection_constant(c, e_eff, contact.ellipse_exact(c))
+
+    if inner.enabled:
+        ke = PAPER_KN_EDGE if paper else edge(inner.edge_radius, b.inner_groove_curvature)
+        kd = PAPER_KN if paper else contact.series_constant(ke, kn_o)
+        if params.contact.edge_load_deflection_constant > 0.0:
+            ke = params.contact.edge_load_deflection_constant
+        out.append(InnerRaceDefect(params, kin, kd, ke, force))
+    if ball.enabled:
+        if paper or params.contact.edge_load_deflection_constant > 0.0:
+            ke = params.contact.edge_load_deflection_constant or PAPER_KN_EDGE
+            edges = (ke, ke)
+        else:
+            edges = (edge(ball.edge_radius, b.outer_groove_curvature),
+                     edge(ball.edge_radius, b.inner_groove_curvature))
+        out.append(BallDefect(params, kin, kn, edges, force))
+    return tuple(out)
+
+
+def _shaft_forcing(params: ModelParameters, kin: Kinematics) -> tuple[int, float, float,
+                                                                       float, float]:
+    """(forced, f1 re, im, f2 re, im): the unbalance m_u e omega_s^2 at 1X and the
+    misalignment k_c delta at 2X as phasors of the shaft angle (docs/model.md)."""
+    f = params.forcing
+    w = 2.0 * math.pi * kin.shaft_hz
+    a1 = f.unbalance * w * w
+    a2 = f.coupling_stiffness * f.misalignment if w > 0.0 else 0.0
+    p1, p2 = math.radians(f.unbalance_phase_deg), math.radians(f.misalignment_phase_deg)
+    forced = int(a1 > 0.0 or a2 > 0.0)
+    return (forced, a1 * math.cos(p1), a1 * math.sin(p1), a2 * math.cos(p2),
+            a2 * math.sin(p2))
 
 
 def _approach(k: BearingConstants, psi: float) -> float:

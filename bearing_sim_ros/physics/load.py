@@ -46,9 +46,11 @@ def distribute(derived: DerivedConstants, psi: float) -> LoadDistribution:
     kn = np.full(n, k.kn)
     stiff = np.where(forces > 0, 1.5 * kn ** (2 / 3) * np.maximum(forces, 0) ** (1 / 3), 0.0)
     o = k.outer
-    if o.on:
-        rel = (psi + np.arange(n) * k.spacing - o.entry) % (2 * math.pi)
-        inside = rel < o.theta_d
+    if o.count:
+        ang = psi + np.arange(n) * k.spacing
+        inside = np.zeros(n, dtype=bool)
+        for entry in o.entry[:o.count]:
+            inside |= (ang - entry) % (2 * math.pi) < o.theta_d
         stiff = np.where(inside & (forces > 0),
                          1.5 * o.kn ** (2 / 3) * np.maximum(forces, 0) ** (1 / 3), stiff)
     angles = psi + np.arange(n) * k.spacing

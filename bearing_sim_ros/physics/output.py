@@ -33,6 +33,10 @@ class ImpactEvents:
         return ImpactEvents(*(np.concatenate([getattr(e, f) for e in events])
                               for f in IMPACT_ARRAYS))
 
+    def select(self, index: np.ndarray) -> "ImpactEvents":
+        """The events at ``index`` (an index or mask array)."""
+        return ImpactEvents(*(getattr(self, f)[index] for f in IMPACT_ARRAYS))
+
 
 #: the arrays of ImpactEvents, in order
 IMPACT_ARRAYS = ("t", "ball", "force", "x_cmax", "velocity", "duration")

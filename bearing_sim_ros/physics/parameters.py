@@ -20,6 +20,7 @@ from .. import specs
 from ..errors import DefectModelError, ParameterError
 from ..specs import ParameterEntry
 from ..specs import param as _p
+from . import geometry
 
 TABLE1 = "paper Table 1 (SKF BB1B420204)"
 #: names of the formulations (physics/formulations/, whose registry a test checks against
@@ -105,6 +106,123 @@ class Defect:
                       "Table 2 says only > h_d,crit; 0.5 mm is the EDM depth of Sec. 4.1")
     edge_radius: float = _p(1e-5, "Radius r_d of the rounded defect edges", "m", 1e-7, 1e-3,
                             TABLE2)
+    count: int = _p(1, "Number of outer-race defects of this size (several spalls)", "1", 1, 8,
+                    "one, as in the paper; more: docs/model.md, several defects")
+    spacing_deg: float = _p(90.0, "Angle between neighbouring outer-race defects (count > 1), "
+                            "in the direction of cage rotation", "deg", 0.1, 359.9,
+                            "no source: a user's choice (Tandon & Choudhury 1999 review two "
+                            "spalls as two sources at their own angles)")
+
+
+_SIZE = ("as the outer race (defect.*); the 0.007 in (0.178 mm) seeded faults of the CWRU rig "
+         "are the common dataset size")
+
+
+@dataclass(frozen=True)
+class InnerDefect:
+    """Localized inner-race defect: it turns with the shaft (docs/model.md, inner race)."""
+
+    enabled: bool = _p(False, "Inner-race defect present", "",
+                       source="off: the paper models the outer race only")
+    angle_deg: float = _p(0.0, "Angle of the defect centre from the load line at t = 0, in the "
+                          "direction of shaft rotation (it turns with the shaft)", "deg",
+                          -180.0, 180.0, "no source: a user's choice")
+    length: float = _p(1e-3, "Defect length (circumferential)", "m", 1e-6, 20e-3, _SIZE)
+    depth: float = _p(0.5e-3, "Defect depth; must exceed the deepest sink of the ball", "m",
+                      1e-7, 20e-3, "as defect.depth")
+    edge_radius: float = _p(1e-5, "Radius of the rounded defect edges", "m", 1e-7, 1e-3,
+                            "as defect.edge_radius (" + TABLE2 + ")")
+    count: int = _p(1, "Number of inner-race defects of this size", "1", 1, 8, "one")
+    spacing_deg: float = _p(90.0, "Angle between neighbouring inner-race defects (count > 1)",
+                            "deg", 0.1, 359.9, "no source: a user's choice")
+
+
+@dataclass(frozen=True)
+class BallDefect:
+    """Localized defect on one rolling element: it strikes both races (docs/model.md)."""
+
+    enabled: bool = _p(False, "Rolling-element (ball) defect present", "",
+                       source="off: the paper models the outer race only")
+    ball: int = _p(1, "Which ball carries the defect (1 .. Z, ball 1 on the load line at t = 0)",
+                   "1", 1, 60, "no source: a user's choice")
+    angle_deg: float = _p(90.0, "Spin angle of the defect from the ball's outer-race contact at "
+                          "t = 0", "deg", -180.0, 180.0, "no source: a user's choice")
+    length: float = _p(1e-3, "Defect length (along the rolling direction)", "m", 1e-6, 20e-3,
+                       _SIZE)
+    depth: float = _p(0.5e-3, "Defect depth; must exceed the deepest sink of a race into it",
+                      "m", 1e-7, 20e-3, "as defect.depth")
+    edge_radius: float = _p(1e-5, "Radius of the rounded defect edges", "m", 1e-7, 1e-3,
+                            "as defect.edge_radius (" + TABLE2 + ")")
+
+
+@dataclass(frozen=True)
+class Slip:
+    """Random fluctuation of the cage speed: impact spacing jitters (cyclostationary)."""
+
+    std: float = _p(0.0, "Relative standard deviation of the cage speed (0: pure rolling, as the "
+                    "paper's assumption 14); 0.01-0.02 is typical", "1", 0.0, 0.1,
+                    "off as in the paper; 1-2 %: Randall & Antoni, MSSP 25 (2011) 485-520, "
+                    "Sec. 2.1; Ho & Randall, MSSP 14 (2000) 763-788")
+    correlation_time: float = _p(
+        0.1, "Time over which the cage speed keeps one random value (piecewise constant)", "s",
+        1e-3, 10.0, "no source: of the order of a cage revolution (0.1 s at 1500 rpm); "
+        "longer than a ball pass, so the impact-interval spread equals slip.std")
+    seed: int = _p(0, "Seed of the slip sequence", "", 0, 2 ** 31 - 1)
+
+
+@dataclass(frozen=True)
+class Forcing:
+    """Forces of the rotor on the shaft along the load line (docs/model.md, shaft forcing)."""
+
+    unbalance: float = _p(0.0, "Unbalance m_u e (mass times eccentricity): a 1X force "
+                          "m_u e omega_s^2", "kg m", 0.0, 1.0,
+                          "off; ISO 21940-11 grade G 6.3 allows e omega = 6.3 mm/s")
+    unbalance_phase_deg: float = _p(0.0, "Angle of the unbalance from the load line at t = 0",
+                                    "deg", -180.0, 180.0)
+    misalignment: float = _p(0.0, "Parallel misalignment delta of the coupling: a 2X force "
+                             "k_c delta", "m", 0.0, 1e-2,
+                             "off; lumped 2X coupling reaction, Redmond & Al-Hussain, "
+                             "J. Sound Vib. 249 (2002) 483-498")
+    coupling_stiffness: float = _p(1e6, "Lateral stiffness k_c of the flexible coupling",
+                                   "N/m", 0.0, 1e10,
+                                   "not in the paper; jaw/elastomer couplings 1e5-1e7 N/m "
+                                   "(manufacturers' data)")
+    misalignment_phase_deg: float = _p(0.0, "Angle of the 2X force from the load line at t = 0",
+                                       "deg", -180.0, 180.0)
+
+
+@dataclass(frozen=True)
+class Ramp:
+    """How a commanded speed or load change is applied (docs/model.md, ramps)."""
+
+    speed_rate: float = _p(0.0, "Rate of a commanded speed change (0: a step at the next "
+                           "chunk, as before)", "rpm/s", 0.0, 1e6,
+                           "no source: a motor drive's acceleration ramp is set by the user")
+    load_rate: float = _p(0.0, "Rate of a commanded load change (0: a step at the next chunk)",
+                          "N/s", 0.0, 1e9, "no source: the user's load actuator")
+    interval: float = _p(0.02, "Step of the staircase on which the load, the film and the "
+                         "impacts follow a ramp (the shaft and cage phases follow it "
+                         "continuously)", "s", 1e-3, 1.0,
+                         "no source: a drive's speed loop runs at 1-10 ms; 20 ms keeps the "
+                         "table rebuilds below the cost of simulating the ramp")
+
+
+@dataclass(frozen=True)
+class Growth:
+    """Defect growth with time, for run-to-failure streams (docs/model.md)."""
+
+    law: str = _p("none", "How every defect's length grows: 'none', 'linear' "
+                  "(L0 + rate t) or 'exponential' (L0 exp(t / time_constant))", "",
+                  choices=("none", "linear", "exponential"), source="off")
+    rate: float = _p(1e-6, "Growth rate of the linear law", "m/s", 0.0, 1.0,
+                     "no source: accelerated-life tests grow spalls by mm over hours")
+    time_constant: float = _p(3600.0, "Time constant of the exponential law", "s", 1.0, 1e9,
+                              "no source: spall growth is roughly exponential (Paris law), "
+                              "Kotzalas & Harris, STLE Tribol. Trans. 44 (2001) 609-615")
+    max_length: float = _p(5e-3, "Length at which growth stops", "m", 1e-6, 20e-3,
+                           "no source: the multi-impact regime begins near the ball size")
+    interval: float = _p(1.0, "Time between updates of the defect size", "s", 1e-2, 3600.0,
+                         "no source: the size changes slowly next to a ball pass")
 
 
 @dataclass(frozen=True)
@@ -165,6 +283,12 @@ class ModelParameters:
     material: Material = field(default_factory=Material)
     lubricant: Lubricant = field(default_factory=Lubricant)
     defect: Defect = field(default_factory=Defect)
+    inner_defect: InnerDefect = field(default_factory=InnerDefect)
+    ball_defect: BallDefect = field(default_factory=BallDefect)
+    slip: Slip = field(default_factory=Slip)
+    forcing: Forcing = field(default_factory=Forcing)
+    ramp: Ramp = field(default_factory=Ramp)
+    growth: Growth = field(default_factory=Growth)
     structure: Structure = field(default_factory=Structure)
     contact: Contact = field(default_factory=Contact)
 
@@ -237,25 +361,46 @@ def _check_consistency(p: ModelParameters) -> None:
             "bearing.n_balls", b.n_balls,
             f"small enough that balls of {b.ball_diameter:g} m fit on the pitch circle "
             f"(chord {spacing:g} m)", "neighbouring balls would overlap")
-    d = p.defect
+    for group, kind in (("defect", geometry.OUTER), ("inner_defect", geometry.INNER),
+                        ("ball_defect", geometry.BALL_OUTER), ("ball_defect", geometry.BALL_INNER)):
+        _check_defect(p, group, kind)
+    if p.ball_defect.enabled and p.ball_defect.ball > b.n_balls:
+        raise ParameterError("ball_defect.ball", p.ball_defect.ball,
+                             f"1 .. bearing.n_balls = {b.n_balls}")
+
+
+def _check_defect(p: ModelParameters, group: str, kind: str) -> None:
+    """A defect the model can represent: the body does not fall in (Eq. 1), one ball at a
+    time per defect, defects of one group apart, deeper than the deepest sink (Eq. 3)."""
+    d, b = getattr(p, group), p.bearing
     if not d.enabled:
         return
-    rb = b.ball_diameter / 2.0
-    if d.length / 2.0 + d.edge_radius >= rb + d.edge_radius:
+    try:
+        g = geometry.defect_geometry(kind, b.pitch_diameter, b.ball_diameter, d.length,
+                                     d.edge_radius)
+    except ValueError:
         raise DefectModelError(
-            "defect.length", d.length, f"< ball diameter {b.ball_diameter:g} m",
-            "Eq. 1 has no solution: the ball would fall into the defect")
-    r_o = b.pitch_diameter / 2.0 + rb
-    theta_d = 2.0 * math.asin((d.length / 2.0 + d.edge_radius) / (r_o + d.edge_radius))
+            f"{group}.length", d.length, f"< ball diameter {b.ball_diameter:g} m",
+            "Eq. 1 has no solution: the ball would fall into the defect") from None
     phi_s = 2.0 * math.pi / b.n_balls
-    if theta_d >= phi_s:
+    if kind in (geometry.OUTER, geometry.INNER) and g.theta_d >= phi_s:
         raise DefectModelError(
-            "defect.length", d.length,
+            f"{group}.length", d.length,
             f"an angular span below the ball spacing {math.degrees(phi_s):.2f} deg",
             "two balls would be in the defect at once")
-    h_crit = critical_depth(b.ball_diameter, d.length, d.edge_radius)
+    count = getattr(d, "count", 1)
+    if count > 1 and math.radians(d.spacing_deg) * (count - 1) + g.theta_d > 2.0 * math.pi:
+        raise ParameterError(f"{group}.spacing_deg", d.spacing_deg,
+                             f"<= {math.degrees(2 * math.pi - g.theta_d) / (count - 1):.4g} deg "
+                             f"for {count} defects", "the defects would overlap")
+    if count > 1 and math.radians(d.spacing_deg) <= g.theta_d:
+        raise ParameterError(f"{group}.spacing_deg", d.spacing_deg,
+                             f"> the span of one defect, {math.degrees(g.theta_d):.4g} deg",
+                             "the defects would overlap")
+    h_crit = (critical_depth(b.ball_diameter, d.length, d.edge_radius)
+              if kind == geometry.OUTER else g.max_sink)
     if d.depth <= h_crit:
         raise DefectModelError(
-            "defect.depth", d.depth, f"> critical depth {h_crit:.4g} m (Eq. 3)",
+            f"{group}.depth", d.depth, f"> critical depth {h_crit:.4g} m (Eq. 3)",
             "the ball would touch the defect bottom: the multi-impact regime of Sec. 2.1.2, "
             "which the paper does not model")

@@ -4,7 +4,10 @@
     chunk = sim.advance(0.05)          # 50 ms of signal at the internal rate 1/dt
     sim.update({"radial_load": 500.0}) # takes effect at the next chunk, no state jump
 
-Chunks concatenate exactly: any split of the same run gives identical samples.
+Chunks concatenate exactly: any split of the same run gives identical samples. A speed or
+load change ramps at ``ramp.*`` when set (the phases continuously, the derived constants on
+a staircase of ``ramp.interval``) and a defect grows by ``growth.*``: both change the
+constants in force at absolute step boundaries inside a chunk (physics/evolution.py).
 """
 
 from __future__ import annotations
@@ -17,20 +20,22 @@ import numpy as np
 
 from ..errors import ParameterError
 from .derived import DerivedConstants, derive
+from .evolution import Evolution
 from .formulations import DIRECT, EXPLICIT, LINEAR_MAP, MODULES
 from .kernels.linear_map import MAP_COLUMNS, build_map, integrate_map
 from .kernels.quasi_static import build_table, coefficients
 from .kernels.rk4 import integrate_explicit
-from .kernels.types import Outputs, Pulses, Tables
-from .output import IMPACT_ARRAYS, Chunk, ImpactEvents
+from .kernels.types import Events, Outputs, Pulses, Tables, Windows
+from .output import Chunk, ImpactEvents
 from .parameters import ModelParameters
-from .schedule import CageSchedule
+from .schedule import CageSchedule, SlipClock
 
 #: table grid points per ball spacing: one per half time step, within these bounds
 MIN_GRID, MAX_GRID = 4096, 1 << 20
 #: integration paths (Simulator(method=...)): the fast path first
 METHODS = (LINEAR_MAP, EXPLICIT, DIRECT)
-_NO_TABLES = Tables(1.0, np.zeros((2, 4)), 1, np.zeros((2, MAP_COLUMNS)), 1)
+_UNFORCED = np.zeros((2, 4))
+_NO_TABLES = Tables(1.0, np.zeros((2, 4)), 1, np.zeros((2, MAP_COLUMNS)), 1, _UNFORCED)
 
 
 class Simulator:
@@ -60,17 +65,39 @@ class Simulator:
     # -- state --------------------------------------------------------------
     def reset(self) -> None:
         """Back to t = 0, ball 1 on the load line, at quasi-static equilibrium."""
-        self._set_model(self._params)
         self._step = 0
-        self._schedule = CageSchedule(self._dt, 0, 0.0, self._derived.kin.cage_speed)
+        self._evolution = Evolution(self._params, self._dt)
+        self._clock: SlipClock | None = None
+        self._set_model(self._evolution.in_force(0))
+        kin = self._derived.kin
+        self._schedule = CageSchedule(self._dt, 0, 0.0, kin.cage_speed, 0.0,
+                                      2.0 * math.pi * kin.shaft_hz, slip=self._params.slip.std,
+                                      clock=self._slip_clock(self._params))
         self._pending = Pulses.empty()
+        self._pending_windows = Windows.empty()
         self._state = self._equilibrium(0.0)
         #: steps replaced since the start because the integration was not finite
         self.nonfinite_steps = 0
 
+    def _slip_clock(self, params: ModelParameters) -> SlipClock | None:
+        """The slip clock of ``params`` (the same one while its seed and knot length hold)."""
+        sl = params.slip
+        if sl.std <= 0.0:
+            return self._clock
+        steps = max(1, int(round(sl.correlation_time / self._dt)))
+        if self._clock is None or (self._clock.seed, self._clock.knot_steps) != (sl.seed, steps):
+            self._clock = SlipClock(sl.seed, steps)
+        return self._clock
+
     @property
     def params(self) -> ModelParameters:
+        """The parameters as set (a ramp's target, a growing defect's initial size)."""
         return self._params
+
+    @property
+    def current_params(self) -> ModelParameters:
+        """The parameters in force at :attr:`time` (a ramp's or a growth's present value)."""
+        return self._derived.params
 
     @property
     def derived(self) -> DerivedConstants:
@@ -128,9 +155,19 @@ class Simulator:
             raise ParameterError("formulation", new.formulation,
                                  f"'{self._params.formulation}' (the load path is fixed while "
                                  "running: a new Simulator changes it)")
-        self._set_model(new)
-        self._params = new
-        self._schedule = self._schedule.rebased(self._step, self._derived.kin.cage_speed)
+        evolution = self._evolution.retarget(new, self._step)
+        self._set_model(evolution.in_force(self._step))
+        self._params, self._evolution = new, evolution
+        self._rebase(self._step)
+
+    def _rebase(self, n: int) -> None:
+        """The schedule from step n on: the speeds in force there and, during a speed ramp,
+        the acceleration to the next stair (physics/evolution.py)."""
+        kin = self._derived.kin
+        w_c, w_s, a_c, a_s = self._evolution.speeds(n, kin)
+        p = self._derived.params
+        self._schedule = self._schedule.rebased(n, w_c, w_s, a_c, a_s, slip=p.slip.std,
+                                                clock=self._slip_clock(p))
 
     def _set_model(self, params: ModelParameters) -> None:
         derived = derive(params)
@@ -147,6 +184,7 @@ class Simulator:
         n_grid = int(min(MAX_GRID, max(MIN_GRID, math.ceil(period / (self._dt / 2.0)))))
         w_dt = d.kin.cage_speed * self._dt
         key = (k, n_grid, w_dt, d.dynamics, self._method)
+        forced = d.dynamics.forced != 0
         if key in self._tables:
             self._tables.move_to_end(key)
             return self._tables[key]
@@ -154,7 +192,8 @@ class Simulator:
         build_table(k, d.dynamics, n_grid, table)
         if self._method == LINEAR_MAP:
             n_map = int(min(MAX_GRID, max(MIN_GRID // 2, math.ceil(period / self._dt))))
-            tab = Tables(k.spacing, table, n_grid, np.empty((n_map + 1, MAP_COLUMNS)), n_map)
+            tab = Tables(k.spacing, table, n_grid, np.empty((n_map + 1, MAP_COLUMNS)), n_map,
+                         np.zeros((n_map + 1, 4)) if forced else _UNFORCED)
             build_map(d.dynamics, tab, w_dt, self._dt)
         else:  # the explicit loop reads the phase table only
             tab = _NO_TABLES._replace(table=table, n_grid=n_grid, spacing=k.spacing)
@@ -183,29 +222,62 @@ class Simulator:
         """Simulate ``n_steps`` RK4 steps and return them as a chunk."""
         if n_steps < 0:
             raise ParameterError("n_steps", n_steps, ">= 0")
-        n0, dt, d = self._step, self._dt, self._derived
+        n0, dt = self._step, self._dt
         a_h, a_s, nlz = np.empty(n_steps), np.empty(n_steps), np.empty(n_steps, dtype=np.int8)
         k = n_steps if self._full else 0
         xs, vs, xh, vh, ce = (np.empty(k) for _ in range(5))
-        out = Outputs(self._full, xs, vs, xh, vh, a_s, a_h, nlz, ce)
-        events, new = self._new_impacts(n0, n0 + n_steps)
-        pulses = Pulses.concatenate([self._pending, new])
-        ph = self._schedule.phase
-        if n_steps and self._method == LINEAR_MAP:
-            integrate_map(self._state, n0, n_steps, ph, d.dynamics, self._table, pulses, out)
-        elif n_steps:
-            integrate_explicit(self._state, n0, n_steps, ph, d.dynamics, d.bearing,
-                               self._table or _NO_TABLES, pulses, out,
-                               self._method == DIRECT)
-        self._step = n0 + n_steps
-        keep = pulses.t0 + pulses.duration > self._step * dt
-        self._pending = Pulses(*(a[keep] for a in pulses))
-        nonfinite = self._guard(out)
+        angles = np.empty(n_steps)
+        found = []
+        n, end = n0, n0 + n_steps
+        while True:
+            if self._evolution.due(n):
+                self._stair(n)
+            stop = min(end, self._evolution.next_after(n))
+            i, j = n - n0, stop - n0
+            out = Outputs(self._full, xs[i:j] if k else xs, vs[i:j] if k else vs,
+                          xh[i:j] if k else xh, vh[i:j] if k else vh, a_s[i:j], a_h[i:j],
+                          nlz[i:j], ce[i:j] if k else ce)
+            found.append(self._segment(n, stop, out))
+            angles[i:j] = self._schedule.angles(n, stop - n)
+            n = stop
+            if n >= end:
+                break
+        if self._evolution.due(end):  # a stair at the chunk's end: in force at self.time
+            self._stair(end)
+        self._step = end
+        nonfinite = self._guard(Outputs(self._full, xs, vs, xh, vh, a_s, a_h, nlz, ce))
         full = dict(housing_disp=xh, shaft_disp=xs, housing_vel=vh, shaft_vel=vs,
                     squeeze_damping=ce) if self._full else {}
         return Chunk(n0 * dt, dt, n0, housing_accel=a_h, shaft_accel=a_s, n_lz=nlz,
-                     cage_angle=self._schedule.angles(n0, n_steps), impacts=events,
+                     cage_angle=angles, impacts=ImpactEvents.concatenate(found),
                      nonfinite=nonfinite, **full)
+
+    def _stair(self, n: int) -> None:
+        """At a step boundary of a ramp or of defect growth: the constants in force from
+        step n on (the mechanical state and the phases continue)."""
+        self._set_model(self._evolution.in_force(n))
+        self._rebase(n)
+
+    def _segment(self, n_a: int, n_b: int, out: Outputs) -> ImpactEvents:
+        """Steps [n_a, n_b) with the constants in force; the impacts that start in them."""
+        d, dt = self._derived, self._dt
+        events, new, windows = self._new_events(n_a, n_b)
+        pulses = Pulses.concatenate([self._pending, new])
+        windows = Windows.concatenate([self._pending_windows, windows])
+        ev = Events(pulses, windows, _busy(pulses, windows))
+        ph = self._schedule.phase(n_a, n_b + 1)
+        n_steps = n_b - n_a
+        if n_steps and self._method == LINEAR_MAP:
+            integrate_map(self._state, n_a, n_steps, ph, d.dynamics, self._table, d.bearing,
+                          ev, out)
+        elif n_steps:
+            integrate_explicit(self._state, n_a, n_steps, ph, d.dynamics, d.bearing,
+                               self._table or _NO_TABLES, ev, out, self._method == DIRECT)
+        t_end = n_b * dt
+        keep = pulses.t0 + pulses.duration > t_end
+        self._pending = Pulses(*(a[keep] for a in pulses))
+        self._pending_windows = windows.select(windows.t1 > t_end)
+        return events
 
     def _guard(self, out: Outputs) -> int:
         """No non-finite sample leaves the simulator: should the integration ever diverge,
@@ -224,13 +296,31 @@ class Simulator:
         self.nonfinite_steps += n
         return n
 
-    def _new_impacts(self, n_a: int, n_b: int) -> tuple[ImpactEvents, Pulses]:
-        """The faults' impacts whose contact starts in steps [n_a, n_b), in time order."""
-        parts = [f.impacts(self._schedule, n_a, n_b) for f in self._derived.faults]
+    def _new_events(self, n_a: int, n_b: int) -> tuple[ImpactEvents, Pulses, Windows]:
+        """The faults' impacts and windows that start in steps [n_a, n_b), in time order."""
+        parts = [f.events(self._schedule, n_a, n_b) for f in self._derived.faults]
         if len(parts) <= 1:
-            return parts[0] if parts else (ImpactEvents.empty(), Pulses.empty())
-        events = ImpactEvents.concatenate([e for e, _ in parts])
-        pulses = Pulses.concatenate([p for _, p in parts])
+            return parts[0] if parts else (ImpactEvents.empty(), Pulses.empty(),
+                                           Windows.empty())
+        events = ImpactEvents.concatenate([e for e, _, _ in parts])
+        pulses = Pulses.concatenate([p for _, p, _ in parts])
         order = np.argsort(events.t, kind="stable")
-        return (ImpactEvents(*(getattr(events, f)[order] for f in IMPACT_ARRAYS)),
-                Pulses(*(a[order] for a in pulses)))
+        return (events.select(order), Pulses(*(a[order] for a in pulses)),
+                Windows.concatenate([w for _, _, w in parts]))
+
+
+def _busy(pulses: Pulses, windows: Windows) -> Pulses:
+    """The union of the pulses' and the windows' intervals, sorted and merged: the steps
+    the fast path integrates explicitly."""
+    if not windows.t0.shape[0]:
+        return pulses
+    t0 = np.concatenate([pulses.t0, windows.t0])
+    t1 = np.concatenate([pulses.t0 + pulses.duration, windows.t1])
+    order = np.argsort(t0, kind="stable")
+    t0, t1 = t0[order], t1[order]
+    reach = np.maximum.accumulate(t1)
+    start = np.ones(t0.shape[0], dtype=bool)
+    start[1:] = t0[1:] > reach[:-1]
+    idx = np.flatnonzero(start)
+    ends = np.maximum.reduceat(t1, idx)
+    return Pulses(t0[idx], ends - t0[idx], np.zeros(idx.shape[0]))

@@ -7,10 +7,21 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from bearing_sim_ros.physics.derived import PAPER_KN_EDGE, derive
-from bearing_sim_ros.physics.faults.outer_race import defect_geometry, sink_depth
+from bearing_sim_ros.physics.faults.sink import sink_depth as _sink
+from bearing_sim_ros.physics.geometry import OUTER
+from bearing_sim_ros.physics.geometry import defect_geometry as _geometry
 from bearing_sim_ros.physics.parameters import ModelParameters, ball_mass, critical_depth
 
 RB, RO = 4.35e-3, (32.94e-3 + 8.7e-3) / 2
+
+
+def defect_geometry(d, ro, length, r):
+    return _geometry(OUTER, 2 * ro - d, d, length, r)
+
+
+def sink_depth(rel, theta_d, s_t, ratio, radius):
+    """The outer race's sink, Eq. 23-24 as printed (no race term)."""
+    return _sink(rel, theta_d, s_t, ratio, radius, 0.0)
 
 
 def test_eq1_eq3_geometry():

@@ -76,7 +76,7 @@ def test_grounded_load_passes_through_the_balls():
 
 def _rows(form, fimp, p=None):
     d = derive(p or ModelParameters(formulation=form))
-    r = equations.rows(d.dynamics, 1e-6, 5e7, 500.0, fimp)
+    r = equations.rows(d.dynamics, 1e-6, 5e7, 500.0, fimp, 0.0)
     return np.array(equations.accel(r, 1e-7, 1e-3, -2e-6, 2e-3))
 
 

@@ -1,10 +1,14 @@
 """What a fault supplies to the model: derived constants, a compiled contribution to the
-quasi-static solve, and its impacts.
+quasi-static solve, and its events (impacts, and the windows in which a moving defect holds
+a ball).
 
 A fault type is one module of this package with one class derived from :class:`Fault`,
 listed in :data:`bearing_sim_ros.physics.faults.REGISTRY`. Its parameters are a group of
-``ModelParameters`` (``defect.*`` for the outer race); its compiled contribution is called
-from ``kernels/quasi_static.py``; its impacts become force pulses of the integrator.
+``ModelParameters`` (``defect.*`` for the outer race, ``inner_defect.*``,
+``ball_defect.*``). A stationary fault (the outer race) contributes to the phase table
+through ``kernels/quasi_static.py``; a moving one (it turns with the shaft or the ball)
+gives windows in which the kernels solve Eq. 22 directly with its sink. Impacts become force
+pulses of the integrator.
 """
 
 from __future__ import annotations
@@ -12,6 +16,8 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from typing import Callable
 
+from ..kernels.types import Pulses, Windows
+from ..output import ImpactEvents
 from ..schedule import CageSchedule
 
 
@@ -20,15 +26,13 @@ class Fault(ABC):
 
     #: registry name, e.g. "outer_race"
     name: str = ""
-
-    @property
-    @abstractmethod
-    def constants(self):
-        """The NamedTuple the compiled quasi-static solve reads (kernels/types.py)."""
+    #: the label a dataset and the monitor use (outer race, inner race, rolling element)
+    label: str = ""
 
     @abstractmethod
-    def impacts(self, schedule: CageSchedule, n_a: int, n_b: int):
-        """(events, pulses) of the impacts whose contact starts in steps [n_a, n_b)."""
+    def events(self, schedule: CageSchedule, n_a: int, n_b: int
+               ) -> tuple[ImpactEvents, Pulses, Windows]:
+        """(impact events, force pulses, windows) whose start lies in steps [n_a, n_b)."""
 
     @property
     @abstractmethod
@@ -37,7 +41,7 @@ class Fault(ABC):
         impact the fault's first effect on the signal can come (monitor attribution)."""
 
 
-#: the healthy bearing's load on the ball at a cage angle, supplied by physics.derived
+#: the healthy bearing's load on a ball at an angle from the load line, from physics.derived
 BallForce = Callable[[float], float]
 
 __all__ = ["BallForce", "Fault"]

@@ -16,7 +16,13 @@ from numba import njit
 
 from ..schedule import cage_angle
 from . import equations
-from .quasi_static import table_coefficients
+from .quasi_static import (
+    interpolate,
+    shaft_force,
+    table_coefficients,
+    window_active,
+    window_coefficients,
+)
 from .rk4 import pulse, step_linear
 
 #: columns of a map-table row: M (4x4, row major), g (4), c0, c1, c2, N_LZ at the step start
@@ -31,22 +37,33 @@ def _unforced(r):
 
 
 @njit(cache=True)
+def _unit_shaft_force(dyn, u):
+    return (dyn.inv_ms, u[1], u[2], u[3], u[4], 0.0, u[6], u[7], u[8], u[9])
+
+
+@njit(cache=True)
 def build_map(dyn, tab, w_dt, dt):
     """Fill ``tab.maps`` (n_map + 1, MAP_COLUMNS): for a step starting at cage phase
     j phi_s / n_map, the RK4 step as a linear map y_next = M y + g (M, g are the RK4 step
-    applied to the unit vectors and to zero), and c0, c1, c2, N_LZ at the step start.
-    Without impact force: steps with a pulse are integrated explicitly."""
+    applied to the unit vectors and to zero), and c0, c1, c2, N_LZ at the step start; with a
+    shaft force, ``tab.forced`` the step's response to a unit force on the shaft held over
+    the step. Without impact force: steps with a pulse are integrated explicitly."""
     out, n_map = tab.maps, tab.n_map
     for j in range(n_map + 1):
         psi = j * tab.spacing / n_map
         c1 = table_coefficients(psi, tab)
         cm = table_coefficients(psi + 0.5 * w_dt, tab)
         ce = table_coefficients(psi + w_dt, tab)
-        r1 = equations.rows(dyn, c1[0], c1[1], c1[2], 0.0)
-        rm = equations.rows(dyn, cm[0], cm[1], cm[2], 0.0)
-        re = equations.rows(dyn, ce[0], ce[1], ce[2], 0.0)
+        r1 = equations.rows(dyn, c1[0], c1[1], c1[2], 0.0, 0.0)
+        rm = equations.rows(dyn, cm[0], cm[1], cm[2], 0.0, 0.0)
+        re = equations.rows(dyn, ce[0], ce[1], ce[2], 0.0, 0.0)
         g = step_linear(0.0, 0.0, 0.0, 0.0, r1, rm, re, dt)
         u1, um, ue = _unforced(r1), _unforced(rm), _unforced(re)
+        if dyn.forced:
+            bf = step_linear(0.0, 0.0, 0.0, 0.0, _unit_shaft_force(dyn, u1),
+                             _unit_shaft_force(dyn, um), _unit_shaft_force(dyn, ue), dt)
+            for r in range(4):
+                tab.forced[j, r] = bf[r]
         for i in range(4):
             e = step_linear(1.0 if i == 0 else 0.0, 1.0 if i == 1 else 0.0,
                             1.0 if i == 2 else 0.0, 1.0 if i == 3 else 0.0, u1, um, ue, dt)
@@ -65,16 +82,21 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out):
     """Steps n0 + i0 .. n0 + i1 - 1 (absolute) without impact force, each as
     its interpolated linear map: the hot loop of the fast path. Per block, a first pass
     interpolates every step's row (independent, vectorizable), a second applies them
-    (the recurrence: one 4x4 product per step)."""
+    (the recurrence: one 4x4 product per step). A shaft force (forcing.*) enters as its
+    value at the step's middle times the tabulated unit response (the RK4 stages would
+    differ by O((omega_s dt)^2), 1e-9 of it at 2 MHz)."""
     xs, vs, xh, vh = y[0], y[1], y[2], y[3]
     mp, n_map = tab.maps, tab.n_map
     scale = n_map / tab.spacing
     inv = 1.0 / n_map
     full = out.full
+    forced = dyn.forced != 0
+    fm = tab.forced
     out_xs, out_vs, out_xh, out_vh = out.xs, out.vs, out.xh, out.vh
     out_as, out_ah, out_nlz, out_ce = out.a_s, out.a_h, out.n_lz, out.ce
     buf = np.empty((MAP_BLOCK, MAP_COLUMNS))
     nlz = np.empty(MAP_BLOCK, dtype=np.int8)
+    fb = np.zeros((MAP_BLOCK, 6))  # force at the step start, at its middle, its response
     i = i0
     while i < i1:
         nb = min(MAP_BLOCK, i1 - i)
@@ -89,11 +111,17 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out):
             for q in range(MAP_COLUMNS):
                 row[q] = lo[q] + w * (hi[q] - lo[q])
             nlz[b] = lo[23] if w < 0.5 else hi[23]
+            if forced:
+                n = n0 + i + b
+                fb[b, 0] = shaft_force(ph, dyn, float(n))
+                fb[b, 1] = shaft_force(ph, dyn, n + 0.5)
+                for q in range(4):
+                    fb[b, 2 + q] = fm[j, q] + w * (fm[j + 1, q] - fm[j, q])
         for b in range(nb):
             mv = buf[b]
             # the outputs: the formulation's equations at the step start (no pulse here)
-            a_s, a_h = equations.accel(equations.rows(dyn, mv[20], mv[21], mv[22], 0.0),
-                                       xs, vs, xh, vh)
+            a_s, a_h = equations.accel(equations.rows(dyn, mv[20], mv[21], mv[22], 0.0,
+                                                      fb[b, 0]), xs, vs, xh, vh)
             out_as[i + b] = a_s
             out_ah[i + b] = a_h
             out_nlz[i + b] = nlz[b]
@@ -107,32 +135,57 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out):
             nvs = (mv[4] * xs + mv[5] * vs) + (mv[6] * xh + mv[7] * vh) + mv[17]
             nxh = (mv[8] * xs + mv[9] * vs) + (mv[10] * xh + mv[11] * vh) + mv[18]
             nvh = (mv[12] * xs + mv[13] * vs) + (mv[14] * xh + mv[15] * vh) + mv[19]
+            if forced:
+                f = fb[b, 1]
+                nxs += f * fb[b, 2]
+                nvs += f * fb[b, 3]
+                nxh += f * fb[b, 4]
+                nvh += f * fb[b, 5]
             xs, vs, xh, vh = nxs, nvs, nxh, nvh
         i += nb
     y[0], y[1], y[2], y[3] = xs, vs, xh, vh
 
 
 @njit(cache=True)
-def integrate_map(state, n0, n_steps, ph, dyn, tab, pulses, out):
-    """The fast path: runs of steps without impact force go through :func:`map_run`; a
-    step during an impact pulse is integrated explicitly (coefficients from the phase
-    table, the pulse at the stage times). Same state and outputs as
-    :func:`.rk4.integrate_explicit`. Whether a step is explicit depends on its absolute
-    time only, so any chunking gives the same samples."""
+def stage_coefficients(psi, t, tab, brg, dyn, win, w0, xg, cosv, offv, knv):
+    """c0, c1, c2, N_LZ at a stage of an explicit step: from the phase table, or from
+    Eq. 22 solved directly when a moving defect holds a ball at time t; and the updated
+    (window pointer, guess of x_q)."""
+    inside, w0 = window_active(t, win, w0)
+    if inside:
+        c0, c1, c2, nlz, xg = window_coefficients(psi, t, brg, dyn, xg, cosv, offv, knv,
+                                                  win, w0)
+        return c0, c1, c2, nlz, w0, xg
+    c0, c1, c2, nlz = table_coefficients(psi, tab)
+    return c0, c1, c2, nlz, w0, xg
+
+
+@njit(cache=True)
+def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
+    """The fast path: runs of steps outside the events ``ev`` (Events: impact pulses and
+    the windows of moving defects, merged into ``ev.busy``) go through :func:`map_run`; a
+    step that overlaps one is integrated explicitly (coefficients from the phase table, or
+    Eq. 22 solved directly inside a window; the pulse and shaft force at the stage times).
+    Same state and outputs as :func:`.rk4.integrate_explicit`. Whether a step is explicit
+    depends on its absolute time only, so any chunking gives the same samples."""
     dt = ph.dt
-    wdt = ph.w_dt
     half = 0.5 * dt
-    mp, n_map = tab.maps, tab.n_map
-    scale = n_map / tab.spacing
-    inv = 1.0 / n_map
-    p_t0, p_dur = pulses.t0, pulses.duration
+    pulses, win = ev.pulses, ev.windows
+    p_t0, p_dur = ev.busy.t0, ev.busy.duration
     n_p = p_t0.shape[0]
+    n = brg.n_balls
+    cosv = np.empty(n)
+    offv = np.empty(n)
+    knv = np.empty(n)
+    xg = -1.0
+    w0 = 0
     p = 0
+    pf = 0  # first impact pulse not yet over
     i = 0
     while i < n_steps:
         while p < n_p and (n0 + i) * dt > p_t0[p] + p_dur[p]:
             p += 1
-        # the first step from i whose end reaches the next pulse
+        # the first step from i whose end reaches the next event
         stop = n_steps
         if p < n_p:
             first = int(math.floor(p_t0[p] / dt)) - n0 - 1
@@ -145,36 +198,39 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, pulses, out):
             map_run(state, i, stop, n0, ph, dyn, tab, out)
             i = stop
             continue
-        # step i overlaps a pulse: explicit RK4
+        # step i overlaps an event: explicit RK4
         xs, vs, xh, vh = state[0], state[1], state[2], state[3]
         t = (n0 + i) * dt
         t_next = (n0 + i + 1) * dt
         psi = cage_angle(ph, n0 + i)
-        u = psi * scale
-        u -= n_map * math.floor(u * inv)
-        j = min(int(u), n_map - 1)
-        w = u - j
-        a = mp[j]
-        b = mp[j + 1]
-        f1, p = pulse(t, p, pulses)
-        r1 = equations.rows(dyn, a[20] + w * (b[20] - a[20]), a[21] + w * (b[21] - a[21]),
-                            a[22] + w * (b[22] - a[22]), f1)
+        f1, pf = pulse(t, pf, pulses)
+        inside, w0 = window_active(t, win, w0)
+        if inside:
+            a0, a1, a2, nlz1, xg = window_coefficients(psi, t, brg, dyn, xg, cosv, offv, knv,
+                                                       win, w0)
+        else:  # the step start's coefficients are columns 20-23 of the map table
+            a0, a1, a2, nlz1 = interpolate(tab.maps, tab.n_map, tab.spacing, psi, 20)
+        r1 = equations.rows(dyn, a0, a1, a2, f1, shaft_force(ph, dyn, float(n0 + i)))
         a1s, a1h = equations.accel(r1, xs, vs, xh, vh)
         out.a_s[i] = a1s
         out.a_h[i] = a1h
-        out.n_lz[i] = a[23] if w < 0.5 else b[23]
+        out.n_lz[i] = nlz1
         if out.full:
             out.xs[i] = xs
             out.vs[i] = vs
             out.xh[i] = xh
             out.vh[i] = vh
-            out.ce[i] = a[22] + w * (b[22] - a[22])
-        cm = table_coefficients(psi + 0.5 * wdt, tab)
-        ce = table_coefficients(psi + wdt, tab)
-        fm, p = pulse(t + half, p, pulses)
-        fe, p = pulse(t_next, p, pulses)
-        xs, vs, xh, vh = step_linear(xs, vs, xh, vh, r1,
-                                     equations.rows(dyn, cm[0], cm[1], cm[2], fm),
-                                     equations.rows(dyn, ce[0], ce[1], ce[2], fe), dt)
+            out.ce[i] = a2
+        cm0, cm1, cm2, _, w0, xg = stage_coefficients(psi + 0.5 * ph.w_dt, t + half, tab, brg,
+                                                      dyn, win, w0, xg, cosv, offv, knv)
+        ce0, ce1, ce2, _, w0, xg = stage_coefficients(psi + ph.w_dt, t_next, tab, brg, dyn,
+                                                      win, w0, xg, cosv, offv, knv)
+        fm, pf = pulse(t + half, pf, pulses)
+        fe, pf = pulse(t_next, pf, pulses)
+        xs, vs, xh, vh = step_linear(
+            xs, vs, xh, vh, r1,
+            equations.rows(dyn, cm0, cm1, cm2, fm, shaft_force(ph, dyn, n0 + i + 0.5)),
+            equations.rows(dyn, ce0, ce1, ce2, fe, shaft_force(ph, dyn, float(n0 + i + 1))),
+            dt)
         state[0], state[1], state[2], state[3] = xs, vs, xh, vh
         i += 1

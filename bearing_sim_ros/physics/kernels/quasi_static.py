@@ -12,6 +12,8 @@ import numpy as np
 from numba import njit
 
 from ..faults.outer_race import ball_in_defect
+from ..faults.sink import sink_depth
+from ..schedule import shaft_angle
 from . import equations
 
 
@@ -61,16 +63,9 @@ def solve_approach(cosv, offv, knv, n, fr, x_guess):
 
 
 @njit(cache=True)
-def quasi_static(psi, k, x_guess, cosv, offv, knv):
-    """Quasi-static state at cage angle ``psi`` (rad, ball 1 from the load line).
-
-    ``k`` is a BearingConstants. Returns (x_q (m), K_b (N/m), C_e (N s/m), N_LZ, h_s (m)
-    and F (N) of the ball in the defect, index of that ball or -1, S = sum of cos psi_i over
-    the loaded balls); ``cosv``, ``offv``, ``knv`` (length Z) receive every ball's cos psi_i,
-    offset and K_n. Ball i (0-based) sits at psi + i phi_s (Sec. 3.1: ball 1 moves towards
-    ball 2's place). K_b = sum K_i cos^2 psi_i with K_i of Eq. 19 at the ball's load;
-    C_e = sum c_e,i cos^2 psi_i (Eq. 32).
-    """
+def place_balls(psi, k, cosv, offv, knv):
+    """Every ball's cos psi_i, offset (Eq. 21, with the sink of a stationary defect) and
+    K_n at cage angle ``psi``; returns (index of the ball in a defect or -1, its sink)."""
     n = k.n_balls
     outer = k.outer
     in_defect = -1
@@ -80,13 +75,21 @@ def quasi_static(psi, k, x_guess, cosv, offv, knv):
         cosv[i] = math.cos(ang)
         offv[i] = k.offset
         knv[i] = k.kn
-        if outer.on == 1:
+        if outer.count > 0:
             inside, h = ball_in_defect(outer, ang)
             if inside:
                 in_defect = i
                 hs = h
                 offv[i] = k.offset + hs
                 knv[i] = outer.kn
+    return in_defect, hs
+
+
+@njit(cache=True)
+def solve_loads(k, x_guess, cosv, offv, knv, in_defect, hs):
+    """Eq. 22 for the balls placed by :func:`place_balls` (and the moving defects'
+    windows); the 8 values of :func:`quasi_static`."""
+    n = k.n_balls
     x = solve_approach(cosv, offv, knv, n, k.radial_load, x_guess)
     kb = 0.0
     ce = 0.0
@@ -106,6 +109,68 @@ def quasi_static(psi, k, x_guess, cosv, offv, knv):
             if i == in_defect:
                 f_def = f
     return x, kb, ce, nlz, hs, f_def, in_defect, s_cos
+
+
+@njit(cache=True)
+def quasi_static(psi, k, x_guess, cosv, offv, knv):
+    """Quasi-static state at cage angle ``psi`` (rad, ball 1 from the load line).
+
+    ``k`` is a BearingConstants. Returns (x_q (m), K_b (N/m), C_e (N s/m), N_LZ, h_s (m)
+    and F (N) of the ball in the defect, index of that ball or -1, S = sum of cos psi_i over
+    the loaded balls); ``cosv``, ``offv``, ``knv`` (length Z) receive every ball's cos psi_i,
+    offset and K_n. Ball i (0-based) sits at psi + i phi_s (Sec. 3.1: ball 1 moves towards
+    ball 2's place). K_b = sum K_i cos^2 psi_i with K_i of Eq. 19 at the ball's load;
+    C_e = sum c_e,i cos^2 psi_i (Eq. 32).
+    """
+    in_defect, hs = place_balls(psi, k, cosv, offv, knv)
+    return solve_loads(k, x_guess, cosv, offv, knv, in_defect, hs)
+
+
+@njit(cache=True)
+def window_active(t, win, w0):
+    """(whether a moving defect holds a ball at time t, the first window not yet over)."""
+    n = win.t0.shape[0]
+    while w0 < n and win.t1[w0] <= t:
+        w0 += 1
+    for w in range(w0, n):
+        if win.t0[w] > t:
+            break
+        if t < win.t1[w]:
+            return True, w0
+    return False, w0
+
+
+@njit(cache=True)
+def window_coefficients(psi, t, k, dyn, x_guess, cosv, offv, knv, win, w0):
+    """As :func:`coefficients`, with the sinks of the moving defects that hold a ball at
+    time t (faults/inner_race.py, faults/rolling_element.py) added to those balls."""
+    in_defect, hs = place_balls(psi, k, cosv, offv, knv)
+    for w in range(w0, win.t0.shape[0]):
+        if win.t0[w] > t:
+            break
+        if t < win.t1[w]:
+            rel = win.theta_d[w] * (t - win.t0[w]) / (win.t1[w] - win.t0[w])
+            b = win.ball[w]
+            offv[b] += sink_depth(rel, win.theta_d[w], win.s_t[w], win.ratio[w], win.q[w],
+                                  win.p[w])
+            knv[b] = win.kn[w]
+    x, kb, ce, nlz, hs, fd, idx, s_cos = solve_loads(k, x_guess, cosv, offv, knv,
+                                                     in_defect, hs)
+    c0, c1, c2 = equations.coefficients(dyn, x, kb, ce, nlz, s_cos)
+    return c0, c1, c2, np.int64(nlz), x
+
+
+@njit(cache=True)
+def shaft_force(ph, dyn, s):
+    """The rotor's force on the shaft (N, along the load line) at absolute step position s:
+    Re(f1 e^(i theta)) + Re(f2 e^(2 i theta)), theta the shaft angle (forcing.*)."""
+    if dyn.forced == 0:
+        return 0.0
+    th = shaft_angle(ph, s)
+    c = math.cos(th)
+    sn = math.sin(th)
+    return (dyn.f1_re * c - dyn.f1_im * sn) + (dyn.f2_re * (c * c - sn * sn)
+                                               - dyn.f2_im * (2.0 * c * sn))
 
 
 @njit(cache=True)
@@ -147,11 +212,10 @@ def build_table(k, dyn, n_grid, table):
 
 
 @njit(cache=True)
-def table_coefficients(psi, tab):
-    """The formulation's c0, c1, c2 (linear interpolation) and N_LZ (nearest) at cage angle
-    ``psi`` from the phase table of ``tab`` (a Tables)."""
-    table, n_grid = tab.table, tab.n_grid
-    u = psi * (n_grid / tab.spacing)
+def interpolate(table, n_grid, spacing, psi, col):
+    """Columns col, col + 1, col + 2 (linear interpolation) and col + 3 (nearest: N_LZ) of
+    a table over one ball spacing at cage angle ``psi``."""
+    u = psi * (n_grid / spacing)
     u -= n_grid * math.floor(u * (1.0 / n_grid))
     j = int(u)
     if j >= n_grid:  # u rounded up to n_grid
@@ -161,8 +225,15 @@ def table_coefficients(psi, tab):
     w = u - j
     a = table[j]
     b = table[j + 1]
-    xq = a[0] + w * (b[0] - a[0])
-    kb = a[1] + w * (b[1] - a[1])
-    ce = a[2] + w * (b[2] - a[2])
-    nlz = a[3] if w < 0.5 else b[3]
+    xq = a[col] + w * (b[col] - a[col])
+    kb = a[col + 1] + w * (b[col + 1] - a[col + 1])
+    ce = a[col + 2] + w * (b[col + 2] - a[col + 2])
+    nlz = a[col + 3] if w < 0.5 else b[col + 3]
     return xq, kb, ce, np.int64(nlz)
+
+
+@njit(cache=True)
+def table_coefficients(psi, tab):
+    """The formulation's c0, c1, c2 (linear interpolation) and N_LZ (nearest) at cage angle
+    ``psi`` from the phase table of ``tab`` (a Tables)."""
+    return interpolate(tab.table, tab.n_grid, tab.spacing, psi, 0)

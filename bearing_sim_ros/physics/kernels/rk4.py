@@ -16,7 +16,13 @@ from numba import njit
 
 from ..schedule import half_step_angle
 from . import equations
-from .quasi_static import coefficients, table_coefficients
+from .quasi_static import (
+    coefficients,
+    shaft_force,
+    table_coefficients,
+    window_active,
+    window_coefficients,
+)
 
 #: steps per block: the coefficients of a block are filled before it is integrated
 BLOCK = 2048
@@ -66,7 +72,7 @@ def step_linear(xs, vs, xh, vh, r1, rm, re, dt):
 
 
 @njit(cache=True)
-def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, pulses, out, direct):
+def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, ev, out, direct):
     """Advance ``state`` = [x_s, v_s, x_h, v_h, x_q guess] by n_steps explicit RK4 steps.
 
     Step n (absolute index) starts at t = n dt with the cage angle of ``ph``. Row i of
@@ -74,8 +80,12 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, pulses, out, direc
     start of step n0 + i. The coefficients come from Eq. 22 solved at every stage time
     when ``direct`` (the reference path; ``tab`` unused), else from the phase table. They
     are evaluated for a block of steps first, so that the latency-bound RK4 recurrence
-    runs apart from the lookups.
+    runs apart from the lookups. Inside a moving defect's window (``ev.windows``) Eq. 22 is
+    solved with its sink on either path; ``ev.pulses`` are the impact forces and the shaft
+    force (forcing.*) enters at the stage times.
     """
+    pulses, win = ev.pulses, ev.windows
+    w0 = 0
     n = brg.n_balls
     dt = ph.dt
     cosv = np.empty(n)
@@ -93,7 +103,11 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, pulses, out, direc
         nb = min(BLOCK, n_steps - done)
         for j in range(2 * nb + 1):
             psi = half_step_angle(ph, 2 * (n0 + done) + j)
-            if direct:
+            inside, w0 = window_active((2 * (n0 + done) + j) * half, win, w0)
+            if inside:
+                c0, c1, c2, nlz, xg = window_coefficients(
+                    psi, (2 * (n0 + done) + j) * half, brg, dyn, xg, cosv, offv, knv, win, w0)
+            elif direct:
                 c0, c1, c2, nlz, xg = coefficients(psi, brg, dyn, xg, cosv, offv, knv)
             else:
                 c0, c1, c2, nlz = table_coefficients(psi, tab)
@@ -103,7 +117,8 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, pulses, out, direc
             cnlz[j] = nlz
         t_blk = (n0 + done) * dt
         f1, p = pulse(t_blk, p, pulses)
-        r1 = equations.rows(dyn, cx[0], ckb[0], cce[0], f1)
+        r1 = equations.rows(dyn, cx[0], ckb[0], cce[0], f1,
+                            shaft_force(ph, dyn, float(n0 + done)))
         for b in range(nb):
             i = done + b
             t = (n0 + i) * dt
@@ -118,9 +133,11 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, pulses, out, direc
                 out.vh[i] = vh
                 out.ce[i] = cce[2 * b]
             fm, p = pulse(t + half, p, pulses)
-            rm = equations.rows(dyn, cx[2 * b + 1], ckb[2 * b + 1], cce[2 * b + 1], fm)
+            rm = equations.rows(dyn, cx[2 * b + 1], ckb[2 * b + 1], cce[2 * b + 1], fm,
+                                shaft_force(ph, dyn, n0 + i + 0.5))
             fe, p = pulse((n0 + i + 1) * dt, p, pulses)  # = next step's t
-            re = equations.rows(dyn, cx[2 * b + 2], ckb[2 * b + 2], cce[2 * b + 2], fe)
+            re = equations.rows(dyn, cx[2 * b + 2], ckb[2 * b + 2], cce[2 * b + 2], fe,
+                                shaft_force(ph, dyn, float(n0 + i + 1)))
             xs, vs, xh, vh = step_linear(xs, vs, xh, vh, r1, rm, re, dt)
             r1 = re  # the next step's first stage
         done += nb

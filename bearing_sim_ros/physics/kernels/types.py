@@ -10,15 +10,19 @@ from typing import NamedTuple
 
 import numpy as np
 
+#: most defects of one kind on the outer race (``defect.count``)
+MAX_OUTER = 8
+
 
 class OuterRaceConstants(NamedTuple):
-    """A localized outer-race defect as the quasi-static solve sees it (faults.outer_race)."""
+    """Localized outer-race defects as the quasi-static solve sees them (faults.outer_race):
+    ``count`` defects of one size, at the entries ``entry[:count]`` (tuples of MAX_OUTER)."""
 
-    on: int                 # 1 when the defect is modelled
+    count: int              # defects modelled (0: none)
     kn: float               # K_n of a ball whose outer contact is the defect edge (N/m^1.5)
-    entry: float            # psi_l = alpha - theta_d / 2 (rad)
-    theta_d: float          # angular span of the defect (rad)
-    sink_st: float          # sqrt(rf) * T of Eq. 29, <= 0 for an unloaded ball
+    entry: tuple            # psi_l = alpha - theta_d / 2 of each defect (rad)
+    theta_d: float          # angular span of a defect (rad)
+    sink_st: tuple          # sqrt(rf) * T of Eq. 29 per defect, <= 0 for an unloaded ball
     sink_ratio: float       # (R_o + r_d)/(R_b + r_d), Eq. 24
     sink_radius: float      # R_b + r_d, Eq. 23
 
@@ -51,16 +55,64 @@ class DynamicsConstants(NamedTuple):
     static_h: float   # constant force on the housing (N): 0 (rig), F_r (grounded), -F_r (paper)
     reaction: float   # 1: F_imp acts between the rings; 0: on the housing alone (paper)
     k_ball: float     # 1.5 K_n^(2/3): the switched ball spring is k_ball (F_r/N_LZ)^(1/3) (paper)
+    forced: int       # 1 when a shaft force acts (forcing.*)
+    f1_re: float      # 1X shaft force: Re(f1 e^(i theta)) N, theta the shaft angle
+    f1_im: float
+    f2_re: float      # 2X shaft force: Re(f2 e^(2 i theta)) N
+    f2_im: float
 
 
 class Phase(NamedTuple):
-    """The cage's timeline (physics.schedule): step n starts at t = n dt with cage angle
-    psi_ref + w_dt (n - n_ref)."""
+    """The timeline (physics.schedule): step n starts at t = n dt with cage angle
+    psi_ref + w_dt m + w_acc m^2 / 2 + w_dt slip (U(n) - u_ref), m = n - n_ref, and shaft
+    angle th_ref + ws_dt m + ws_acc m^2 / 2."""
 
     dt: float
     n_ref: int
     psi_ref: float
     w_dt: float             # omega_c dt (rad per step)
+    w_acc: float            # alpha_c dt^2 (rad per step^2; 0 but during a speed ramp)
+    slip: float             # sigma of the cage speed (0: no slip)
+    knot_steps: int         # steps per knot of the slip clock
+    knot0: int              # first knot in cum, xi
+    u_ref: float            # U(n_ref)
+    cum: np.ndarray         # U at the start of knots knot0, knot0 + 1, ...
+    xi: np.ndarray          # slope of U over those knots
+    th_ref: float           # shaft angle at n_ref (rad)
+    ws_dt: float            # omega_s dt
+    ws_acc: float           # alpha_s dt^2
+
+
+class Windows(NamedTuple):
+    """Intervals in which a moving defect (inner race, ball) holds a ball: Eq. 22 is solved
+    directly there with the defect's sink on that ball (faults/). Sorted by start."""
+
+    t0: np.ndarray          # entry (s)
+    t1: np.ndarray          # exit (s)
+    ball: np.ndarray        # ball index (0-based: at psi + ball phi_s), int64
+    theta_d: np.ndarray     # angular span crossed between t0 and t1 (rad)
+    s_t: np.ndarray         # sqrt(rf) T of Eq. 29 (<= 0: no sink)
+    ratio: np.ndarray       # sin beta = ratio sin theta
+    q: np.ndarray           # h = q (1 - cos beta) + p (1 - cos theta)
+    p: np.ndarray
+    kn: np.ndarray          # K_n of the ball while in the defect
+
+    @staticmethod
+    def empty() -> "Windows":
+        z = np.zeros(0)
+        return Windows(z, z, np.zeros(0, dtype=np.int64), z, z, z, z, z, z)
+
+    @staticmethod
+    def concatenate(parts: list["Windows"]) -> "Windows":
+        parts = [w for w in parts if w.t0.shape[0]]
+        if len(parts) <= 1:
+            return parts[0] if parts else Windows.empty()
+        cat = [np.concatenate([w[i] for w in parts]) for i in range(len(Windows._fields))]
+        order = np.argsort(cat[0], kind="stable")
+        return Windows(*(a[order] for a in cat))
+
+    def select(self, keep: np.ndarray) -> "Windows":
+        return Windows(*(a[keep] for a in self))
 
 
 class Pulses(NamedTuple):
@@ -83,6 +135,15 @@ class Pulses(NamedTuple):
         return Pulses(*(np.concatenate([p[i] for p in parts]) for i in range(3)))
 
 
+class Events(NamedTuple):
+    """What makes a step explicit: impact pulses, moving-defect windows, and both merged into
+    the intervals ``busy`` (t0, duration) that the fast path steps around."""
+
+    pulses: Pulses
+    windows: Windows
+    busy: Pulses
+
+
 class Tables(NamedTuple):
     """Quasi-static coefficients on a phase grid, and the RK4 step maps (linear_map)."""
 
@@ -91,6 +152,7 @@ class Tables(NamedTuple):
     n_grid: int
     maps: np.ndarray        # (n_map + 1, MAP_COLUMNS)
     n_map: int
+    forced: np.ndarray      # (n_map + 1, 4): the step's response to a unit shaft force
 
 
 class Outputs(NamedTuple):

@@ -1,0 +1,325 @@
+"""The fault types beyond the paper's outer race and the imperfections of a real machine
+(issue 13): inner race, rolling element, several defects, slip, shaft forcing, ramps and
+growth. Each test states the figure it checks and its tolerance."""
+
+import math
+
+import numpy as np
+import pytest
+
+from bearing_sim_ros.monitor.analysis import (
+    amplitude_spectrum,
+    envelope,
+    line_amplitude,
+    spectral_kurtosis_band,
+)
+from bearing_sim_ros.physics.derived import derive
+from bearing_sim_ros.physics.kinematics import kinematics
+from bearing_sim_ros.physics.parameters import ModelParameters
+from bearing_sim_ros.physics.schedule import CageSchedule, SlipClock
+from bearing_sim_ros.physics.simulator import Simulator
+
+HEALTHY = ModelParameters().with_updates({"defect.enabled": False})
+#: the CWRU drive-end bearing, SKF 6205 (../shared/data/cwru/README)
+CWRU = HEALTHY.with_updates({"bearing.n_balls": 9, "bearing.ball_diameter": 7.94e-3,
+                             "bearing.pitch_diameter": 39.04e-3, "speed_rpm": 1797.0,
+                             "radial_load": 200.0})
+INNER = {"inner_defect.enabled": True}
+BALL = {"ball_defect.enabled": True}
+CASES = {"inner": INNER, "ball": BALL,
+         "outer+inner": {"defect.enabled": True, **INNER},
+         "two outer": {"defect.enabled": True, "defect.count": 2, "defect.spacing_deg": 20.0},
+         "slip": {"defect.enabled": True, "slip.std": 0.02, "slip.correlation_time": 0.01},
+         "unbalance": {"forcing.unbalance": 1e-3, "forcing.misalignment": 1e-4, **INNER},
+         "ramp": {**INNER, "ramp.speed_rate": 20000.0, "ramp.load_rate": 5000.0,
+                  "ramp.interval": 0.004},
+         "growth": {**BALL, "defect.enabled": True, "growth.law": "linear",
+                    "growth.rate": 5e-3, "growth.interval": 0.01}}
+
+
+def _run(params, durations, method="linear_map", update=None):
+    sim = Simulator(params, method=method)
+    chunks = []
+    for i, d in enumerate(durations):
+        if update is not None and i == 1:
+            sim.update(update)
+        chunks.append(sim.advance(d))
+    from bearing_sim_ros.physics.output import Chunk
+    return Chunk.concatenate(chunks), sim
+
+
+def _update(name):
+    return {"speed_rpm": 1900.0, "radial_load": 300.0} if name == "ramp" else None
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_chunking_gives_identical_samples(name):
+    """Any split of a run gives the same samples bit for bit (the same impacts too), with
+    every new fault and imperfection on; the ramp case changes speed and load mid-run."""
+    p = HEALTHY.with_updates(CASES[name])
+    whole, _ = _run(p, [0.013, 0.067], update=_update(name))
+    parts, _ = _run(p, [0.013, 0.0071, 0.0299, 0.011, 0.019], update=_update(name))
+    assert np.array_equal(whole.housing_accel, parts.housing_accel)
+    assert np.array_equal(whole.shaft_accel, parts.shaft_accel)
+    assert np.array_equal(whole.n_lz, parts.n_lz)
+    assert np.array_equal(whole.impacts.t, parts.impacts.t)
+    assert np.all(np.isfinite(whole.housing_accel))
+
+
+@pytest.mark.parametrize("name", ["inner", "ball", "unbalance"])
+def test_fast_path_matches_explicit_and_direct(name):
+    """The map path, the explicit RK4 on the table and Eq. 22 at every stage agree within
+    the convergence figures of docs/validation.md (map vs direct 7.5e-6 of the peak there;
+    1e-4 here with the windows' direct solves and the shaft force at the step middle)."""
+    p = HEALTHY.with_updates(CASES[name])
+    ref, _ = _run(p, [0.04], method="direct")
+    for method in ("linear_map", "explicit"):
+        got, _ = _run(p, [0.04], method=method)
+        err = np.max(np.abs(got.housing_accel - ref.housing_accel))
+        assert err <= 1e-4 * np.max(np.abs(ref.housing_accel)), (method, err)
+
+
+def test_cwru_6205_fault_frequencies():
+    """CWRU's published defect frequencies (multiples of the shaft speed) for the 6205:
+    BPFI 5.4152, BPFO 3.5848, FTF 0.39828, 2 x BSF 4.7135 (to 1e-4)."""
+    k = kinematics(60.0, 39.04e-3, 7.94e-3, 9)
+    assert k.bpfi == pytest.approx(5.4152, abs=1e-4)
+    assert k.bpfo == pytest.approx(3.5848, abs=1e-4)
+    assert k.ftf == pytest.approx(0.39828, abs=1e-4)
+    assert 2 * k.bsf == pytest.approx(4.7135, abs=1e-4)
+
+
+def _envelope_spectrum(x, rate, f_min):
+    band = spectral_kurtosis_band(x, rate, f_min)
+    return amplitude_spectrum(envelope(x, rate, band), rate)
+
+
+def _fault_envelope(base, fault, duration):
+    """(f, envelope spectrum, kinematics, bin width) of the housing acceleration at 50 kHz."""
+    p = (HEALTHY if base == "paper" else CWRU).with_updates(fault)
+    chunk, sim = _run(p, [duration])
+    rate = 1.0 / (p.dt * 40)
+    f, a = _envelope_spectrum(chunk.housing_accel[::40], rate, 2000.0)
+    return f, a, sim.derived.kin, f[1] - f[0]
+
+
+def _line(f, a, f0, width):
+    sel = np.abs(f - f0) <= width
+    return float(a[sel].max())
+
+
+def _floor(f, a, lo, hi):
+    sel = (f >= lo) & (f <= hi)
+    return float(np.median(a[sel]))
+
+
+@pytest.mark.parametrize("base", ["paper", "cwru"])
+def test_inner_race_envelope_bpfi_with_shaft_sidebands(base):
+    """An inner-race defect: the envelope spectrum's line at BPFI (within one bin of the
+    kinematic value) and sidebands at BPFI +- f_s, each at least 5x the median floor of
+    the envelope spectrum (McFadden & Smith 1984)."""
+    f, a, kin, df = _fault_envelope(base, INNER, 1.0)
+    floor = _floor(f, a, 5.0, 6 * kin.bpfi)
+    peak = _line(f, a, kin.bpfi, 1.01 * df)
+    assert f[np.argmax(np.where(np.abs(f - kin.bpfi) < 0.1 * kin.bpfi, a, 0))] == \
+        pytest.approx(kin.bpfi, abs=1.01 * df)
+    assert peak >= 5 * floor
+    for side in (kin.bpfi - kin.shaft_hz, kin.bpfi + kin.shaft_hz):
+        assert _line(f, a, side, 1.01 * df) >= 5 * floor, side
+
+
+@pytest.mark.parametrize("base", ["paper", "cwru"])
+def test_ball_defect_envelope_two_bsf_with_cage_sidebands(base):
+    """A ball defect: the envelope spectrum's line at 2 x BSF with sidebands at 2 BSF +- FTF
+    and the cage line FTF itself, each at least 5x the median floor (Randall & Antoni 2011)."""
+    f, a, kin, df = _fault_envelope(base, BALL, 1.5)
+    floor = _floor(f, a, 5.0, 6 * kin.bsf)
+    for f0 in (2 * kin.bsf, 2 * kin.bsf - kin.ftf, 2 * kin.bsf + kin.ftf, kin.ftf):
+        assert _line(f, a, f0, 1.01 * df) >= 5 * floor, f0
+
+
+def test_inner_race_impacts_follow_the_load_zone():
+    """The inner-race defect meets a ball at BPFI (impact spacing 1/BPFI to 1e-9 s on a
+    steady run) and strikes only inside the load zone (|ball angle| < 90 deg), harder near
+    the load line: the load-zone modulation."""
+    p = HEALTHY.with_updates(INNER)
+    chunk, sim = _run(p, [0.4])
+    ev = chunk.impacts
+    assert len(ev) > 10
+    kin = sim.derived.kin
+    gaps = np.diff(ev.t) * kin.bpfi
+    assert np.allclose(gaps, np.round(gaps), atol=1e-6)
+    psi = sim.schedule.angles_at(ev.t / p.dt)
+    ang = np.remainder(psi + (ev.ball - 1) * sim.derived.spacing + np.pi, 2 * np.pi) - np.pi
+    assert np.all(np.abs(ang) < np.pi / 2)
+    near, far = ev.force[np.abs(ang) < 0.2], ev.force[np.abs(ang) > 0.45]
+    assert near.size and far.size and near.mean() > far.mean()
+
+
+def test_inner_race_sink_includes_convex_curvature():
+    """The inner race's deepest sink is (R_b + r_d)(1 - cos eta) + (R_i - r_d)(1 - cos
+    theta_d/2) (physics/geometry.py), deeper than the outer race's Eq. 23 for the same
+    defect; the ball's defect sinks the races by ~ a^2/8 (1/R_b -+ 1/R_race)."""
+    from bearing_sim_ros.physics.geometry import (
+        BALL_INNER,
+        BALL_OUTER,
+        INNER,
+        OUTER,
+        defect_geometry,
+    )
+    args = (32.94e-3, 8.7e-3, 1e-3, 1e-5)
+    rb, ri, ro, r = 4.35e-3, (32.94e-3 - 8.7e-3) / 2, (32.94e-3 + 8.7e-3) / 2, 1e-5
+    gi, go = defect_geometry(INNER, *args), defect_geometry(OUTER, *args)
+    half = 0.5e-3 + r
+    expect = (rb + r) * (1 - math.cos(math.asin(half / (rb + r)))) + (ri - r) * (
+        1 - math.cos(math.asin(half / (ri - r))))
+    assert gi.max_sink == pytest.approx(expect, rel=1e-12)
+    assert gi.max_sink > go.max_sink
+    a = 1e-3
+    for kind, sign, race in ((BALL_INNER, 1, ri), (BALL_OUTER, -1, ro)):
+        g = defect_geometry(kind, *args)
+        assert g.max_sink == pytest.approx(a * a / 8 * (1 / rb + sign / race), rel=0.05)
+
+
+def test_slip_spreads_impact_intervals_to_the_configured_value():
+    """With slip.std = 2 % the spread (std / mean) of the intervals between balls passing a
+    fixed place is 2 % within 10 % (100 s of the schedule, 1000 slip knots); without slip it
+    is 0 (to 1e-12). The slip clock is the same whatever range is asked."""
+    p = HEALTHY
+    kin = kinematics(p.speed_rpm, p.bearing.pitch_diameter, p.bearing.ball_diameter, 7)
+    dt = 5e-7
+    clock = SlipClock(3, int(round(0.1 / dt)))
+    sch = CageSchedule(dt, 0, 0.0, kin.cage_speed, 0.0, 2 * math.pi * kin.shaft_hz,
+                       slip=0.02, clock=clock)
+    n = int(100.0 / dt)
+    _, t = sch.crossings(0.5, 2 * math.pi / 7, 0, n)
+    gaps = np.diff(t)
+    assert gaps.std() / gaps.mean() == pytest.approx(0.02, rel=0.10)
+    assert gaps.mean() * kin.bpfo == pytest.approx(1.0, abs=0.005)
+    _, t2 = sch.crossings(0.5, 2 * math.pi / 7, n // 3, n // 3 + 4_000_000)
+    assert np.all(np.isin(t2, t))
+    steady = CageSchedule(dt, 0, 0.0, kin.cage_speed)
+    _, t3 = steady.crossings(0.5, 2 * math.pi / 7, 0, n // 10)
+    assert np.diff(t3).std() / np.diff(t3).mean() < 1e-12
+
+
+def test_slip_in_the_simulator_moves_the_impacts():
+    """The simulator's impacts with slip are the schedule's crossings (the same times), and
+    differ from the pure-rolling ones; the output's cage angle is the slipping one."""
+    p = HEALTHY.with_updates({"defect.enabled": True, "slip.std": 0.02,
+                              "slip.correlation_time": 0.01})
+    chunk, sim = _run(p, [0.3])
+    ref, _ = _run(HEALTHY.with_updates({"defect.enabled": True}), [0.3])
+    assert len(chunk.impacts) == len(ref.impacts)
+    assert np.max(np.abs(chunk.impacts.t - ref.impacts.t)) > 1e-5
+    assert np.allclose(chunk.cage_angle, sim.schedule.angles_at(
+        np.arange(len(chunk), dtype=float)), rtol=0, atol=1e-12)
+
+
+def _response(params, f_hz):
+    """Housing acceleration amplitude per newton on the shaft at f_hz: the 2-DOF of
+    kernels/equations.py with its coefficients averaged over one ball spacing."""
+    sim = Simulator(params)
+    d, tab = sim.derived.dynamics, sim.tables.table
+    c0, c1, c2 = tab[:-1, 0].mean(), tab[:-1, 1].mean(), tab[:-1, 2].mean()
+    del c0
+    w = 2 * math.pi * f_hz
+    ms, mh = 1 / d.inv_ms, 1 / d.inv_mh
+    m = np.array([[-w * w * ms + 1j * w * (d.cs + c2) + d.ks + c1, -(c1 + 1j * w * c2)],
+                  [-(c1 + 1j * w * c2), -w * w * mh + 1j * w * (d.ch + c2) + d.kh + c1]])
+    x = np.linalg.solve(m, np.array([1.0, 0.0]))
+    return abs(w * w * x[1])
+
+
+@pytest.mark.parametrize("formulation", ["rig", "grounded"])
+def test_unbalance_line_follows_the_structure_response(formulation):
+    """The 1X line of the housing acceleration equals m_u e omega_s^2 |H_h(omega_s)| within
+    3 %, H the structure's frequency response (mean ball stiffness and damping); the 2X line
+    k_c delta |H_h(2 omega_s)| likewise."""
+    p = HEALTHY.with_updates({"formulation": formulation, "forcing.unbalance": 2e-3,
+                              "forcing.misalignment": 2e-4, "forcing.coupling_stiffness": 1e6,
+                              "forcing.unbalance_phase_deg": 40.0})
+    chunk, sim = _run(p, [0.04, 0.8])  # the first chunk lets the transient ring down
+    x = chunk.housing_accel[int(0.04 / p.dt)::10]
+    rate = 1 / (10 * p.dt)
+    fs = p.speed_rpm / 60
+    f1 = 2e-3 * (2 * math.pi * fs) ** 2
+    got1 = line_amplitude(x, rate, fs)
+    got2 = line_amplitude(x, rate, 2 * fs)
+    assert got1 == pytest.approx(f1 * _response(p, fs), rel=0.03)
+    assert got2 == pytest.approx(1e6 * 2e-4 * _response(p, 2 * fs), rel=0.03)
+
+
+def test_speed_ramp_phase_is_continuous_and_reaches_the_target():
+    """A speed command ramps at ramp.speed_rate: after (target - start) / rate the speed in
+    force is the target; the shaft speed between stairs changes linearly (the cage angle's
+    second difference is the ramp's acceleration to 1e-6 of it); no state jump."""
+    p = HEALTHY.with_updates({"ramp.speed_rate": 3000.0, "ramp.interval": 0.01})
+    sim = Simulator(p)
+    sim.advance(0.02)
+    sim.update({"speed_rpm": 1800.0})
+    c = sim.advance(0.05)
+    assert sim.current_params.speed_rpm == pytest.approx(1650.0, abs=1e-9) or \
+        1500.0 < sim.current_params.speed_rpm < 1800.0
+    ang = c.cage_angle
+    acc = np.diff(ang, 2)[:1000].mean() / p.dt ** 2
+    g = p.bearing.ball_diameter / p.bearing.pitch_diameter
+    expect = 2 * math.pi * 3000.0 / 60 * (1 - g) / 2
+    assert acc == pytest.approx(expect, rel=1e-6)
+    sim.advance(0.06)
+    assert sim.current_params.speed_rpm == 1800.0
+    assert sim.params.speed_rpm == 1800.0
+
+
+def test_load_ramp_on_stairs():
+    """A load command ramps at ramp.load_rate on stairs of ramp.interval, each at the value
+    of its middle; the target is reached after (target - start) / rate."""
+    p = HEALTHY.with_updates({"ramp.load_rate": 1000.0, "ramp.interval": 0.01})
+    sim = Simulator(p)
+    sim.update({"radial_load": 200.0})
+    loads = []
+    for _ in range(12):
+        sim.advance(0.01)
+        loads.append(sim.current_params.radial_load)
+    assert loads[0] == pytest.approx(115.0, abs=1e-9)   # stair [10 ms, 20 ms)
+    assert np.all(np.diff(loads) >= 0)
+    assert loads[-1] == 200.0
+
+
+def test_defect_growth_linear_law_and_cap():
+    """growth.law linear: the defect length in force is L0 + rate t on stairs of
+    growth.interval (to 1e-12), capped at growth.max_length; the impact grows with it."""
+    p = HEALTHY.with_updates({"defect.enabled": True, "growth.law": "linear",
+                              "growth.rate": 2e-3, "growth.interval": 0.05,
+                              "growth.max_length": 1.15e-3})
+    sim = Simulator(p)
+    sim.advance(0.05)
+    assert sim.current_params.defect.length == pytest.approx(1.1e-3, rel=1e-12)
+    sim.advance(0.05)
+    assert sim.current_params.defect.length == pytest.approx(1.15e-3, rel=1e-12)
+    sim.advance(0.05)
+    assert sim.current_params.defect.length == pytest.approx(1.15e-3, rel=1e-12)
+    assert sim.params.defect.length == 1e-3
+    assert derive(sim.current_params).outer_race.impact.force != \
+        derive(p).outer_race.impact.force
+
+
+def test_exponential_growth():
+    """growth.law exponential: L0 exp(t / tau) at the stair times (to 1e-12)."""
+    p = HEALTHY.with_updates({"defect.enabled": True, "growth.law": "exponential",
+                              "growth.time_constant": 1.0, "growth.interval": 0.02})
+    sim = Simulator(p)
+    sim.advance(0.04)
+    assert sim.current_params.defect.length == pytest.approx(1e-3 * math.exp(0.04), rel=1e-12)
+
+
+def test_bad_fault_parameters_name_the_field():
+    """A defect on a ball that does not exist, a defect larger than the ball, overlapping
+    defects: each refused with the field named."""
+    from bearing_sim_ros.errors import ParameterError
+    for upd, field in (({"ball_defect.enabled": True, "ball_defect.ball": 8}, "ball_defect.ball"),
+                       ({"inner_defect.enabled": True, "inner_defect.length": 9e-3},
+                        "inner_defect.length"),
+                       ({"defect.count": 2, "defect.spacing_deg": 0.5}, "defect.spacing_deg")):
+        with pytest.raises(ParameterError, match=field.replace(".", r"\.")):
+            HEALTHY.with_updates({"defect.enabled": True, **upd})
