@@ -18,12 +18,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..config.settings import MonitorSettings
+from .diagnosis import Diagnosis, FaultFrequencies, diagnose
 
 #: indicator names in the order of the numeric indicator topic
 INDICATORS = ("rms", "peak", "crest_factor", "kurtosis", "bpfo_1x", "bpfo_2x", "bpfo_3x",
               "bpfo_4x", "env_bpfo_1x", "env_bpfo_2x", "env_bpfo_3x", "env_bpfo_4x",
               "band_low_hz", "band_high_hz", "dominant_hz", "impulses_defect", "impulses_load_zone",
-              "impulses_unexplained", "gaps")
+              "impulses_unexplained", "gaps", "fault_type", "fault_score", "env_bpfi_1x",
+              "env_2bsf_1x")
 
 
 #: rms (m/s^2) below which the waveform's shape indicators are not evaluated: far below any
@@ -54,6 +56,8 @@ class Report:
     level: int = 0                       # 0 OK, 1 WARN, 2 ERROR (diagnostic_msgs levels)
     reasons: list[str] = field(default_factory=list)
     window_samples: int = 0
+    #: the fault type read from the envelope spectrum (monitor/diagnosis.py), when assessed
+    diagnosis: Diagnosis | None = None
 
 
 def kurtosis(x: np.ndarray) -> float:
@@ -155,8 +159,11 @@ class BlockAnalyzer:
     def __init__(self, rate: float, bpfo: float, window: float = 1.0,
                  band: tuple[float, float] | None = None, spectral_kurtosis: bool = True,
                  thresholds: Thresholds | None = None, attribution_window: float = 2e-3,
-                 defect_lead: float = 5e-4) -> None:
+                 defect_lead: float = 5e-4, frequencies: FaultFrequencies | None = None
+                 ) -> None:
         self.rate, self.bpfo = float(rate), float(bpfo)
+        #: the bearing's fault frequencies: with them the report names the fault type
+        self.frequencies = frequencies
         self.window = int(round(window * rate))
         self.band, self.use_sk = band, spectral_kurtosis
         self.thresholds = thresholds or Thresholds()
@@ -212,15 +219,21 @@ class BlockAnalyzer:
         peak = float(np.max(np.abs(x)))
         v.update(rms=rms, peak=peak, crest_factor=peak / rms if rms > 0 else 0.0,
                  kurtosis=kurtosis(x))
+        diagnosis = None
         if self.bpfo > 0.0:  # at standstill no ball passes: no BPFO lines to look at
-            self._spectral(x, v)
+            diagnosis = self._spectral(x, v)
         counts = self.attribute(x, n)
         v.update(impulses_defect=counts[0], impulses_load_zone=counts[1],
                  impulses_unexplained=counts[2])
-        return self._levels(v, x.size)
+        report = self._levels(v, x.size)
+        report.diagnosis = diagnosis
+        if diagnosis is not None:
+            report.reasons.append("fault type " + diagnosis.summary())
+        return report
 
-    def _spectral(self, x: np.ndarray, v: dict[str, float]) -> None:
-        """Spectrum and envelope spectrum at the BPFO harmonics into ``v``."""
+    def _spectral(self, x: np.ndarray, v: dict[str, float]) -> Diagnosis | None:
+        """Spectrum and envelope spectrum at the BPFO harmonics into ``v``; the fault type
+        from the envelope spectrum when the bearing's frequencies are known."""
         f, spec = amplitude_spectrum(x, self.rate)
         for k, a in enumerate(harmonic_peaks(f, spec, self.bpfo), 1):
             v[f"bpfo_{k}x"] = a
@@ -238,6 +251,13 @@ class BlockAnalyzer:
             v["band_low_hz"], v["band_high_hz"] = band
             if np.nanmax(env) > 1e-3 * max(v["rms"], 1e-12):
                 v["dominant_hz"] = dominant_line(fe, se, 5.5 * self.bpfo)
+            if self.frequencies is not None and v["rms"] >= QUIET:
+                d = diagnose(fe, se, self.frequencies, float(np.mean(e)))
+                v["fault_type"], v["fault_score"] = float(d.code), d.score
+                v["env_bpfi_1x"] = d.evidence["inner race"][0].amplitude
+                v["env_2bsf_1x"] = d.evidence["rolling element"][0].amplitude
+                return d
+        return None
 
     def _levels(self, v: dict[str, float], size: int) -> Report:
         level, reasons = 0, []

@@ -7,6 +7,7 @@ from ..config.settings import MonitorSettings
 from ..physics.derived import derive
 from ..physics.parameters import from_flat
 from .analysis import BlockAnalyzer, Thresholds
+from .diagnosis import FaultFrequencies
 
 
 def thresholds_from(settings: MonitorSettings) -> Thresholds:
@@ -19,4 +20,5 @@ def analyzer_for(info: dict, **kwargs) -> BlockAnalyzer:
     """An analyzer set up from a stream_info description (rate, BPFO, defect crossing)."""
     d = derive(from_flat(info["parameters"]))
     lead = max((f.crossing_time for f in d.faults), default=5e-4)
-    return BlockAnalyzer(info["sample_rate_hz"], d.kin.bpfo, defect_lead=lead, **kwargs)
+    return BlockAnalyzer(info["sample_rate_hz"], d.kin.bpfo, defect_lead=lead,
+                         frequencies=FaultFrequencies.of(d.kin), **kwargs)

@@ -61,6 +61,19 @@ def format_report(report: Report, analyzer: BlockAnalyzer) -> str:
              f"impulses: {int(v['impulses_defect'])} at defect impacts, "
              f"{int(v['impulses_load_zone'])} at load-zone changes (varying compliance), "
              f"{int(v['impulses_unexplained'])} unexplained",
+             _fault_lines(report),
              f"gaps in the input: {len(analyzer.gaps)}"
              + "".join(f"\n  at {g.at_ns} ns: {g.missing} samples missing" for g in analyzer.gaps)]
     return "\n".join(lines)
+
+
+def _fault_lines(report: Report) -> str:
+    """The fault type and the evidence of each candidate (envelope spectrum)."""
+    d = report.diagnosis
+    if d is None:
+        return "fault type: not assessed (no envelope spectrum: standstill or rate too low)"
+    out = [f"fault type: {d.fault.upper()}" + (f" (first line {d.score:.0f}x the envelope "
+                                               "floor)" if d.fault != "healthy" else "")]
+    for fault, lines in d.evidence.items():
+        out.append(f"  {fault:16s} " + ", ".join(ln.describe() for ln in lines))
+    return "\n".join(out)

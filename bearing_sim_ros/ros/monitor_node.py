@@ -87,7 +87,8 @@ class MonitorNode(Node):
             level=bytes([r.level]), name="bearing_monitor: condition",
             message="; ".join(r.reasons) or "no indicator above its threshold",
             hardware_id="virtual_bearing",
-            values=[KeyValue(key=k, value=f"{r.values[k]:.6g}") for k in INDICATORS])
+            values=[KeyValue(key=k, value=f"{r.values[k]:.6g}") for k in INDICATORS]
+            + ([KeyValue(key="fault", value=r.diagnosis.summary())] if r.diagnosis else []))
         arr = DiagnosticArray(status=[status])
         arr.header.stamp = self.get_clock().now().to_msg()
         self._pub_diag.publish(arr)

@@ -1,0 +1,144 @@
+"""Which fault: the envelope spectrum read at each fault type's lines and sidebands.
+
+The classic reading of an envelope spectrum (Randall & Antoni, MSSP 25 (2011) 485-520,
+Sec. 3): an outer-race defect gives lines at BPFO and its harmonics; an inner-race defect
+lines at BPFI with sidebands at the shaft frequency (the load zone modulates it once per
+revolution); a rolling-element defect lines at 2 x BSF (and BSF) with sidebands at, and a
+line at, the cage frequency FTF. Each candidate line is searched within +-SEARCH of its
+kinematic frequency (slip moves it by 1-2 %) and measured against the envelope spectrum's
+floor (its median over the fault-frequency range). A fault type is named when its first
+line stands LINE times above the floor (LINE_OUTER for the outer race, whose BPFO a healthy
+bearing's varying compliance also excites), modulates the envelope by at least DEPTH of its
+mean, and one of its confirming lines (a harmonic or a sideband) stands CONFIRM times above
+the floor; of several, the strongest first line wins. Otherwise: healthy.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+#: the fault types in the order of their codes (indicator ``fault_type``)
+FAULT_TYPES = ("healthy", "outer race", "inner race", "rolling element")
+#: first line / floor needed to name a fault
+LINE = 6.0
+#: ... for the outer race: a healthy bearing's varying compliance (the N_LZ switches, the
+#: paper's Sec. 4) puts lines at BPFO itself, up to 60x the floor in this model's healthy
+#: bearings at 100-1000 N (a localized outer-race defect: 150-500x); docs/monitor.md
+LINE_OUTER = 100.0
+#: confirming line (harmonic or sideband) / floor
+CONFIRM = 3.0
+#: first line / mean of the envelope: the modulation a fault makes (2 %)
+DEPTH = 0.02
+#: half width of the search about a kinematic frequency, relative (slip), plus one bin
+SEARCH = 0.015
+
+
+@dataclass(frozen=True)
+class FaultFrequencies:
+    """The kinematic frequencies of a bearing (Hz): physics/kinematics.py."""
+
+    shaft: float
+    ftf: float
+    bpfo: float
+    bpfi: float
+    bsf: float
+
+    @staticmethod
+    def of(kin) -> "FaultFrequencies":
+        return FaultFrequencies(kin.shaft_hz, kin.ftf, kin.bpfo, kin.bpfi, kin.bsf)
+
+
+@dataclass(frozen=True)
+class Line:
+    """One line looked for: its name, where it should be, where the peak is, how strong."""
+
+    name: str
+    expected_hz: float
+    found_hz: float
+    amplitude: float
+    ratio: float        # amplitude / floor
+
+    def describe(self) -> str:
+        return f"{self.name} {self.found_hz:.1f} Hz {self.ratio:.0f}x floor"
+
+
+@dataclass
+class Diagnosis:
+    """The fault type named, its strength, and the evidence of every candidate."""
+
+    fault: str = "healthy"
+    score: float = 0.0                      # the winner's first line / floor
+    floor: float = 0.0
+    evidence: dict[str, list[Line]] = field(default_factory=dict)
+
+    @property
+    def code(self) -> int:
+        return FAULT_TYPES.index(self.fault)
+
+    def summary(self) -> str:
+        if self.fault == "healthy":
+            best = max(((lines[0].ratio, name) for name, lines in self.evidence.items()),
+                       default=(0.0, ""))
+            return ("healthy: no fault line above its threshold"
+                    + (f" (strongest: {best[1]} {best[0]:.1f}x floor)" if best[1] else ""))
+        lines = self.evidence[self.fault]
+        strong = [ln.describe() for ln in lines if ln.ratio >= CONFIRM]
+        return f"{self.fault}: " + ", ".join(strong)
+
+
+def _candidates(fr: FaultFrequencies) -> dict[str, list[tuple[str, float]]]:
+    """For each fault type its first line, then its confirming lines."""
+    return {
+        "outer race": [("BPFO", fr.bpfo), ("2 BPFO", 2 * fr.bpfo), ("3 BPFO", 3 * fr.bpfo)],
+        "inner race": [("BPFI", fr.bpfi), ("BPFI - fs", fr.bpfi - fr.shaft),
+                       ("BPFI + fs", fr.bpfi + fr.shaft), ("2 BPFI", 2 * fr.bpfi)],
+        "rolling element": [("2 BSF", 2 * fr.bsf), ("2 BSF - FTF", 2 * fr.bsf - fr.ftf),
+                            ("2 BSF + FTF", 2 * fr.bsf + fr.ftf), ("FTF", fr.ftf),
+                            ("BSF", fr.bsf)],
+    }
+
+
+def _peak(f: np.ndarray, a: np.ndarray, f0: float) -> tuple[float, float]:
+    df = f[1] - f[0]
+    sel = np.abs(f - f0) <= SEARCH * f0 + df
+    if not sel.any():
+        return f0, 0.0
+    i = int(np.argmax(np.where(sel, a, -1.0)))
+    return float(f[i]), float(a[i])
+
+
+def diagnose(f: np.ndarray, a: np.ndarray, fr: FaultFrequencies,
+             mean_envelope: float) -> Diagnosis:
+    """The fault type of an envelope spectrum (f in Hz, amplitudes ``a``) whose envelope
+    has mean ``mean_envelope``."""
+    out = Diagnosis()
+    if fr.bpfo <= 0.0 or f.size < 8:
+        return out
+    top = 2.2 * max(fr.bpfi, 2 * fr.bsf, 3 * fr.bpfo)
+    band = (f >= 0.5 * fr.ftf) & (f <= top)
+    if band.sum() < 8:
+        return out
+    floor = float(np.median(a[band]))
+    out.floor = floor
+    if floor <= 0.0:
+        floor = max(float(a[band].max()), 1e-300) * 1e-12
+    best = 0.0
+    for fault, lines in _candidates(fr).items():
+        found = []
+        for name, f0 in lines:
+            fh, amp = _peak(f, a, f0)
+            found.append(Line(name, f0, fh, amp, amp / floor))
+        out.evidence[fault] = found
+        first, rest = found[0], found[1:]
+        line = LINE_OUTER if fault == "outer race" else LINE
+        named = (first.ratio >= line and first.amplitude >= DEPTH * mean_envelope
+                 and any(ln.ratio >= CONFIRM for ln in rest))
+        if named and first.ratio > best:
+            best, out.fault, out.score = first.ratio, fault, first.ratio
+    return out
+
+
+__all__ = ["CONFIRM", "DEPTH", "Diagnosis", "FAULT_TYPES", "FaultFrequencies", "LINE",
+           "LINE_OUTER", "Line", "SEARCH", "diagnose"]
