@@ -31,6 +31,7 @@ def main(args: argparse.Namespace) -> int:
     from ..offline.readback import read_stream
     from ..offline.summary import spectral_peaks
     from ..physics.derived import derive
+    from ..physics.parameters import describe_faults
     from ..procstat import cpu_seconds
 
     scenario = scenario_of(args)  # bad input stops us here
@@ -81,10 +82,9 @@ def main(args: argparse.Namespace) -> int:
         raise WriteError(f"{out} holds no complete stream (no stream_info or no samples): "
                          "the recorder stopped before it received them")
     bpfo = derive(model).kin.bpfo
-    print(f"\nscenario {name}: {model.speed_rpm:g} rpm, {model.radial_load:g} N, defect "
-          + (f"at {model.defect.angle_deg:g} deg, a_d {model.defect.length * 1e3:g} mm"
-             if model.defect.enabled else "none")
-          + f"; BPFO {bpfo:.2f} Hz; contact constants '{model.contact.calibration}'")
+    print(f"\nscenario {name}: {model.speed_rpm:g} rpm, {model.radial_load:g} N, faults: "
+          f"{describe_faults(model)}; BPFO {bpfo:.2f} Hz; contact constants "
+          f"'{model.contact.calibration}'")
     print(f"DAQ {s.rate:g} Hz: recorded {s.span:.2f} s, {int(s.widths.sum()):,} samples in "
           f"{len(s.widths)} blocks, {s.gaps} gaps; {len(s.impact_stamps)} impacts"
           + (f" (F_imp {s.impact_force.mean():.0f} N)" if len(s.impact_force) else ""))

@@ -27,6 +27,7 @@ def add_parser(sub) -> None:
 def main(args: argparse.Namespace) -> int:
     from ..offline.npz import write_npz
     from ..physics.output import Chunk
+    from ..physics.parameters import describe_faults
     from ..physics.simulator import Simulator
 
     params = scenario_of(args).model
@@ -55,9 +56,9 @@ def main(args: argparse.Namespace) -> int:
     write_npz(out, c, params, d)
     print(f"simulated {args.duration:g} s ({n_total} steps of {params.dt:g} s) in "
           f"{elapsed:.2f} s: {args.duration / elapsed:.1f}x real time")
-    defect = (f"at {params.defect.angle_deg:g} deg" if params.defect.enabled else "none")
     print(f"  speed {params.speed_rpm:g} rpm, load {params.radial_load:g} N, BPFO "
-          f"{d.kin.bpfo:.2f} Hz, defect {defect}")
+          f"{d.kin.bpfo:.2f} Hz, BPFI {d.kin.bpfi:.2f} Hz, 2 BSF {2 * d.kin.bsf:.2f} Hz, "
+          f"faults: {describe_faults(params)}")
     print(f"  housing acceleration: rms {np.std(c.housing_accel):.4g} m/s^2, peak "
           f"{np.max(np.abs(c.housing_accel)):.4g} m/s^2; impacts {len(c.impacts)}; "
           f"N_LZ {int(c.n_lz.min())}..{int(c.n_lz.max())}")

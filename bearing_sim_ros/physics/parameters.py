@@ -339,6 +339,25 @@ def ball_mass(p: ModelParameters) -> float:
     return p.material.density * math.pi * b.ball_diameter ** 3 / 6.0
 
 
+def describe_faults(p: ModelParameters) -> str:
+    """The faults and imperfections of ``p`` in words (CLI and node messages)."""
+    out = []
+    for group, label in (("defect", "outer race"), ("inner_defect", "inner race"),
+                         ("ball_defect", "rolling element")):
+        d = getattr(p, group)
+        if d.enabled:
+            at = f"on ball {d.ball}" if group == "ball_defect" else f"at {d.angle_deg:g} deg"
+            n = getattr(d, "count", 1)
+            out.append(f"{label} {'x%d ' % n if n > 1 else ''}{at}, {d.length * 1e3:g} mm")
+    if p.slip.std > 0.0:
+        out.append(f"slip {p.slip.std * 100:g} %")
+    if p.forcing.unbalance > 0.0 or p.forcing.misalignment > 0.0:
+        out.append("shaft forcing")
+    if p.growth.law != "none":
+        out.append(f"{p.growth.law} growth")
+    return "; ".join(out) or "none (healthy)"
+
+
 def _check_consistency(p: ModelParameters) -> None:
     if p.contact.calibration == "paper":
         for name, value in TABLE1_GEOMETRY.items():

@@ -44,6 +44,7 @@ from std_srvs.srv import SetBool, Trigger
 
 from ..config.settings import READ_ONLY
 from ..errors import BearingSimError
+from ..physics.parameters import describe_faults
 from ..stream import contract
 from ..stream.sample_stream import SampleStream
 from ..stream.tables import history_depth
@@ -120,7 +121,7 @@ class BearingSimNode(Node):
         self._wall0 = time.monotonic()
         self.get_logger().info(
             f"bearing_sim: {self.model_params.speed_rpm:g} rpm, {self.model_params.radial_load:g}"
-            f" N, defect {'on' if self.model_params.defect.enabled else 'off'}, DAQ "
+            f" N, faults: {describe_faults(self.model_params)}, DAQ "
             f"{float(self.rate):g} Hz, chunks of {np_.chunk_period * 1e3:g} ms, "
             f"{'fast (simulated time, /clock)' if self._fast else 'real time'}")
 

@@ -120,8 +120,11 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out):
         for b in range(nb):
             mv = buf[b]
             # the outputs: the formulation's equations at the step start (no pulse here)
-            a_s, a_h = equations.accel(equations.rows(dyn, mv[20], mv[21], mv[22], 0.0,
-                                                      fb[b, 0]), xs, vs, xh, vh)
+            if forced:
+                r = equations.rows(dyn, mv[20], mv[21], mv[22], 0.0, fb[b, 0])
+            else:  # a literal 0: the same operations as without forcing, bit for bit
+                r = equations.rows(dyn, mv[20], mv[21], mv[22], 0.0, 0.0)
+            a_s, a_h = equations.accel(r, xs, vs, xh, vh)
             out_as[i + b] = a_s
             out_ah[i + b] = a_h
             out_nlz[i + b] = nlz[b]
