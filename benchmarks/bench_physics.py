@@ -4,6 +4,8 @@
 
 Prints, for the default defective case (Table 1/2, 1500 rpm, 100 N, dt = 5e-7 s):
 - the table path in node-sized chunks (50 ms), recording accelerations only and all outputs;
+- the same per formulation and per fault type and imperfection (inner race, rolling
+  element, several at once, slip, unbalance), interleaved in the same run;
 - the direct path (Eq. 22 solved at every RK4 stage);
 - a straightforward scipy implementation of the same equations (solve_ivp, RK45, the
   quasi-static solve with scipy.optimize.brentq inside the right-hand side), over a short
@@ -24,6 +26,18 @@ from scipy import integrate, optimize
 
 from bearing_sim_ros.physics.parameters import FORMULATIONS, ModelParameters
 from bearing_sim_ros.physics.simulator import Simulator
+
+
+#: the fault types and imperfections measured side by side (Table 1 bearing, 1500 rpm, 100 N)
+FAULT_CASES = {
+    "healthy": {"defect.enabled": False},
+    "outer race": {},
+    "inner race": {"defect.enabled": False, "inner_defect.enabled": True},
+    "rolling element": {"defect.enabled": False, "ball_defect.enabled": True},
+    "outer+inner+ball": {"inner_defect.enabled": True, "ball_defect.enabled": True},
+    "outer, slip 2 %": {"slip.std": 0.02},
+    "outer, unbalance": {"forcing.unbalance": 1e-4},
+}
 
 
 def real_time_factor(sim: Simulator, seconds: float, chunk: float) -> float:
@@ -192,6 +206,12 @@ def main() -> None:
             sim = Simulator(params.with_updates({"formulation": f}), record="accel")
             per_formulation[f] = max(per_formulation[f],
                                      real_time_factor(sim, a.seconds / 3, 0.05))
+    # every fault type and imperfection (issue 13), interleaved three times: the best of each
+    per_fault = {name: 0.0 for name in FAULT_CASES}
+    for _ in range(3):
+        for name, upd in FAULT_CASES.items():
+            sim = Simulator(params.with_updates(upd), record="accel")
+            per_fault[name] = max(per_fault[name], real_time_factor(sim, a.seconds / 3, 0.05))
     rtf_accel = per_formulation[params.formulation]
     rtf_all = real_time_factor(Simulator(params), a.seconds, 0.05)
     rtf_direct = real_time_factor(Simulator(params, method="direct"), 0.2, 0.05)
@@ -202,6 +222,8 @@ def main() -> None:
     print(f"linear-map path, 50 ms chunks, all outputs        : {rtf_all:8.2f} x real time")
     print("linear-map path per formulation (accelerations only, best of 3): " + ", ".join(
         f"{f} {v:.2f}x" for f, v in per_formulation.items()))
+    print("linear-map path per fault type (accelerations only, best of 3): " + ", ".join(
+        f"{f} {v:.2f}x" for f, v in per_fault.items()))
     print(f"direct path (Eq. 22 at every RK4 stage)      : {rtf_direct:8.2f} x real time")
     print(f"kernels alone: map {ns_map:.1f} ns/step ({500 / ns_map:.1f}x), explicit RK4 on the "
           f"same table {ns_explicit:.1f} ns/step ({500 / ns_explicit:.1f}x): "

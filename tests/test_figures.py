@@ -13,7 +13,8 @@ def test_all_figures_and_the_640hz_finding(tmp_path):
     paths, table = make_all(tmp_path)
     names = {p.name.split("_")[0] for p in paths}
     assert names == {"fig10", "fig11", "fig12", "fig13", "fig14", "fig15", "fig16", "fig17",
-                     "fig18", "fig19", "fig22", "fig23", "fig24", "fig25", "fig26", "fig27"}
+                     "fig18", "fig19", "fig22", "fig23", "fig24", "fig25", "fig26", "fig27",
+                     "faults"}
     assert all(p.stat().st_size > 10_000 for p in paths)
     # Figs. 22-23, the paper's warning: at the 640 Hz sampling of the experiment the healthy
     # bearing already shows BPFO peaks of the same order as a 0.5 mm defect (within 2x)

@@ -23,7 +23,7 @@ from .derived import DerivedConstants, derive
 from .evolution import Evolution
 from .formulations import DIRECT, EXPLICIT, LINEAR_MAP, MODULES
 from .kernels.linear_map import MAP_COLUMNS, build_map, integrate_map
-from .kernels.quasi_static import build_table, coefficients
+from .kernels.quasi_static import build_table, coefficients, fill_window_tables
 from .kernels.rk4 import integrate_explicit
 from .kernels.types import Events, Outputs, Pulses, Tables, Windows
 from .output import Chunk, ImpactEvents
@@ -262,6 +262,10 @@ class Simulator:
         """Steps [n_a, n_b) with the constants in force; the impacts that start in them."""
         d, dt = self._derived, self._dt
         events, new, windows = self._new_events(n_a, n_b)
+        if windows.t0.shape[0]:  # their coefficients over their span, once, at creation
+            last = int(math.ceil(float(windows.t1.max()) / dt)) + 2
+            fill_window_tables(windows, 0, self._schedule.phase(n_a, max(last, n_b + 1)),
+                               d.bearing, d.dynamics)
         pulses = Pulses.concatenate([self._pending, new])
         windows = Windows.concatenate([self._pending_windows, windows])
         ev = Events(pulses, windows, _busy(pulses, windows))

@@ -222,8 +222,10 @@ def make_all(out: str | Path, progress=None) -> tuple[list[Path], dict]:
         if progress:
             progress((i + 1) / (len(steps) + 1))
     spec_paths, table = spectra_22_27(out)
+    from .faults import make_faults
+    fault_paths = make_faults(out)
     if progress:
         progress(1.0)
-    return paths + spec_paths, table
+    return paths + spec_paths + fault_paths, table
 
 

@@ -15,6 +15,7 @@ from bearing_sim_ros.monitor.analysis import (
 )
 from bearing_sim_ros.physics.derived import derive
 from bearing_sim_ros.physics.kinematics import kinematics
+from bearing_sim_ros.physics.modes import housing_response
 from bearing_sim_ros.physics.parameters import ModelParameters
 from bearing_sim_ros.physics.schedule import CageSchedule, SlipClock
 from bearing_sim_ros.physics.simulator import Simulator
@@ -68,15 +69,17 @@ def test_chunking_gives_identical_samples(name):
 
 @pytest.mark.parametrize("name", ["inner", "ball", "unbalance"])
 def test_fast_path_matches_explicit_and_direct(name):
-    """The map path, the explicit RK4 on the table and Eq. 22 at every stage agree within
-    the convergence figures of docs/validation.md (map vs direct 7.5e-6 of the peak there;
-    1e-4 here with the windows' direct solves and the shaft force at the step middle)."""
+    """The map path and the explicit RK4 on the tables (the phase table, and each window's
+    table of 512 points) agree with Eq. 22 solved at every stage to 1e-3 relative RMS of the
+    housing acceleration: inside the convergence figures of docs/validation.md (the outer
+    race's own table: 2-4e-3)."""
     p = HEALTHY.with_updates(CASES[name])
     ref, _ = _run(p, [0.04], method="direct")
     for method in ("linear_map", "explicit"):
         got, _ = _run(p, [0.04], method=method)
-        err = np.max(np.abs(got.housing_accel - ref.housing_accel))
-        assert err <= 1e-4 * np.max(np.abs(ref.housing_accel)), (method, err)
+        d = got.housing_accel - ref.housing_accel
+        err = np.sqrt(np.mean(d * d) / np.mean(ref.housing_accel ** 2))
+        assert err <= 1e-3, (method, err)
 
 
 def test_cwru_6205_fault_frequencies():
@@ -216,21 +219,6 @@ def test_slip_in_the_simulator_moves_the_impacts():
         np.arange(len(chunk), dtype=float)), rtol=0, atol=1e-12)
 
 
-def _response(params, f_hz):
-    """Housing acceleration amplitude per newton on the shaft at f_hz: the 2-DOF of
-    kernels/equations.py with its coefficients averaged over one ball spacing."""
-    sim = Simulator(params)
-    d, tab = sim.derived.dynamics, sim.tables.table
-    c0, c1, c2 = tab[:-1, 0].mean(), tab[:-1, 1].mean(), tab[:-1, 2].mean()
-    del c0
-    w = 2 * math.pi * f_hz
-    ms, mh = 1 / d.inv_ms, 1 / d.inv_mh
-    m = np.array([[-w * w * ms + 1j * w * (d.cs + c2) + d.ks + c1, -(c1 + 1j * w * c2)],
-                  [-(c1 + 1j * w * c2), -w * w * mh + 1j * w * (d.ch + c2) + d.kh + c1]])
-    x = np.linalg.solve(m, np.array([1.0, 0.0]))
-    return abs(w * w * x[1])
-
-
 @pytest.mark.parametrize("formulation", ["rig", "grounded"])
 def test_unbalance_line_follows_the_structure_response(formulation):
     """The 1X line of the housing acceleration equals m_u e omega_s^2 |H_h(omega_s)| within
@@ -246,8 +234,8 @@ def test_unbalance_line_follows_the_structure_response(formulation):
     f1 = 2e-3 * (2 * math.pi * fs) ** 2
     got1 = line_amplitude(x, rate, fs)
     got2 = line_amplitude(x, rate, 2 * fs)
-    assert got1 == pytest.approx(f1 * _response(p, fs), rel=0.03)
-    assert got2 == pytest.approx(1e6 * 2e-4 * _response(p, 2 * fs), rel=0.03)
+    assert got1 == pytest.approx(f1 * housing_response(sim.derived, fs), rel=0.03)
+    assert got2 == pytest.approx(1e6 * 2e-4 * housing_response(sim.derived, 2 * fs), rel=0.03)
 
 
 def test_speed_ramp_phase_is_continuous_and_reaches_the_target():

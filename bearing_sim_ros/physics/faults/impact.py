@@ -15,6 +15,9 @@ from scipy import optimize
 
 from ..geometry import DefectGeometry
 
+#: Gauss-Legendre nodes and weights of the compression-time quadrature (computed once)
+_GAUSS = np.polynomial.legendre.leggauss(48)
+
 
 @dataclass(frozen=True)
 class Impact:
@@ -66,7 +69,7 @@ def impact(contact_force: float, ball_mass: float, ball_radius: float, pivot_rad
         hi *= 2.0
     x_max = optimize.brentq(g, 0.0, hi, xtol=1e-18, rtol=1e-14)
     # t_c with x = x_max (1 - u^2): dx = 2 x_max u du, and g ~ u^2 near u = 0
-    nodes, weights = np.polynomial.legendre.leggauss(48)
+    nodes, weights = _GAUSS
     u = 0.5 * (nodes + 1.0)
     x = x_max * (1.0 - u * u)
     gv = np.maximum(v0 * v0 + a * x - b * x ** 2.5, 0.0)

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..geometry import DefectGeometry
-from ..kernels.types import Pulses, Windows
+from ..kernels.types import WINDOW_GRID, Pulses, Windows
 from ..output import ImpactEvents
 from ..schedule import CageSchedule
 from .base import BallForce, Fault
@@ -102,7 +102,8 @@ class MovingDefect(Fault):
                 continue
             cols = list(zip(*rows))
             windows.append(Windows(*(np.array(c, dtype=np.int64 if k == 2 else np.float64)
-                                     for k, c in enumerate(cols[:9]))))
+                                     for k, c in enumerate(cols[:9])),
+                                   np.zeros((len(rows), WINDOW_GRID + 1, 4))))
             t = np.array(cols[9])
             imps = [imp for imp in cols[10] if imp.force > 0.0]
             keep = np.array([imp.force > 0.0 for imp in cols[10]])

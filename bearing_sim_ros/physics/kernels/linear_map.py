@@ -14,14 +14,15 @@ import math
 import numpy as np
 from numba import njit
 
-from ..schedule import cage_angle
+from ..schedule import cage_angle, shaft_angle
 from . import equations
 from .quasi_static import (
+    force_at,
     interpolate,
     shaft_force,
     table_coefficients,
     window_active,
-    window_coefficients,
+    window_table_coefficients,
 )
 from .rk4 import pulse, step_linear
 
@@ -77,6 +78,70 @@ def build_map(dyn, tab, w_dt, dt):
         out[j, 23] = c1[3]
 
 
+@njit(cache=True)
+def block_angles(ph, n_first, nb, angs):
+    """cage_angle(ph, n) for n = n_first .. n_first + nb - 1 into angs, the same operations,
+    with the slip clock's knot followed step by step instead of divided for."""
+    k_steps = ph.knot_steps
+    k = n_first // k_steps
+    nxt = (k + 1) * k_steps
+    for b in range(nb):
+        n = n_first + b
+        psi = ph.psi_ref + ph.w_dt * (n - ph.n_ref)
+        if ph.w_acc != 0.0:
+            m = n - ph.n_ref
+            psi += 0.5 * ph.w_acc * m * m
+        if ph.slip != 0.0:
+            while n >= nxt:
+                k += 1
+                nxt += k_steps
+            ii = k - ph.knot0
+            u = ph.cum[ii] + ph.xi[ii] * (float(n) - k * k_steps)
+            psi += ph.w_dt * ph.slip * (u - ph.u_ref)
+        angs[b] = psi
+
+
+#: steps between exact evaluations of the shaft angle in :func:`block_forces`
+ANCHOR = 64
+
+
+@njit(cache=True)
+def _rotations(ws_dt):
+    """cos, sin of k omega_s dt for k = 0 .. ANCHOR, and of half a step (last row)."""
+    r = np.empty((ANCHOR + 2, 2))
+    for k in range(ANCHOR + 1):
+        r[k, 0] = math.cos(k * ws_dt)
+        r[k, 1] = math.sin(k * ws_dt)
+    r[ANCHOR + 1, 0] = math.cos(0.5 * ws_dt)
+    r[ANCHOR + 1, 1] = math.sin(0.5 * ws_dt)
+    return r
+
+
+@njit(cache=True)
+def block_forces(ph, dyn, n_first, nb, rot, fb):
+    """The shaft force at the start and the middle of steps n_first .. into fb[:, 0:2]: the
+    shaft angle exact at every absolute multiple of ANCHOR steps, rotated by k omega_s dt in
+    between (a ramp's acceleration is neglected over 64 steps: 3e-8 rad at 1000 rpm/s), so the
+    values depend on the absolute step only."""
+    anchor = -1
+    ca = 0.0
+    sa = 0.0
+    hc, hs = rot[ANCHOR + 1, 0], rot[ANCHOR + 1, 1]
+    for b in range(nb):
+        n = n_first + b
+        a = n - n % ANCHOR
+        if a != anchor:
+            anchor = a
+            th = shaft_angle(ph, float(a))
+            ca = math.cos(th)
+            sa = math.sin(th)
+        k = n - a
+        c = ca * rot[k, 0] - sa * rot[k, 1]
+        s = sa * rot[k, 0] + ca * rot[k, 1]
+        fb[b, 0] = force_at(dyn, c, s)
+        fb[b, 1] = force_at(dyn, c * hc - s * hs, s * hc + c * hs)
+
+
 @njit(cache=True, fastmath=True)
 def map_run(y, i0, i1, n0, ph, dyn, tab, out):
     """Steps n0 + i0 .. n0 + i1 - 1 (absolute) without impact force, each as
@@ -92,16 +157,27 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out):
     full = out.full
     forced = dyn.forced != 0
     fm = tab.forced
+    plain = ph.w_acc == 0.0 and ph.slip == 0.0
+    psi_ref, w_dt, n_ref = ph.psi_ref, ph.w_dt, ph.n_ref
     out_xs, out_vs, out_xh, out_vh = out.xs, out.vs, out.xh, out.vh
     out_as, out_ah, out_nlz, out_ce = out.a_s, out.a_h, out.n_lz, out.ce
     buf = np.empty((MAP_BLOCK, MAP_COLUMNS))
     nlz = np.empty(MAP_BLOCK, dtype=np.int8)
+    angs = np.empty(MAP_BLOCK)
     fb = np.zeros((MAP_BLOCK, 6))  # force at the step start, at its middle, its response
+    rot = _rotations(ph.ws_dt) if forced else np.zeros((1, 2))
     i = i0
     while i < i1:
         nb = min(MAP_BLOCK, i1 - i)
+        if plain:  # the linear phase of cage_angle, without its branches
+            for b in range(nb):
+                angs[b] = psi_ref + w_dt * (n0 + i + b - n_ref)
+        else:
+            block_angles(ph, n0 + i, nb, angs)
+        if forced:
+            block_forces(ph, dyn, n0 + i, nb, rot, fb)
         for b in range(nb):
-            u = cage_angle(ph, n0 + i + b) * scale
+            u = angs[b] * scale
             u -= n_map * math.floor(u * inv)
             j = min(int(u), n_map - 1)
             w = u - j
@@ -112,9 +188,6 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out):
                 row[q] = lo[q] + w * (hi[q] - lo[q])
             nlz[b] = lo[23] if w < 0.5 else hi[23]
             if forced:
-                n = n0 + i + b
-                fb[b, 0] = shaft_force(ph, dyn, float(n))
-                fb[b, 1] = shaft_force(ph, dyn, n + 0.5)
                 for q in range(4):
                     fb[b, 2 + q] = fm[j, q] + w * (fm[j + 1, q] - fm[j, q])
         for b in range(nb):
@@ -150,17 +223,15 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out):
 
 
 @njit(cache=True)
-def stage_coefficients(psi, t, tab, brg, dyn, win, w0, xg, cosv, offv, knv):
-    """c0, c1, c2, N_LZ at a stage of an explicit step: from the phase table, or from
-    Eq. 22 solved directly when a moving defect holds a ball at time t; and the updated
-    (window pointer, guess of x_q)."""
-    inside, w0 = window_active(t, win, w0)
-    if inside:
-        c0, c1, c2, nlz, xg = window_coefficients(psi, t, brg, dyn, xg, cosv, offv, knv,
-                                                  win, w0)
-        return c0, c1, c2, nlz, w0, xg
+def stage_coefficients(psi, t, tab, win, w0):
+    """c0, c1, c2, N_LZ at a stage of an explicit step: from the phase table, or from the
+    window's table when a moving defect holds a ball at time t; and the window pointer."""
+    w, w0 = window_active(t, win, w0)
+    if w >= 0:
+        c0, c1, c2, nlz = window_table_coefficients(t, win, w)
+        return c0, c1, c2, nlz, w0
     c0, c1, c2, nlz = table_coefficients(psi, tab)
-    return c0, c1, c2, nlz, w0, xg
+    return c0, c1, c2, nlz, w0
 
 
 @njit(cache=True)
@@ -168,7 +239,8 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
     """The fast path: runs of steps outside the events ``ev`` (Events: impact pulses and
     the windows of moving defects, merged into ``ev.busy``) go through :func:`map_run`; a
     step that overlaps one is integrated explicitly (coefficients from the phase table, or
-    Eq. 22 solved directly inside a window; the pulse and shaft force at the stage times).
+    from the window's table inside a window; the pulse and shaft force at the stage times).
+    ``brg`` is unused here (the windows' tables are filled before).
     Same state and outputs as :func:`.rk4.integrate_explicit`. Whether a step is explicit
     depends on its absolute time only, so any chunking gives the same samples."""
     dt = ph.dt
@@ -176,11 +248,6 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
     pulses, win = ev.pulses, ev.windows
     p_t0, p_dur = ev.busy.t0, ev.busy.duration
     n_p = p_t0.shape[0]
-    n = brg.n_balls
-    cosv = np.empty(n)
-    offv = np.empty(n)
-    knv = np.empty(n)
-    xg = -1.0
     w0 = 0
     p = 0
     pf = 0  # first impact pulse not yet over
@@ -207,10 +274,9 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
         t_next = (n0 + i + 1) * dt
         psi = cage_angle(ph, n0 + i)
         f1, pf = pulse(t, pf, pulses)
-        inside, w0 = window_active(t, win, w0)
-        if inside:
-            a0, a1, a2, nlz1, xg = window_coefficients(psi, t, brg, dyn, xg, cosv, offv, knv,
-                                                       win, w0)
+        w, w0 = window_active(t, win, w0)
+        if w >= 0:
+            a0, a1, a2, nlz1 = window_table_coefficients(t, win, w)
         else:  # the step start's coefficients are columns 20-23 of the map table
             a0, a1, a2, nlz1 = interpolate(tab.maps, tab.n_map, tab.spacing, psi, 20)
         r1 = equations.rows(dyn, a0, a1, a2, f1, shaft_force(ph, dyn, float(n0 + i)))
@@ -224,10 +290,8 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
             out.xh[i] = xh
             out.vh[i] = vh
             out.ce[i] = a2
-        cm0, cm1, cm2, _, w0, xg = stage_coefficients(psi + 0.5 * ph.w_dt, t + half, tab, brg,
-                                                      dyn, win, w0, xg, cosv, offv, knv)
-        ce0, ce1, ce2, _, w0, xg = stage_coefficients(psi + ph.w_dt, t_next, tab, brg, dyn,
-                                                      win, w0, xg, cosv, offv, knv)
+        cm0, cm1, cm2, _, w0 = stage_coefficients(psi + 0.5 * ph.w_dt, t + half, tab, win, w0)
+        ce0, ce1, ce2, _, w0 = stage_coefficients(psi + ph.w_dt, t_next, tab, win, w0)
         fm, pf = pulse(t + half, pf, pulses)
         fe, pf = pulse(t_next, pf, pulses)
         xs, vs, xh, vh = step_linear(

@@ -13,7 +13,7 @@ from numba import njit
 
 from ..faults.outer_race import ball_in_defect
 from ..faults.sink import sink_depth
-from ..schedule import shaft_angle
+from ..schedule import half_step_angle, shaft_angle
 from . import equations
 
 
@@ -126,9 +126,9 @@ def quasi_static(psi, k, x_guess, cosv, offv, knv):
     return solve_loads(k, x_guess, cosv, offv, knv, in_defect, hs)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def window_active(t, win, w0):
-    """(whether a moving defect holds a ball at time t, the first window not yet over)."""
+    """(index of a window holding a ball at time t or -1, the first window not yet over)."""
     n = win.t0.shape[0]
     while w0 < n and win.t1[w0] <= t:
         w0 += 1
@@ -136,8 +136,55 @@ def window_active(t, win, w0):
         if win.t0[w] > t:
             break
         if t < win.t1[w]:
-            return True, w0
-    return False, w0
+            return w, w0
+    return -1, w0
+
+
+@njit(cache=True, inline="always")
+def window_table_coefficients(t, win, w):
+    """c0, c1, c2 (linear interpolation) and N_LZ (nearest) at time t from the table of
+    window w (its first window if several overlap: its table holds them all)."""
+    tab = win.table[w]
+    g = tab.shape[0] - 1
+    u = (t - win.t0[w]) / (win.t1[w] - win.t0[w]) * g
+    j = int(u)
+    if j >= g:
+        j = g - 1
+    elif j < 0:
+        j = 0
+    f = u - j
+    a = tab[j]
+    b = tab[j + 1]
+    nlz = a[3] if f < 0.5 else b[3]
+    return (a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2]),
+            np.int64(nlz))
+
+
+@njit(cache=True)
+def fill_window_tables(win, first, ph, k, dyn):
+    """Fill the tables of windows first.. (kernels/types.Windows.table): Eq. 22 solved
+    with the sinks of every window active at each grid time, at the cage angle of that time
+    (``ph`` must cover the windows' steps)."""
+    n = k.n_balls
+    cosv = np.empty(n)
+    offv = np.empty(n)
+    knv = np.empty(n)
+    dt = ph.dt
+    for w in range(first, win.t0.shape[0]):
+        tab = win.table[w]
+        g = tab.shape[0] - 1
+        xg = -1.0
+        for j in range(g + 1):
+            t = win.t0[w] + (win.t1[w] - win.t0[w]) * j / g
+            if j == g:
+                t = win.t1[w] - 1e-3 * (win.t1[w] - win.t0[w]) / g  # inside, not at the exit
+            psi = half_step_angle(ph, 2.0 * t / dt)
+            c0, c1, c2, nlz, xg = window_coefficients(psi, t, k, dyn, xg, cosv, offv, knv,
+                                                      win, 0)
+            tab[j, 0] = c0
+            tab[j, 1] = c1
+            tab[j, 2] = c2
+            tab[j, 3] = nlz
 
 
 @njit(cache=True)
@@ -160,17 +207,21 @@ def window_coefficients(psi, t, k, dyn, x_guess, cosv, offv, knv, win, w0):
     return c0, c1, c2, np.int64(nlz), x
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def shaft_force(ph, dyn, s):
     """The rotor's force on the shaft (N, along the load line) at absolute step position s:
     Re(f1 e^(i theta)) + Re(f2 e^(2 i theta)), theta the shaft angle (forcing.*)."""
     if dyn.forced == 0:
         return 0.0
     th = shaft_angle(ph, s)
-    c = math.cos(th)
-    sn = math.sin(th)
-    return (dyn.f1_re * c - dyn.f1_im * sn) + (dyn.f2_re * (c * c - sn * sn)
-                                               - dyn.f2_im * (2.0 * c * sn))
+    return force_at(dyn, math.cos(th), math.sin(th))
+
+
+@njit(cache=True, inline="always")
+def force_at(dyn, c, s):
+    """Re(f1 e^(i theta)) + Re(f2 e^(2 i theta)) for cos theta = c, sin theta = s."""
+    return (dyn.f1_re * c - dyn.f1_im * s) + (dyn.f2_re * (c * c - s * s)
+                                              - dyn.f2_im * (2.0 * c * s))
 
 
 @njit(cache=True)
@@ -211,7 +262,7 @@ def build_table(k, dyn, n_grid, table):
         table[j, 3] = nlz
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def interpolate(table, n_grid, spacing, psi, col):
     """Columns col, col + 1, col + 2 (linear interpolation) and col + 3 (nearest: N_LZ) of
     a table over one ball spacing at cage angle ``psi``."""
@@ -232,7 +283,7 @@ def interpolate(table, n_grid, spacing, psi, col):
     return xq, kb, ce, np.int64(nlz)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def table_coefficients(psi, tab):
     """The formulation's c0, c1, c2 (linear interpolation) and N_LZ (nearest) at cage angle
     ``psi`` from the phase table of ``tab`` (a Tables)."""

@@ -22,6 +22,7 @@ from .quasi_static import (
     table_coefficients,
     window_active,
     window_coefficients,
+    window_table_coefficients,
 )
 
 #: steps per block: the coefficients of a block are filled before it is integrated
@@ -81,11 +82,15 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, ev, out, direct):
     when ``direct`` (the reference path; ``tab`` unused), else from the phase table. They
     are evaluated for a block of steps first, so that the latency-bound RK4 recurrence
     runs apart from the lookups. Inside a moving defect's window (``ev.windows``) Eq. 22 is
-    solved with its sink on either path; ``ev.pulses`` are the impact forces and the shaft
-    force (forcing.*) enters at the stage times.
+    solved with its sink (direct) or read from the window's table; ``ev.pulses`` are the
+    impact forces and the shaft force (forcing.*) enters at the stage times.
     """
     pulses, win = ev.pulses, ev.windows
     w0 = 0
+    has_windows = win.t0.shape[0] > 0
+    forced = dyn.forced != 0
+    plain = ph.w_acc == 0.0 and ph.slip == 0.0
+    psi_ref, half_w, n_ref = ph.psi_ref, 0.5 * ph.w_dt, ph.n_ref
     n = brg.n_balls
     dt = ph.dt
     cosv = np.empty(n)
@@ -102,11 +107,18 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, ev, out, direct):
     while done < n_steps:
         nb = min(BLOCK, n_steps - done)
         for j in range(2 * nb + 1):
-            psi = half_step_angle(ph, 2 * (n0 + done) + j)
-            inside, w0 = window_active((2 * (n0 + done) + j) * half, win, w0)
-            if inside:
+            if plain:  # the linear phase of half_step_angle, without its branches
+                psi = psi_ref + half_w * (2 * (n0 + done) + j - 2 * n_ref)
+            else:
+                psi = half_step_angle(ph, 2 * (n0 + done) + j)
+            w = -1
+            if has_windows:
+                w, w0 = window_active((2 * (n0 + done) + j) * half, win, w0)
+            if w >= 0 and direct:
                 c0, c1, c2, nlz, xg = window_coefficients(
                     psi, (2 * (n0 + done) + j) * half, brg, dyn, xg, cosv, offv, knv, win, w0)
+            elif w >= 0:
+                c0, c1, c2, nlz = window_table_coefficients((2 * (n0 + done) + j) * half, win, w)
             elif direct:
                 c0, c1, c2, nlz, xg = coefficients(psi, brg, dyn, xg, cosv, offv, knv)
             else:
@@ -118,7 +130,7 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, ev, out, direct):
         t_blk = (n0 + done) * dt
         f1, p = pulse(t_blk, p, pulses)
         r1 = equations.rows(dyn, cx[0], ckb[0], cce[0], f1,
-                            shaft_force(ph, dyn, float(n0 + done)))
+                            shaft_force(ph, dyn, float(n0 + done)) if forced else 0.0)
         for b in range(nb):
             i = done + b
             t = (n0 + i) * dt
@@ -134,10 +146,10 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, ev, out, direct):
                 out.ce[i] = cce[2 * b]
             fm, p = pulse(t + half, p, pulses)
             rm = equations.rows(dyn, cx[2 * b + 1], ckb[2 * b + 1], cce[2 * b + 1], fm,
-                                shaft_force(ph, dyn, n0 + i + 0.5))
+                                shaft_force(ph, dyn, n0 + i + 0.5) if forced else 0.0)
             fe, p = pulse((n0 + i + 1) * dt, p, pulses)  # = next step's t
             re = equations.rows(dyn, cx[2 * b + 2], ckb[2 * b + 2], cce[2 * b + 2], fe,
-                                shaft_force(ph, dyn, float(n0 + i + 1)))
+                                shaft_force(ph, dyn, float(n0 + i + 1)) if forced else 0.0)
             xs, vs, xh, vh = step_linear(xs, vs, xh, vh, r1, rm, re, dt)
             r1 = re  # the next step's first stage
         done += nb

@@ -83,6 +83,10 @@ class Phase(NamedTuple):
     ws_acc: float           # alpha_s dt^2
 
 
+#: intervals of a window's coefficient table (a window lasts 0.1-1 ms: 2-20 steps per point)
+WINDOW_GRID = 512
+
+
 class Windows(NamedTuple):
     """Intervals in which a moving defect (inner race, ball) holds a ball: Eq. 22 is solved
     directly there with the defect's sink on that ball (faults/). Sorted by start."""
@@ -96,11 +100,15 @@ class Windows(NamedTuple):
     q: np.ndarray           # h = q (1 - cos beta) + p (1 - cos theta)
     p: np.ndarray
     kn: np.ndarray          # K_n of the ball while in the defect
+    #: (n, WINDOW_GRID + 1, 4): the formulation's c0, c1, c2, N_LZ over each window (Eq. 22
+    #: solved with the sink, kernels/quasi_static.fill_window_tables), for the fast paths
+    table: np.ndarray
 
     @staticmethod
     def empty() -> "Windows":
         z = np.zeros(0)
-        return Windows(z, z, np.zeros(0, dtype=np.int64), z, z, z, z, z, z)
+        return Windows(z, z, np.zeros(0, dtype=np.int64), z, z, z, z, z, z,
+                       np.zeros((0, WINDOW_GRID + 1, 4)))
 
     @staticmethod
     def concatenate(parts: list["Windows"]) -> "Windows":
