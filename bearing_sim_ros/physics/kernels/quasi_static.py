@@ -146,18 +146,7 @@ def window_table_coefficients(t, win, w):
     window w (its first window if several overlap: its table holds them all)."""
     tab = win.table[w]
     g = tab.shape[0] - 1
-    u = (t - win.t0[w]) / (win.t1[w] - win.t0[w]) * g
-    j = int(u)
-    if j >= g:
-        j = g - 1
-    elif j < 0:
-        j = 0
-    f = u - j
-    a = tab[j]
-    b = tab[j + 1]
-    nlz = a[3] if f < 0.5 else b[3]
-    return (a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2]),
-            np.int64(nlz))
+    return row_at(tab, g, (t - win.t0[w]) / (win.t1[w] - win.t0[w]) * g, 0)
 
 
 @njit(cache=True)
@@ -268,6 +257,13 @@ def interpolate(table, n_grid, spacing, psi, col):
     a table over one ball spacing at cage angle ``psi``."""
     u = psi * (n_grid / spacing)
     u -= n_grid * math.floor(u * (1.0 / n_grid))
+    return row_at(table, n_grid, u, col)
+
+
+@njit(cache=True, inline="always")
+def row_at(table, n_grid, u, col):
+    """Columns col .. col + 2 of ``table`` interpolated at fractional row u in [0, n_grid]
+    and column col + 3 at the nearest row."""
     j = int(u)
     if j >= n_grid:  # u rounded up to n_grid
         j = n_grid - 1
