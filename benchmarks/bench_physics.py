@@ -27,7 +27,6 @@ from scipy import integrate, optimize
 from bearing_sim_ros.physics.parameters import FORMULATIONS, ModelParameters
 from bearing_sim_ros.physics.simulator import Simulator
 
-
 #: the fault types and imperfections measured side by side (Table 1 bearing, 1500 rpm, 100 N)
 FAULT_CASES = {
     "healthy": {"defect.enabled": False},

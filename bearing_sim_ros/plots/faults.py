@@ -114,9 +114,13 @@ def forcing_figure(out: Path) -> Path:
     got1, got2, exp1, exp2 = [], [], [], []
     for rpm in speeds:
         p = base.with_updates({"speed_rpm": rpm})
-        sim = Simulator(p, record="accel")
+        sim, free = Simulator(p, record="accel"), Simulator(
+            p.with_updates({"forcing.unbalance": 0.0, "forcing.misalignment": 0.0}),
+            record="accel")
         sim.advance(0.04)
-        x = sim.advance(0.5).housing_accel[::10]
+        free.advance(0.04)
+        # the forced response alone: the same run unforced subtracted (linear in the force)
+        x = (sim.advance(0.5).housing_accel - free.advance(0.5).housing_accel)[::10]
         fs = rpm / 60.0
         got1.append(line_amplitude(x, 1 / (10 * p.dt), fs))
         got2.append(line_amplitude(x, 1 / (10 * p.dt), 2 * fs))

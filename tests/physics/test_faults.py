@@ -222,13 +222,19 @@ def test_slip_in_the_simulator_moves_the_impacts():
 @pytest.mark.parametrize("formulation", ["rig", "grounded"])
 def test_unbalance_line_follows_the_structure_response(formulation):
     """The 1X line of the housing acceleration equals m_u e omega_s^2 |H_h(omega_s)| within
-    3 %, H the structure's frequency response (mean ball stiffness and damping); the 2X line
-    k_c delta |H_h(2 omega_s)| likewise."""
+    3 %, H the structure's frequency response with the mean ball stiffness and damping (the
+    stiffness varies with the cage phase, which the mean does not carry: measured 0.01 % in
+    the rig, 2 % on the grounded housing); the 2X line k_c delta |H_h(2 omega_s)| likewise.
+    The forced response is read as the difference from
+    the same run unforced (the equations are linear in the forcing for a given cage phase,
+    so this removes the varying-compliance lines, whose leakage reaches the 1X line of the
+    stiff grounded housing)."""
     p = HEALTHY.with_updates({"formulation": formulation, "forcing.unbalance": 2e-3,
                               "forcing.misalignment": 2e-4, "forcing.coupling_stiffness": 1e6,
                               "forcing.unbalance_phase_deg": 40.0})
     chunk, sim = _run(p, [0.04, 0.8])  # the first chunk lets the transient ring down
-    x = chunk.housing_accel[int(0.04 / p.dt)::10]
+    free, _ = _run(HEALTHY.with_updates({"formulation": formulation}), [0.04, 0.8])
+    x = (chunk.housing_accel - free.housing_accel)[int(0.04 / p.dt)::10]
     rate = 1 / (10 * p.dt)
     fs = p.speed_rpm / 60
     f1 = 2e-3 * (2 * math.pi * fs) ** 2

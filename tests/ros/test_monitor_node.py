@@ -37,8 +37,11 @@ def test_monitor_publishes_diagnostics_and_indicators():
         codes = [p.wait(timeout=30) for p in procs]
     assert codes == [0, 0]
     last = statuses[-1]
-    values = {kv.key: float(kv.value) for kv in last.values}
+    text = {kv.key: kv.value for kv in last.values}
+    values = {k: float(v) for k, v in text.items() if k != "fault"}
     assert last.level == b"\x02"  # the default scenario has the defect: ERROR
+    # the fault type named, with its evidence (monitor/diagnosis.py)
+    assert text["fault"].startswith("outer race: BPFO") and values["fault_type"] == 1.0
     # kurtosis ~10 at 25.6 kHz in the rig (the impact force between the rings, issue 10)
     assert values["impulses_defect"] > 10 and values["kurtosis"] > 5
     labels = [d.label for d in indicators[-1].layout.dim]
