@@ -275,6 +275,7 @@ class BearingSimNode(Node):
         elif s["lag"] > 2 * self.node_params.chunk_period:
             level, message = DiagnosticStatus.WARN, f"{s['lag'] * 1e3:.0f} ms behind the clock"
         nonfinite = self.stream.sim.nonfinite_steps
+        now = self.stream.sim.current_params
         if nonfinite and level < DiagnosticStatus.ERROR:
             level = DiagnosticStatus.ERROR
             message = (f"the integration was not finite in {nonfinite} steps (replaced by 0, "
@@ -287,6 +288,10 @@ class BearingSimNode(Node):
                   "simulated_s": f"{self.stream.sim.time:.6f}",
                   "speed_rpm": f"{self.model_params.speed_rpm:g}",
                   "radial_load_n": f"{self.model_params.radial_load:g}",
+                  # in force now (a ramp's present value, a growing defect's present size)
+                  "speed_rpm_in_force": f"{now.speed_rpm:g}",
+                  "radial_load_n_in_force": f"{now.radial_load:g}",
+                  "defect_length_m_in_force": f"{now.defect.length:g}",
                   "scenario": self.node_params.scenario}
         status = DiagnosticStatus(level=level, name=f"{self.get_name()}: simulator",
                                   message=message, hardware_id="virtual_bearing",

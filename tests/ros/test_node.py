@@ -482,3 +482,43 @@ def test_a_wildcard_file_shared_by_the_three_nodes(tmp_path):
                             stderr=subprocess.PIPE, text=True)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 2 and "radial_lod" in err
+
+
+def test_a_speed_command_ramps_at_the_configured_rate():
+    # with ramp.speed_rate set, ~/speed_rpm_cmd ramps as a motor would: /diagnostics reports
+    # the command as set and the speed in force moving towards it (100 rpm/s: 3 s to 1800)
+    import rclpy
+    from diagnostic_msgs.msg import DiagnosticArray
+    from std_msgs.msg import Float64
+
+    node = start_node("-p", "daq_rate:=12000.0", "-p", "ramp.speed_rate:=100.0")
+    seen = []
+    try:
+        rclpy.init()
+        me = rclpy.create_node("test_speed_ramp")
+        pub = me.create_publisher(Float64, "/bearing_sim/speed_rpm_cmd", 10)
+        me.create_subscription(DiagnosticArray, "/diagnostics", lambda m: seen.extend(
+            {kv.key: kv.value for kv in s.values} for s in m.status
+            if s.name.endswith("simulator")), 10)
+        end = time.monotonic() + 20.0
+        while time.monotonic() < end and pub.get_subscription_count() == 0:
+            rclpy.spin_once(me, timeout_sec=0.05)
+        pub.publish(Float64(data=1800.0))
+        n0 = len(seen)
+        end = time.monotonic() + 20.0
+        while time.monotonic() < end and not any(
+                float(v["speed_rpm"]) == 1800.0 for v in seen[n0:]):
+            rclpy.spin_once(me, timeout_sec=0.1)
+        end = time.monotonic() + 3.0
+        while time.monotonic() < end:
+            rclpy.spin_once(me, timeout_sec=0.1)
+        me.destroy_node()
+        rclpy.shutdown()
+    finally:
+        code, _, err = stop(node)
+    assert code == 0, err
+    after = [v for v in seen if float(v["speed_rpm"]) == 1800.0]
+    assert after, seen[-1:]
+    moving = [float(v["speed_rpm_in_force"]) for v in after]
+    assert any(1500.0 < s < 1800.0 for s in moving), moving
+    assert moving == sorted(moving)
