@@ -12,6 +12,7 @@ from typing import Callable
 
 import rclpy
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 
 from ..errors import EXIT_BAD_INPUT, BearingSimError
 
@@ -28,12 +29,21 @@ def run(prog: str, factory: Callable[[], Node], args: list[str] | None,
         close: Callable[[Node], int] = lambda n: 0) -> int:
     """Create the node (a bad parameter: message on stderr, its exit status), spin it until
     SIGINT/SIGTERM or ``done(node)``, then ``close(node)`` gives the exit status."""
+    stop = {"flag": False}
+
+    def on_signal(signum, frame):  # noqa: ARG001
+        stop["flag"] = True
+
     try:
-        rclpy.init(args=args)
+        # our handlers, not rclpy's: a SIGTERM while the node is still being built (its first
+        # start compiles the kernels) must stop it cleanly, not invalidate its context
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     except Exception as e:  # noqa: BLE001 - rclpy raises its C layer's RCLError here
         # a malformed --params-file or argument: rcl says which, not where in our terms
         print(f"{prog}: error: {_rcl_message(e)}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    signal.signal(signal.SIGTERM, on_signal)
+    signal.signal(signal.SIGINT, on_signal)
     try:
         node = factory()
     except BearingSimError as e:
@@ -44,13 +54,6 @@ def run(prog: str, factory: Callable[[], Node], args: list[str] | None,
         print(f"{prog}: error: {e}", file=sys.stderr)
         rclpy.try_shutdown()
         return EXIT_BAD_INPUT
-    stop = {"flag": False}
-
-    def on_signal(signum, frame):  # noqa: ARG001
-        stop["flag"] = True
-
-    signal.signal(signal.SIGTERM, on_signal)
-    signal.signal(signal.SIGINT, on_signal)
     code = 0
     try:
         while rclpy.ok() and not stop["flag"] and not done(node):
