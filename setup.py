@@ -20,11 +20,12 @@ setup(
     # Versions are pinned in requirements.txt (the one place); these are the names.
     install_requires=["numpy", "scipy", "numba", "pyyaml", "tqdm"],
     extras_require={"recorder": ["mcap"], "figures": ["matplotlib"],
-                    "export": ["pyarrow", "soundfile", "h5py"], "test": ["pytest"]},
+                    "export": ["pyarrow", "soundfile", "h5py"],
+                    "dataset": ["dask", "distributed", "pyarrow"], "test": ["pytest"]},
     zip_safe=True,
     maintainer="bearing_sim_ros developers",
     maintainer_email="bearing-sim@example.com",
-    description="Virtual accelerometer for a ball bearing with a localized outer-race defect",
+    description="Virtual accelerometer for a ball bearing: outer-race, inner-race and ball defects",
     license="Apache-2.0",
     entry_points={
         "console_scripts": [

@@ -24,10 +24,11 @@ import sys
 from typing import Sequence
 
 from ..errors import EXIT_FAILURE, EXIT_OK, BearingSimError
-from . import analyze, bag, export, figures, params, plot, record, run, simulate, warmup
+from . import analyze, bag, dataset, export, figures, params, plot, record, run, simulate, warmup
 
 #: the commands, in the order of --help
-COMMANDS = (simulate, run, record, bag, export, figures, plot, analyze, warmup, params)
+COMMANDS = (simulate, run, record, bag, export, dataset, figures, plot, analyze, warmup,
+            params)
 
 __all__ = ["COMMANDS", "build_parser", "main"]
 

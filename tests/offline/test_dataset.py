@@ -1,0 +1,189 @@
+"""Datasets on Dask (issue 16): a spec validated before any run, a sweep on a LocalCluster
+bound to 127.0.0.1, identical files with 1 and 2 workers, a worker and the client killed
+mid-sweep and resumed with no run duplicated, missing or corrupt, a failed run recorded."""
+
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+from bearing_sim_ros.cli import main
+from bearing_sim_ros.offline.dataset import load_spec, open_dataset, run_sweep
+from bearing_sim_ros.offline.dataset.run import FAIL_ENV, checksum
+
+ROOT = Path(__file__).resolve().parents[2]
+
+SPEC = """
+set: {daq_rate: 12000.0, sensor.enabled: true, slip.std: 0.01}
+duration: 0.2
+seed: 5
+repeats: 2
+sweep:
+  fault: [healthy, outer_race, inner_race, rolling_element]
+  fault_size: [0.5e-3, 1.0e-3]
+  radial_load: {range: [100.0, 300.0], count: 2}
+"""
+
+
+def _spec(tmp_path, text=SPEC, name="spec.yaml"):
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+def _files(root):
+    return {p.name: checksum(p) for p in sorted((root / "runs").glob("*.parquet"))}
+
+
+def test_spec_expands_deterministically_with_labels(tmp_path):
+    """4 fault types x 2 sizes x 2 loads, healthy kept once per load: 14 points, 2 repeats =
+    28 runs; each repeat has its own seeds; the same spec expands to the same runs; random
+    draws are seeded."""
+    spec = load_spec(_spec(tmp_path))
+    assert len(spec.runs) == 28
+    healthy = [r for r in spec.runs if r.labels["fault_type"] == "healthy"]
+    assert len(healthy) == 4 and all(r.labels["fault_size"] == 0.0 for r in healthy)
+    sizes = {r.labels["fault_size"] for r in spec.runs if r.labels["fault_type"] == "inner_race"}
+    assert sizes == {0.5e-3, 1.0e-3}
+    a, b = spec.runs[0], spec.runs[1]
+    assert a.labels["repeat"] == 0 and b.labels["repeat"] == 1
+    assert a.flat["sensor.seed"] != b.flat["sensor.seed"]
+    assert load_spec(_spec(tmp_path, name="again.yaml")).digest == spec.digest
+    rnd = "duration: 0.1\nseed: 1\nsweep:\n  speed_rpm: {random: [1000.0, 2000.0], count: 3}\n"
+    one = [r.flat["speed_rpm"] for r in load_spec(_spec(tmp_path, rnd, "r1.yaml")).runs]
+    two = [r.flat["speed_rpm"] for r in load_spec(_spec(tmp_path, rnd, "r2.yaml")).runs]
+    assert one == two and len(set(one)) == 3 and all(1000 <= v <= 2000 for v in one)
+
+
+@pytest.mark.parametrize("text, culprit", [
+    ("duration: 0\nsweep: {}\n", "duration"),
+    ("duration: 1\nsweep: {radial_lod: [1, 2]}\n", "radial_lod"),
+    ("duration: 1\nsweep: {radial_load: [100.0, -5.0]}\n", "radial_load"),
+    ("duration: 1\nsweep: {fault: [outer, inner]}\n", "sweep.fault"),
+    ("duration: 1\nsweep: {speed_rpm: {range: [1, 2], count: 0}}\n", "count"),
+    ("duration: 1\nformat: hdf5\n", "format"),
+    ("duration: 1\nbase: nothing.yaml\n", "base"),
+    ("duration: 1\nrepeat: 2\n", "repeat"),
+    ("duration: [1\n", "YAML"),
+])
+def test_a_bad_spec_fails_before_any_run(tmp_path, capsys, text, culprit):
+    """Exit 2, the culprit named, nothing written (the output directory is not created)."""
+    out = tmp_path / "out"
+    assert main(["dataset", str(_spec(tmp_path, text)), "--out", str(out)]) == 2
+    assert culprit in capsys.readouterr().err
+    assert not out.exists()
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    """The sweep with one worker: the reference files."""
+    tmp = tmp_path_factory.mktemp("ref")
+    spec = load_spec(_spec(tmp))
+    result = run_sweep(spec, tmp / "out", workers=1)
+    assert (result.done, result.failed) == (28, 0)
+    return tmp / "out", _files(tmp / "out")
+
+
+def test_two_workers_give_the_same_files_as_one(tmp_path, reference):
+    """The same spec on a 2-worker LocalCluster: every file and the manifest identical bit
+    for bit; the dataset opens as an Arrow manifest and numpy runs."""
+    ref_root, ref_files = reference
+    spec = load_spec(_spec(tmp_path))
+    result = run_sweep(spec, tmp_path / "out", workers=2)
+    assert (result.done, result.failed, result.skipped) == (28, 0, 0)
+    assert _files(tmp_path / "out") == ref_files and len(ref_files) == 28
+    assert checksum(tmp_path / "out" / "manifest.parquet") == checksum(
+        ref_root / "manifest.parquet")
+    ds = open_dataset(tmp_path / "out")
+    assert len(ds) == 28 and set(ds.manifest.column("status").to_pylist()) == {"ok"}
+    run = ds.load("run000003")
+    assert run.samples["housing_accel"].shape == (2400,)  # 0.2 s at 12 kHz
+    assert run.labels["fault_type"] == ds.manifest.column("fault_type")[3].as_py()
+    faulty = [r for r in ds.runs() if r.labels["fault_type"] != "healthy"]
+    assert all(len(r.impacts["t"]) > 0 for r in faulty if r.labels["radial_load"] > 0)
+    # a rerun of the same command does nothing but check
+    again = run_sweep(spec, tmp_path / "out", workers=1)
+    assert (again.skipped, again.done) == (28, 0)
+
+
+def test_a_worker_killed_mid_sweep(tmp_path, reference):
+    """SIGKILL one of two workers after the first run completes: Dask reschedules its task,
+    the sweep completes; no run duplicated, missing or corrupt (the files equal the
+    reference)."""
+    from distributed import Client, LocalCluster
+
+    _, ref_files = reference
+    spec = load_spec(_spec(tmp_path))
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                           dashboard_address=None, silence_logs=50)
+    client = Client(cluster)
+    out = tmp_path / "out"
+    box = {}
+    try:
+        pids = client.run(os.getpid)
+        th = threading.Thread(target=lambda: box.setdefault(
+            "r", run_sweep(spec, out, client=client)))
+        th.start()
+        end = time.monotonic() + 120
+        while time.monotonic() < end and len(list((out / "runs").glob("*.json"))) < 2:
+            time.sleep(0.05)
+        os.kill(next(iter(pids.values())), signal.SIGKILL)
+        th.join(timeout=300)
+    finally:
+        client.close()
+        cluster.close()
+    r = box["r"]
+    assert (r.done + r.skipped, r.failed) == (28, 0)
+    assert _files(out) == ref_files
+    assert not list((out / "runs").glob(".*tmp*"))
+
+
+def test_the_client_killed_mid_sweep_then_resumed(tmp_path, reference):
+    """The whole `bearing-sim dataset` process group SIGKILLed mid-sweep (a machine that
+    dies), rerun: the runs already written are skipped, the rest done; the files equal the
+    reference, none duplicated or partial."""
+    _, ref_files = reference
+    spec = _spec(tmp_path)
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "bearing_sim_ros.cli", "dataset", str(spec), "--out", str(out),
+           "--workers", "2", "--quiet"]
+    proc = subprocess.Popen(cmd, cwd=ROOT, start_new_session=True, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE)
+    end = time.monotonic() + 120
+    while time.monotonic() < end and len(list((out / "runs").glob("*.json"))) < 4:
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait(timeout=30)
+    time.sleep(1.0)
+    first = len(list((out / "runs").glob("*.json")))
+    assert 4 <= first < 28 and not (out / "manifest.parquet").exists()
+    done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    assert "already done" in done.stdout
+    assert _files(out) == ref_files
+    assert not list((out / "runs").glob(".*tmp*"))
+    assert set(open_dataset(out).manifest.column("status").to_pylist()) == {"ok"}
+
+
+def test_a_failed_run_is_recorded_and_redone(tmp_path, monkeypatch, capsys):
+    """A run that fails is recorded with its reason, the sweep goes on (exit 1); the rerun
+    redoes it."""
+    text = "set: {daq_rate: 12000.0}\nduration: 0.1\nsweep: {radial_load: [100.0, 200.0, 300.0]}\n"
+    spec = _spec(tmp_path, text)
+    out = tmp_path / "out"
+    monkeypatch.setenv(FAIL_ENV, "run000001")
+    assert main(["dataset", str(spec), "--out", str(out), "--workers", "1"]) == 1
+    m = open_dataset(out).manifest
+    assert m.column("status").to_pylist() == ["ok", "failed", "ok"]
+    assert "injected" in m.column("reason")[1].as_py()
+    assert not (out / "runs" / "run000001.parquet").exists()
+    monkeypatch.delenv(FAIL_ENV)
+    assert main(["dataset", str(spec), "--out", str(out), "--workers", "1"]) == 0
+    assert "2 already done, 1 done now" in capsys.readouterr().out
+    other = _spec(tmp_path, text.replace("300.0", "400.0"), "other.yaml")
+    assert main(["dataset", str(other), "--out", str(out)]) == 2  # another spec's directory
