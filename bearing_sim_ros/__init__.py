@@ -10,10 +10,13 @@ from ._numba_cache import configure as _configure_numba_cache
 _configure_numba_cache()
 
 #: the Python API's entry points, loaded on first use
-__all__ = ["iter_blocks", "load_bag"]
+__all__ = ["iter_blocks", "load_bag", "open_dataset"]
 
 
 def __getattr__(name: str):
+    if name == "open_dataset":
+        from .offline.dataset import open_dataset
+        return open_dataset
     if name in __all__:
         from .offline import load
         return getattr(load, name)

@@ -138,9 +138,17 @@ def _parquet(run: Run, tmp: Path) -> int:
 
 
 def _mcap(run: Run, tmp: Path) -> int:
+    """The run's bag, written as <tmp>/<run id> (the bag's files take its name) and moved
+    to ``tmp`` itself."""
     from ..record import generate
 
-    return generate(tmp, scenario_from_flat(run.flat), run.duration).samples
+    tmp.mkdir()
+    bag = tmp / run.run_id
+    samples = generate(bag, scenario_from_flat(run.flat), run.duration).samples
+    for p in bag.iterdir():
+        os.replace(p, tmp / p.name)
+    bag.rmdir()
+    return samples
 
 
 def execute(run: Run, root: str) -> dict[str, Any]:
