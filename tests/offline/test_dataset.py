@@ -187,3 +187,27 @@ def test_a_failed_run_is_recorded_and_redone(tmp_path, monkeypatch, capsys):
     assert "2 already done, 1 done now" in capsys.readouterr().out
     other = _spec(tmp_path, text.replace("300.0", "400.0"), "other.yaml")
     assert main(["dataset", str(other), "--out", str(out)]) == 2  # another spec's directory
+
+
+def test_memory_of_a_run_does_not_grow_with_its_duration(tmp_path):
+    """A run is written in row groups while it is simulated: the peak of numpy/Python
+    memory (tracemalloc) for 4 s of signal at 51.2 kHz is within 1.5x of that for 0.5 s
+    (whole, 4 s would need 8 x 204,800 x 10 bytes more than 0.5 s)."""
+    import tracemalloc
+
+    from bearing_sim_ros.offline.dataset.run import execute
+    from bearing_sim_ros.offline.dataset.sweep import prepare
+
+    peaks = {}
+    for duration in (0.5, 4.0):
+        text = f"set: {{daq_rate: 51200.0}}\nduration: {duration}\n"
+        spec = load_spec(_spec(tmp_path, text, f"m{duration}.yaml"))
+        root = tmp_path / f"m{duration}"
+        prepare(spec, root)
+        execute(spec.runs[0], str(root))  # warm (tables, kernels)
+        tracemalloc.start()
+        record = execute(spec.runs[0], str(root))
+        peaks[duration] = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+        assert record["status"] == "ok" and record["samples"] == int(duration * 51200)
+    assert peaks[4.0] <= 1.5 * peaks[0.5], peaks
