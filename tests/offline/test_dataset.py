@@ -211,3 +211,20 @@ def test_memory_of_a_run_does_not_grow_with_its_duration(tmp_path):
         tracemalloc.stop()
         assert record["status"] == "ok" and record["samples"] == int(duration * 51200)
     assert peaks[4.0] <= 1.5 * peaks[0.5], peaks
+
+
+def test_an_existing_scheduler(tmp_path, capsys):
+    """--scheduler ADDRESS uses a running cluster (here a LocalCluster on 127.0.0.1 started
+    apart, as `dask scheduler` and `dask worker` would be); an unreachable one is an error."""
+    from distributed import LocalCluster
+
+    text = "set: {daq_rate: 12000.0}\nduration: 0.1\nsweep: {radial_load: [100.0, 200.0]}\n"
+    spec = _spec(tmp_path, text)
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, host="127.0.0.1",
+                      dashboard_address=None, silence_logs=50) as cluster:
+        assert main(["dataset", str(spec), "--out", str(tmp_path / "out"), "--scheduler",
+                     cluster.scheduler_address, "--quiet"]) == 0
+    assert "2 done now" in capsys.readouterr().out
+    assert main(["dataset", str(spec), "--out", str(tmp_path / "out2"), "--scheduler",
+                 "tcp://127.0.0.1:1", "--quiet"]) == 2
+    assert "cannot reach the Dask scheduler" in capsys.readouterr().err

@@ -65,8 +65,14 @@ def prepare(spec: Spec, root: Path) -> None:
                                "or new --out directory")
         (root / SPEC_FILE).write_text(spec.text)
         digest_path.write_text(json.dumps({"digest": spec.digest, "runs": len(spec.runs)}))
+    (root / RUNS).mkdir(exist_ok=True)
+    remove_temporaries(root)
+
+
+def remove_temporaries(root: Path) -> None:
+    """The temporary files of runs cut short (a killed worker or client); called when no
+    run of this sweep is being written (at the start and after the last task)."""
     runs = root / RUNS
-    runs.mkdir(exist_ok=True)
     for p in runs.glob(".*.tmp-*"):
         shutil.rmtree(p, ignore_errors=True) if p.is_dir() else p.unlink(missing_ok=True)
     fsync_dir(runs)
@@ -139,6 +145,7 @@ def run_sweep(spec: Spec, root: str | Path, *, workers: int | None = None,
                 if progress:
                     progress(skipped + done + failed, total)
                 fut.release()
+    remove_temporaries(root)  # a worker killed mid-run leaves its temporary file
     manifest = write_manifest(spec, root, lost)
     return SweepResult(root, total, skipped, done, failed, manifest)
 
@@ -148,4 +155,4 @@ def _given(client: Any) -> Iterator[Any]:
     yield client
 
 
-__all__ = ["DatasetError", "SweepResult", "prepare", "run_sweep"]
+__all__ = ["DatasetError", "SweepResult", "prepare", "remove_temporaries", "run_sweep"]
