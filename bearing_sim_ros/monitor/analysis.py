@@ -164,6 +164,8 @@ class BlockAnalyzer:
         self.rate, self.bpfo = float(rate), float(bpfo)
         #: the bearing's fault frequencies: with them the report names the fault type
         self.frequencies = frequencies
+        #: False for a recording without impact and N_LZ channels (impulses not attributed)
+        self.attributable = True
         self.window = int(round(window * rate))
         self.band, self.use_sk = band, spectral_kurtosis
         self.thresholds = thresholds or Thresholds()

@@ -10,7 +10,8 @@ floor (its median over the fault-frequency range). A fault type is named when it
 line stands LINE times above the floor (LINE_OUTER for the outer race, whose BPFO a healthy
 bearing's varying compliance also excites), modulates the envelope by at least DEPTH of its
 mean, and one of its confirming lines (a harmonic or a sideband) stands CONFIRM times above
-the floor; of several, the strongest first line wins. Otherwise: healthy.
+the floor; of several, the strongest first line wins. Otherwise: healthy. Below STRONG
+times the floor the call is reported as weak evidence.
 """
 
 from __future__ import annotations
@@ -33,6 +34,10 @@ CONFIRM = 3.0
 DEPTH = 0.02
 #: half width of the search about a kinematic frequency, relative (slip), plus one bin
 SEARCH = 0.015
+#: a named fault whose first line is below this many times the floor is reported as weak
+#: evidence (the CWRU 0.007 in ball record reaches 12x at BPFI, its own lines 3-13x; the
+#: rig's outer- and inner-race records 190-300x)
+STRONG = 30.0
 
 
 @dataclass(frozen=True)
@@ -84,8 +89,13 @@ class Diagnosis:
             return ("healthy: no fault line above its threshold"
                     + (f" (strongest: {best[1]} {best[0]:.1f}x floor)" if best[1] else ""))
         lines = self.evidence[self.fault]
-        strong = [ln.describe() for ln in lines if ln.ratio >= CONFIRM]
-        return f"{self.fault}: " + ", ".join(strong)
+        shown = [ln.describe() for ln in lines if ln.ratio >= CONFIRM]
+        weak = "" if self.strong else f" (weak evidence: below {STRONG:g}x the floor)"
+        return f"{self.fault}{weak}: " + ", ".join(shown)
+
+    @property
+    def strong(self) -> bool:
+        return self.fault != "healthy" and self.score >= STRONG
 
 
 def _candidates(fr: FaultFrequencies) -> dict[str, list[tuple[str, float]]]:
@@ -141,4 +151,4 @@ def diagnose(f: np.ndarray, a: np.ndarray, fr: FaultFrequencies,
 
 
 __all__ = ["CONFIRM", "DEPTH", "Diagnosis", "FAULT_TYPES", "FaultFrequencies", "LINE",
-           "LINE_OUTER", "Line", "SEARCH", "diagnose"]
+           "LINE_OUTER", "Line", "SEARCH", "STRONG", "diagnose"]

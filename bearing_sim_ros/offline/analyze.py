@@ -58,9 +58,11 @@ def format_report(report: Report, analyzer: BlockAnalyzer) -> str:
              (f"strongest line (envelope if computed) {v['dominant_hz']:.2f} Hz = "
               f"{v['dominant_hz'] / analyzer.bpfo:.3f} x BPFO" if analyzer.bpfo > 0 else
               "standstill: no ball passes, no BPFO lines"),
-             f"impulses: {int(v['impulses_defect'])} at defect impacts, "
-             f"{int(v['impulses_load_zone'])} at load-zone changes (varying compliance), "
-             f"{int(v['impulses_unexplained'])} unexplained",
+             (f"impulses: {int(v['impulses_defect'])} at defect impacts, "
+              f"{int(v['impulses_load_zone'])} at load-zone changes (varying compliance), "
+              f"{int(v['impulses_unexplained'])} unexplained" if analyzer.attributable else
+              f"impulses: {int(v['impulses_unexplained'])} found (a recording has no impact "
+              "or N_LZ channel: not attributed)"),
              _fault_lines(report),
              f"gaps in the input: {len(analyzer.gaps)}"
              + "".join(f"\n  at {g.at_ns} ns: {g.missing} samples missing" for g in analyzer.gaps)]
@@ -72,8 +74,9 @@ def _fault_lines(report: Report) -> str:
     d = report.diagnosis
     if d is None:
         return "fault type: not assessed (no envelope spectrum: standstill or rate too low)"
-    out = [f"fault type: {d.fault.upper()}" + (f" (first line {d.score:.0f}x the envelope "
-                                               "floor)" if d.fault != "healthy" else "")]
+    out = [f"fault type: {d.fault.upper()}" + (
+        f" (first line {d.score:.0f}x the envelope floor"
+        + ("" if d.strong else ": weak evidence") + ")" if d.fault != "healthy" else "")]
     for fault, lines in d.evidence.items():
         out.append(f"  {fault:16s} " + ", ".join(ln.describe() for ln in lines))
     return "\n".join(out)

@@ -33,4 +33,4 @@ def test_fault_type_is_named(tmp_path, base, fault):
     text = format_report(report, analyzer)
     assert f"fault type: {fault.upper()}" in text
     if fault != "healthy":
-        assert report.diagnosis.summary().startswith(fault + ": ")
+        assert report.diagnosis.summary().startswith(fault)
