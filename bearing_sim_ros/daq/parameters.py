@@ -29,6 +29,47 @@ class Sensor:
     seed: int = _p(0, "Seed of the noise generator", "", 0, 2 ** 31 - 1)
 
 
+_MODE_SRC = ("no source: a structure between the bearing and the sensor; the CWRU drive-end "
+             "record rings at 3-4 kHz (docs/validation.md)")
+
+
+def _hz(k: int, hz: float):
+    return _p(hz, f"Frequency of transmission-path mode {k}", "Hz", 10.0, 1e6, _MODE_SRC,
+              lo_open=True)
+
+
+def _damping(k: int, damping: float):
+    return _p(damping, f"Damping ratio of mode {k}", "1", 1e-4, 1.0,
+              "no source: 0.01-0.05 is usual for bolted steel structures (Harris' Shock and "
+              "Vibration Handbook, Ch. 36)")
+
+
+def _participation(k: int):
+    return _p(0.0, f"Participation of mode {k} in the sensor's reading (0: off); the sensor "
+                   "reads (1 - sum p) a + sum p T_k(a)", "1", -10.0, 10.0, "off")
+
+
+@dataclass(frozen=True)
+class Transmission:
+    """Structural modes between the outer ring and the accelerometer, and the machine's own
+    broadband vibration (daq/transmission.py); off by default."""
+
+    mode1_hz: float = _hz(1, 3400.0)
+    mode1_damping: float = _damping(1, 0.03)
+    mode1_participation: float = _participation(1)
+    mode2_hz: float = _hz(2, 1200.0)
+    mode2_damping: float = _damping(2, 0.05)
+    mode2_participation: float = _participation(2)
+    mode3_hz: float = _hz(3, 8000.0)
+    mode3_damping: float = _damping(3, 0.05)
+    mode3_participation: float = _participation(3)
+    machine_noise: float = _p(0.0, "Broadband vibration of the running machine at the housing "
+                              "(white, before the transmission path)", "(m/s^2)/sqrt(Hz)",
+                              0.0, 10.0, "off; machines run at 1e-3-1e-2 (m/s^2)/sqrt(Hz) "
+                              "(docs/validation.md, A real machine)")
+    seed: int = _p(0, "Seed of the machine's vibration", "", 0, 2 ** 31 - 1)
+
+
 @dataclass(frozen=True)
 class DaqParameters:
     """Sampling of the virtual DAQ."""
@@ -36,6 +77,7 @@ class DaqParameters:
     daq_rate: float = _p(51.2e3, "DAQ sample rate (any rate in the range; at most 1/dt)",
                          "Hz", 640.0, 2e6, "NI-9250 class DAQ; 640 Hz is the paper's (Sec. 4.1)")
     sensor: Sensor = field(default_factory=Sensor)
+    transmission: Transmission = field(default_factory=Transmission)
 
     def __post_init__(self) -> None:
         specs.validate_ranges(self)

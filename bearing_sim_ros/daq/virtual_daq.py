@@ -1,8 +1,10 @@
 """The virtual DAQ: simulator chunks in, DAQ-rate blocks out.
 
-Channels: housing acceleration (the accelerometer), shaft acceleration (a second
-channel), both anti-aliased by :class:`Resampler`; N_LZ sampled (not filtered: it is a
-count) at the same instants, so every block of the three is sample-aligned. Sample k
+Channels: housing acceleration (the accelerometer: through the transmission path and the
+machine's vibration of ``transmission.*`` at the simulation's rate, anti-aliased by
+:class:`Resampler`, then the sensor model), shaft acceleration (a second channel,
+anti-aliased, the sensor model); N_LZ sampled (not filtered: it is a count) at the same
+instants, so every block of the three is sample-aligned. Sample k
 of every channel is the acquisition at t_k = k / daq_rate.
 """
 
@@ -16,6 +18,7 @@ import numpy as np
 from .parameters import DaqParameters
 from .resampler import Resampler
 from .sensor import SensorModel
+from .transmission import TransmissionPath
 
 
 @dataclass(frozen=True)
@@ -50,6 +53,7 @@ class VirtualDaq:
         self.rate = Fraction(str(params.daq_rate))
         self._housing = Resampler(fin, self.rate)
         self._shaft = Resampler(fin, self.rate)
+        self._path = TransmissionPath(params.transmission, float(fin))
         self._sensor_h = SensorModel(params.sensor, float(self.rate), stream=0)
         self._sensor_s = SensorModel(params.sensor, float(self.rate), stream=1)
         self._nlz_buf = np.zeros(0, dtype=np.int8)
@@ -68,7 +72,8 @@ class VirtualDaq:
                 n_lz: np.ndarray) -> DaqBlock:
         """One simulator chunk (the next steps of the run) -> the samples it completes."""
         k0 = self.n_out
-        h = self._housing.process(housing_accel)
+        # the structure between the ring and the sensor, at the simulation's rate
+        h = self._housing.process(self._path.apply(housing_accel))
         s = self._shaft.process(shaft_accel)
         n = h.shape[0]
         # N_LZ at the step nearest to each sample instant

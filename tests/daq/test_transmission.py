@@ -1,0 +1,59 @@
+"""The transmission path and the machine's vibration (daq/transmission.py): off by default,
+transparent at low frequency, the modes' amplification where the formula puts it, chunk
+invariance."""
+
+import numpy as np
+import pytest
+
+from bearing_sim_ros.daq.parameters import DaqParameters
+from bearing_sim_ros.daq.transmission import TransmissionPath
+
+ON = {"transmission.mode1_hz": 3400.0, "transmission.mode1_damping": 0.03,
+      "transmission.mode1_participation": 0.5, "transmission.mode2_hz": 1200.0,
+      "transmission.mode2_participation": 0.2}
+
+
+def _path(upd, rate=2e6):
+    return TransmissionPath(DaqParameters().with_updates(upd).transmission, rate)
+
+
+def test_off_by_default_is_the_identity():
+    x = np.random.default_rng(0).standard_normal(1000)
+    assert _path({}).apply(x) is x
+
+
+@pytest.mark.parametrize("f", [20.0, 1200.0, 3400.0, 6000.0])
+def test_sine_response_equals_the_transmissibility(f):
+    """A sine at f comes out scaled by |(1 - sum p) + sum p T_k(2 pi i f)| within 0.5 %
+    (the bilinear transform at the simulation's 2 MHz, prewarped at each mode); at 20 Hz the
+    path is transparent (1 within 1e-3)."""
+    rate = 2e6
+    path = _path(ON, rate)
+    t = np.arange(int(0.5 * rate)) / rate
+    y = path.apply(np.sin(2 * np.pi * f * t))[int(0.25 * rate):]  # after the transient
+    got = np.sqrt(2 * np.mean(y * y))
+    assert got == pytest.approx(float(path.response(np.array([f]))[0]), rel=0.005)
+    if f == 20.0:
+        assert got == pytest.approx(1.0, abs=1e-3)
+
+
+def test_resonance_amplification_is_about_p_over_2_zeta():
+    path = _path({"transmission.mode1_participation": 1.0, "transmission.mode1_damping": 0.02})
+    assert float(path.response(np.array([3400.0]))[0]) == pytest.approx(1 / 0.04, rel=0.01)
+
+
+def test_any_chunking_gives_the_same_samples():
+    """Filter state and the machine's noise carry across blocks."""
+    x = np.random.default_rng(1).standard_normal(20000)
+    upd = {**ON, "transmission.machine_noise": 0.01, "transmission.seed": 3}
+    whole = _path(upd).apply(x)
+    p = _path(upd)
+    parts = np.concatenate([p.apply(x[a:b]) for a, b in ((0, 7), (7, 5000), (5000, 20000))])
+    assert np.array_equal(whole, parts)
+
+
+def test_machine_noise_level():
+    """White at machine_noise (m/s^2)/sqrt(Hz): rms = density sqrt(fs / 2) without modes."""
+    path = _path({"transmission.machine_noise": 0.01})
+    y = path.apply(np.zeros(200000))
+    assert np.std(y) == pytest.approx(0.01 * np.sqrt(1e6), rel=0.01)
