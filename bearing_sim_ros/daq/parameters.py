@@ -46,7 +46,7 @@ def _damping(k: int, damping: float):
 
 def _participation(k: int):
     return _p(0.0, f"Participation of mode {k} in the sensor's reading (0: off); the sensor "
-                   "reads (1 - sum p) a + sum p T_k(a)", "1", -10.0, 10.0, "off")
+                   "reads g a + sum p_k R_k(a)", "1", -100.0, 100.0, "off")
 
 
 @dataclass(frozen=True)
@@ -54,6 +54,9 @@ class Transmission:
     """Structural modes between the outer ring and the accelerometer, and the machine's own
     broadband vibration (daq/transmission.py); off by default."""
 
+    direct: float = _p(1.0, "Part g of the housing's own acceleration in the sensor's reading "
+                       "(1: the sensor on the outer ring, the paper's model)", "1", 0.0, 10.0,
+                       "1: the paper's model")
     mode1_hz: float = _hz(1, 3400.0)
     mode1_damping: float = _damping(1, 0.03)
     mode1_participation: float = _participation(1)

@@ -3,19 +3,23 @@ vibration of a running machine (``transmission.*``; off by default: the sensor r
 housing as the paper's model gives it).
 
 The accelerometer sits on a structure (the housing's wall, a bracket, the motor end) whose
-modes the bearing excites. Each mode k (frequency f_k, damping ratio zeta_k, participation
-p_k) is a base-excited oscillator whose absolute acceleration follows the base's through the
-transmissibility
+modes the bearing's motion excites. Each mode k (frequency f_k, damping ratio zeta_k,
+participation p_k) is a base-excited oscillator; its motion relative to the base follows
+the housing's acceleration a through
 
-    T_k(s) = (2 zeta_k w_k s + w_k^2) / (s^2 + 2 zeta_k w_k s + w_k^2),   w_k = 2 pi f_k,
+    R_k(s) = s^2 / (s^2 + 2 zeta_k w_k s + w_k^2),   w_k = 2 pi f_k
 
-and the sensor reads a_sensor = (1 - sum p_k) a + sum p_k T_k(a): the housing's acceleration
-a itself at low frequency (T_k -> 1), amplified near each mode (by ~p_k / (2 zeta_k) at
-f_k). A running machine adds broadband vibration at the housing (motor, fan, coupling,
-other bearings): white Gaussian noise of ``machine_noise`` ((m/s^2)/sqrt(Hz), seeded), which
-goes through the same path, so it shows the structure's resonances as a real record's floor
-does (McFadden & Smith 1984; Randall & Antoni 2011, Sec. 1: the signal "is modified by the
-transmission path"). Applied at the simulation's rate (1/dt, 2 MHz by default) before the
+(0 at low frequency, 1 / (2 zeta_k) at f_k, 1 above), and the sensor reads
+
+    a_sensor = g a + sum_k p_k R_k(a),
+
+g (``direct``) the part of the housing's own motion it sees (1: the paper's model, the
+default with every p_k = 0). A running machine adds broadband vibration at the housing
+(motor, fan, coupling, other bearings): white Gaussian noise of ``machine_noise``
+((m/s^2)/sqrt(Hz), seeded), which goes through the same path, so it shows the structure's
+resonances as a real record's floor does (McFadden & Smith 1984; Randall & Antoni 2011,
+Sec. 1: the signal "is modified by the transmission path"). Applied at the simulation's
+rate (1/dt, 2 MHz by default) before the
 anti-aliasing filter, where the bilinear transform (prewarped at f_k) is exact to 1e-5 at
 every frequency the DAQ keeps; the noise is white over that rate's band (the filter keeps
 its density below 0.45 fs). Each mode is a compiled biquad whose state carries across chunks,
@@ -36,13 +40,12 @@ N_MODES = 3
 
 
 def _biquad(f0: float, zeta: float, rate: float) -> tuple[np.ndarray, np.ndarray]:
-    """(b, a) of T(s) by the bilinear transform prewarped at f0."""
+    """(b, a) of R(s) = s^2 / (s^2 + 2 zeta w0 s + w0^2) by the bilinear transform
+    prewarped at f0."""
     w0 = 2.0 * math.pi * f0
     c = w0 / math.tan(w0 / (2.0 * rate))  # s = c (1 - z^-1) / (1 + z^-1)
-    # numerator 2 zeta w0 s + w0^2, denominator s^2 + 2 zeta w0 s + w0^2
-    n1, n0 = 2.0 * zeta * w0, w0 * w0
     d2, d1, d0 = 1.0, 2.0 * zeta * w0, w0 * w0
-    b = np.array([n1 * c + n0, 2.0 * n0, n0 - n1 * c])
+    b = np.array([c * c, -2.0 * c * c, c * c])
     a = np.array([d2 * c * c + d1 * c + d0, 2.0 * (d0 - d2 * c * c), d2 * c * c - d1 * c + d0])
     return b / a[0], a / a[0]
 
@@ -71,7 +74,7 @@ class TransmissionPath:
         modes = [(getattr(config, f"mode{k}_hz"), getattr(config, f"mode{k}_damping"),
                   getattr(config, f"mode{k}_participation")) for k in range(1, N_MODES + 1)]
         self.modes = [(f, z, p) for f, z, p in modes if p != 0.0 and f < 0.45 * self.rate]
-        self.direct = 1.0 - sum(p for _, _, p in self.modes)
+        self.direct = config.direct
         coef = [_biquad(f, z, self.rate) for f, z, _ in self.modes]
         self._gains = np.array([p for _, _, p in self.modes], dtype=np.float64)
         self._b = np.array([c[0] for c in coef]).reshape(-1, 3)
@@ -82,7 +85,7 @@ class TransmissionPath:
 
     @property
     def enabled(self) -> bool:
-        return bool(self.modes) or self.config.machine_noise > 0.0
+        return bool(self.modes) or self.config.machine_noise > 0.0 or self.direct != 1.0
 
     def apply(self, x: np.ndarray) -> np.ndarray:
         if not self.enabled or x.size == 0:
@@ -100,7 +103,7 @@ class TransmissionPath:
         h = np.full(s.shape, self.direct, dtype=complex)
         for f, z, p in self.modes:
             w = 2 * np.pi * f
-            h += p * (2 * z * w * s + w * w) / (s * s + 2 * z * w * s + w * w)
+            h += p * s * s / (s * s + 2 * z * w * s + w * w)
         return np.abs(h)
 
 

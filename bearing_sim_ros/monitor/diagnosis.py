@@ -110,7 +110,16 @@ def _candidates(fr: FaultFrequencies) -> dict[str, list[tuple[str, float]]]:
     }
 
 
-def _peak(f: np.ndarray, a: np.ndarray, f0: float) -> tuple[float, float]:
+def envelope_floor(f: np.ndarray, a: np.ndarray, fr: FaultFrequencies) -> float:
+    """The floor of an envelope spectrum: its median from FTF/2 to 2.2x the highest first
+    line of the fault types (0 if that range is empty)."""
+    top = 2.2 * max(fr.bpfi, 2 * fr.bsf, 3 * fr.bpfo)
+    band = (f >= 0.5 * fr.ftf) & (f <= top)
+    return float(np.median(a[band])) if band.sum() >= 8 else 0.0
+
+
+def peak_near(f: np.ndarray, a: np.ndarray, f0: float) -> tuple[float, float]:
+    """(frequency, amplitude) of the largest value within +-SEARCH f0 plus one bin of f0."""
     df = f[1] - f[0]
     sel = np.abs(f - f0) <= SEARCH * f0 + df
     if not sel.any():
@@ -130,7 +139,7 @@ def diagnose(f: np.ndarray, a: np.ndarray, fr: FaultFrequencies,
     band = (f >= 0.5 * fr.ftf) & (f <= top)
     if band.sum() < 8:
         return out
-    floor = float(np.median(a[band]))
+    floor = envelope_floor(f, a, fr)
     out.floor = floor
     if floor <= 0.0:
         floor = max(float(a[band].max()), 1e-300) * 1e-12
@@ -138,7 +147,7 @@ def diagnose(f: np.ndarray, a: np.ndarray, fr: FaultFrequencies,
     for fault, lines in _candidates(fr).items():
         found = []
         for name, f0 in lines:
-            fh, amp = _peak(f, a, f0)
+            fh, amp = peak_near(f, a, f0)
             found.append(Line(name, f0, fh, amp, amp / floor))
         out.evidence[fault] = found
         first, rest = found[0], found[1:]
@@ -151,4 +160,4 @@ def diagnose(f: np.ndarray, a: np.ndarray, fr: FaultFrequencies,
 
 
 __all__ = ["CONFIRM", "DEPTH", "Diagnosis", "FAULT_TYPES", "FaultFrequencies", "LINE",
-           "LINE_OUTER", "Line", "SEARCH", "STRONG", "diagnose"]
+           "LINE_OUTER", "Line", "SEARCH", "STRONG", "diagnose", "envelope_floor", "peak_near"]

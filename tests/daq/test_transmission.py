@@ -24,7 +24,7 @@ def test_off_by_default_is_the_identity():
 
 @pytest.mark.parametrize("f", [20.0, 1200.0, 3400.0, 6000.0])
 def test_sine_response_equals_the_transmissibility(f):
-    """A sine at f comes out scaled by |(1 - sum p) + sum p T_k(2 pi i f)| within 0.5 %
+    """A sine at f comes out scaled by |g + sum p R_k(2 pi i f)| within 0.5 %
     (the bilinear transform at the simulation's 2 MHz, prewarped at each mode); at 20 Hz the
     path is transparent (1 within 1e-3)."""
     rate = 2e6
@@ -38,8 +38,10 @@ def test_sine_response_equals_the_transmissibility(f):
 
 
 def test_resonance_amplification_is_about_p_over_2_zeta():
-    path = _path({"transmission.mode1_participation": 1.0, "transmission.mode1_damping": 0.02})
+    path = _path({"transmission.direct": 0.0, "transmission.mode1_participation": 1.0,
+                  "transmission.mode1_damping": 0.02})
     assert float(path.response(np.array([3400.0]))[0]) == pytest.approx(1 / 0.04, rel=0.01)
+    assert float(path.response(np.array([10.0]))[0]) < 1e-4  # the mode: high-pass
 
 
 def test_any_chunking_gives_the_same_samples():
