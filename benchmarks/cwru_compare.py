@@ -35,8 +35,8 @@ SHARED = {"bearing.n_balls": 9, "bearing.ball_diameter": 7.94e-3,
           "bearing.pitch_diameter": 39.04e-3, "speed_rpm": 1797.0, "radial_load": 200.0,
           "sensor.enabled": True, "slip.std": 0.01,
           "transmission.direct": 0.1, "transmission.mode1_hz": 3350.0,
-          "transmission.mode1_damping": 0.05, "transmission.mode1_participation": 0.5,
-          "transmission.machine_noise": 0.004}
+          "transmission.mode1_damping": 0.015, "transmission.mode1_participation": 0.15,
+          "transmission.machine_noise": 0.005}
 NONE = {"defect.enabled": False}
 SIZE = {"length": 0.1778e-3, "depth": 0.2794e-3}  # 0.007 in EDM, 0.011 in deep
 CASES = {
