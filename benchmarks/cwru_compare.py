@@ -36,7 +36,7 @@ SHARED = {"bearing.n_balls": 9, "bearing.ball_diameter": 7.94e-3,
           "sensor.enabled": True, "slip.std": 0.01,
           "transmission.direct": 0.1, "transmission.mode1_hz": 3350.0,
           "transmission.mode1_damping": 0.015, "transmission.mode1_participation": 0.15,
-          "transmission.machine_noise": 0.005}
+          "transmission.machine_noise": 0.005, "transmission.noise_modulation": 0.5}
 NONE = {"defect.enabled": False}
 SIZE = {"length": 0.1778e-3, "depth": 0.2794e-3}  # 0.007 in EDM, 0.011 in deep
 CASES = {

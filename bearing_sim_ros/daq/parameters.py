@@ -70,6 +70,13 @@ class Transmission:
                               "(white, before the transmission path)", "(m/s^2)/sqrt(Hz)",
                               0.0, 10.0, "off; machines run at 1e-3-1e-2 (m/s^2)/sqrt(Hz) "
                               "(docs/validation.md, A real machine)")
+    noise_modulation: float = _p(
+        0.0, "Depth m of a once-per-revolution modulation of the machine's vibration, "
+        "n (1 + m cos(theta_s - phase)): rotor-borne sources (coupling, fan, rotor bars) vary "
+        "with the shaft angle theta_s", "1", 0.0, 1.0,
+        "off; no source for a value: identified per machine (docs/validation.md)")
+    noise_modulation_phase_deg: float = _p(0.0, "Shaft angle of the modulation's maximum",
+                                           "deg", -180.0, 180.0)
     seed: int = _p(0, "Seed of the machine's vibration", "", 0, 2 ** 31 - 1)
 
 

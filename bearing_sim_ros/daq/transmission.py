@@ -16,7 +16,9 @@ the housing's acceleration a through
 g (``direct``) the part of the housing's own motion it sees (1: the paper's model, the
 default with every p_k = 0). A running machine adds broadband vibration at the housing
 (motor, fan, coupling, other bearings): white Gaussian noise of ``machine_noise``
-((m/s^2)/sqrt(Hz), seeded), which goes through the same path, so it shows the structure's
+((m/s^2)/sqrt(Hz), seeded; optionally modulated once per revolution by
+``noise_modulation``, rotor-borne sources), which goes through the same path, so it shows
+the structure's
 resonances as a real record's floor does (McFadden & Smith 1984; Randall & Antoni 2011,
 Sec. 1: the signal "is modified by the transmission path"). Applied at the simulation's
 rate (1/dt, 2 MHz by default) before the
@@ -87,12 +89,24 @@ class TransmissionPath:
     def enabled(self) -> bool:
         return bool(self.modes) or self.config.machine_noise > 0.0 or self.direct != 1.0
 
-    def apply(self, x: np.ndarray) -> np.ndarray:
+    @property
+    def needs_shaft_angle(self) -> bool:
+        return self.noise_rms > 0.0 and self.config.noise_modulation > 0.0
+
+    def apply(self, x: np.ndarray, shaft_angle: np.ndarray | None = None) -> np.ndarray:
+        """The sensor's reading of the housing acceleration ``x`` (one chunk, in order);
+        ``shaft_angle`` (rad per sample) when the machine's vibration is modulated."""
         if not self.enabled or x.size == 0:
             return x
         a_in = np.asarray(x, dtype=np.float64)
         if self.noise_rms > 0.0:
-            a_in = a_in + self._rng.standard_normal(a_in.shape[0]) * self.noise_rms
+            n = self._rng.standard_normal(a_in.shape[0]) * self.noise_rms
+            if self.needs_shaft_angle:
+                if shaft_angle is None:
+                    raise ValueError("transmission.noise_modulation needs the shaft angle")
+                phase = math.radians(self.config.noise_modulation_phase_deg)
+                n *= 1.0 + self.config.noise_modulation * np.cos(shaft_angle - phase)
+            a_in = a_in + n
         out = np.empty(a_in.shape[0])
         _cascade(a_in, self.direct, self._gains, self._b, self._a, self._state, out)
         return out

@@ -68,12 +68,17 @@ class VirtualDaq:
     def outputs_available(self, n_in: int) -> int:
         return self._housing.outputs_available(n_in)
 
+    @property
+    def needs_shaft_angle(self) -> bool:
+        """Whether :meth:`process` needs the shaft angle of every step."""
+        return self._path.needs_shaft_angle
+
     def process(self, housing_accel: np.ndarray, shaft_accel: np.ndarray,
-                n_lz: np.ndarray) -> DaqBlock:
+                n_lz: np.ndarray, shaft_angle: np.ndarray | None = None) -> DaqBlock:
         """One simulator chunk (the next steps of the run) -> the samples it completes."""
         k0 = self.n_out
         # the structure between the ring and the sensor, at the simulation's rate
-        h = self._housing.process(self._path.apply(housing_accel))
+        h = self._housing.process(self._path.apply(housing_accel, shaft_angle))
         s = self._shaft.process(shaft_accel)
         n = h.shape[0]
         # N_LZ at the step nearest to each sample instant

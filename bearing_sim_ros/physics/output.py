@@ -60,6 +60,9 @@ class Chunk:
     housing_vel: np.ndarray | None = None   # m/s
     shaft_vel: np.ndarray | None = None
     squeeze_damping: np.ndarray | None = None  # total C_e on the load line (N s/m)
+    #: shaft angle (rad, unwrapped) at every step, when the simulator is asked for it
+    #: (Simulator.shaft_angle_output: the DAQ's once-per-revolution machine vibration)
+    shaft_angle: np.ndarray | None = None
     #: steps whose accelerations were not finite, set to 0 (rest) before the simulator
     #: restarted at equilibrium (Simulator.step); 0 in every healthy run
     nonfinite: int = 0
@@ -82,5 +85,5 @@ class Chunk:
 
 
 #: per-step arrays of a Chunk, in output order
-ARRAYS = ("housing_accel", "shaft_accel", "n_lz", "cage_angle", "housing_disp", "shaft_disp",
-          "housing_vel", "shaft_vel", "squeeze_damping")
+ARRAYS = ("housing_accel", "shaft_accel", "n_lz", "cage_angle", "shaft_angle", "housing_disp",
+          "shaft_disp", "housing_vel", "shaft_vel", "squeeze_damping")

@@ -57,6 +57,8 @@ class Simulator:
             raise ParameterError("record", record, "'all' or 'accel'")
         self._method = method
         self._full = record == "all"
+        #: also return the shaft angle at every step (Chunk.shaft_angle)
+        self.shaft_angle_output = False
         self._tables: OrderedDict[tuple, Tables] = OrderedDict()
         self._params = params or ModelParameters()
         self._dt = self._params.dt
@@ -227,6 +229,7 @@ class Simulator:
         k = n_steps if self._full else 0
         xs, vs, xh, vh, ce = (np.empty(k) for _ in range(5))
         angles = np.empty(n_steps)
+        shaft = np.empty(n_steps) if self.shaft_angle_output else None
         found = []
         n, end = n0, n0 + n_steps
         while True:
@@ -239,6 +242,8 @@ class Simulator:
                           nlz[i:j], ce[i:j] if k else ce)
             found.append(self._segment(n, stop, out))
             angles[i:j] = self._schedule.angles(n, stop - n)
+            if shaft is not None:
+                shaft[i:j] = self._schedule.shaft_angles_at(np.arange(n, stop, dtype=np.float64))
             n = stop
             if n >= end:
                 break
@@ -249,7 +254,8 @@ class Simulator:
         full = dict(housing_disp=xh, shaft_disp=xs, housing_vel=vh, shaft_vel=vs,
                     squeeze_damping=ce) if self._full else {}
         return Chunk(n0 * dt, dt, n0, housing_accel=a_h, shaft_accel=a_s, n_lz=nlz,
-                     cage_angle=angles, impacts=ImpactEvents.concatenate(found),
+                     cage_angle=angles, shaft_angle=shaft,
+                     impacts=ImpactEvents.concatenate(found),
                      nonfinite=nonfinite, **full)
 
     def _stair(self, n: int) -> None:

@@ -31,6 +31,7 @@ class SampleStream:
         self.max_block_samples = max_block_samples
         self.sim = Simulator(model, record="accel")
         self.virtual_daq = VirtualDaq(daq, model.dt)
+        self.sim.shaft_angle_output = self.virtual_daq.needs_shaft_angle
         self.rate: Fraction = self.virtual_daq.rate
         #: the plottable preview (stream/preview.py), None when off; the tables of the last
         #: step are in :attr:`last_preview`
@@ -72,7 +73,8 @@ class SampleStream:
     def step(self, n: int) -> tuple[list[Table], list[Table]]:
         """Simulate n steps: (sample blocks, impacts) that became complete."""
         chunk = self.sim.step(n)
-        block = self.virtual_daq.process(chunk.housing_accel, chunk.shaft_accel, chunk.n_lz)
+        block = self.virtual_daq.process(chunk.housing_accel, chunk.shaft_accel, chunk.n_lz,
+                                         chunk.shaft_angle)
         blocks, starts = [], []  # starts: each block's first sample within the segment
         for start in range(0, len(block), self.max_block_samples):
             stop = min(len(block), start + self.max_block_samples)

@@ -59,3 +59,40 @@ def test_machine_noise_level():
     path = _path({"transmission.machine_noise": 0.01})
     y = path.apply(np.zeros(200000))
     assert np.std(y) == pytest.approx(0.01 * np.sqrt(1e6), rel=0.01)
+
+
+def _stream_signal(upd, splits, seconds=1.0):
+    from bearing_sim_ros.config.scenario import scenario_from_flat
+    from bearing_sim_ros.stream.sample_stream import SampleStream
+
+    sc = scenario_from_flat({"defect.enabled": False, "daq_rate": 12000.0, **upd})
+    st = SampleStream(sc.model, sc.daq, max_block_samples=sc.node.max_block_samples)
+    target = int(round(seconds / sc.model.dt)) + st.lookahead_steps
+    out, k = [], 0
+    while st.sim.step_index < target:
+        n = min(splits[k % len(splits)], target - st.sim.step_index)
+        k += 1
+        out += [b.rows["housing_accel"].astype(np.float64) for b in st.step(n)[0]]
+    return np.concatenate(out)
+
+
+def test_machine_vibration_modulated_once_per_revolution():
+    """transmission.noise_modulation m: the machine's vibration n (1 + m cos theta_s) puts a
+    line at 1X into the envelope (>= 10x the monitor's floor with m = 0.8; < 4x without),
+    and any chunking still gives the same samples (the shaft angle comes with each chunk)."""
+    from bearing_sim_ros.monitor.analysis import amplitude_spectrum, envelope
+    from bearing_sim_ros.monitor.diagnosis import FaultFrequencies, envelope_floor, peak_near
+    from bearing_sim_ros.physics.kinematics import kinematics
+
+    base = {"transmission.machine_noise": 0.01, "transmission.seed": 2}
+    kin = kinematics(1500.0, 32.94e-3, 8.7e-3, 7)
+    fr = FaultFrequencies.of(kin)
+    ratios = {}
+    for m in (0.0, 0.8):
+        x = _stream_signal({**base, "transmission.noise_modulation": m}, [40000], 2.0)
+        fe, se = amplitude_spectrum(envelope(x, 12000.0, (2000.0, 5500.0)), 12000.0)
+        ratios[m] = peak_near(fe, se, kin.shaft_hz)[1] / envelope_floor(fe, se, fr)
+    assert ratios[0.8] >= 10 and ratios[0.0] < 4, ratios
+    upd = {**base, "transmission.noise_modulation": 0.8}
+    assert np.array_equal(_stream_signal(upd, [40000], 0.3), _stream_signal(upd, [7, 33333, 101],
+                                                                              0.3))
