@@ -21,7 +21,12 @@ RECORDS = {"1797_Normal.npz": (48000.0, "healthy"),
 PARAMS = ("--set", "speed_rpm=1797", "--set", "bearing.n_balls=9", "--set",
           "bearing.ball_diameter=7.94e-3", "--set", "bearing.pitch_diameter=39.04e-3")
 
-pytestmark = pytest.mark.skipif(not CWRU_DIR.is_dir(), reason="../shared/data/cwru missing")
+
+@pytest.fixture(autouse=True, scope="module")
+def _cwru_records():
+    """The records are part of the test set-up (CI has ../shared beside the clone): their
+    absence is a failure, not a skip."""
+    assert CWRU_DIR.is_dir(), f"{CWRU_DIR} is missing: the CWRU records belong beside the repo"
 
 
 @pytest.mark.parametrize("name", sorted(RECORDS))
