@@ -186,7 +186,10 @@ def test_default_bag_names_never_collide(tmp_path, capsys, monkeypatch):
     for _ in range(2):
         assert run_cli(capsys, ["record", "--duration", "0.02"])[0] == 0
     names = sorted(p.name for p in (tmp_path / "bags").iterdir())
-    assert len(names) == 2 and names[1] in (names[0] + "_2",) or names[0][:-2] != names[1][:-2]
+    # two bags: in the same second the second one gets "_2", else its own timestamp
+    assert len(names) == 2
+    assert names[1] == names[0] + "_2" or (
+        names[0] != names[1] and not names[1].endswith("_2")), names
 
 
 def test_plot_force_overwrites(tmp_path, capsys):
