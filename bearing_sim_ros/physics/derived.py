@@ -118,8 +118,9 @@ def derive(params: ModelParameters) -> DerivedConstants:
     faults: tuple[Fault, ...] = ()
     bearing = healthy
     if d.enabled:
+        deltas = ball_deviations(params)
         outer = OuterRaceDefect(params, kin, kn_def, kn_edge,
-                                lambda psi: _ball_force(healthy, psi))
+                                lambda psi, i=0: _ball_force(healthy, psi, deltas, i))
         faults = (outer,)
         bearing = healthy._replace(outer=outer.constants)
     faults += _moving_faults(params, kin, e_eff, kn_i, kn_o, kn, bearing)
@@ -141,8 +142,10 @@ def _moving_faults(params: ModelParameters, kin: Kinematics, e_eff: float, kn_i:
     changes K_n by under 5 %)."""
     b, inner, ball = params.bearing, params.inner_defect, params.ball_defect
     paper = params.contact.calibration == "paper"
-    def force(angle: float) -> float:
-        return _ball_force(bearing, angle)
+    deltas = ball_deviations(params)
+
+    def force(angle: float, ball: int = 0) -> float:
+        return _ball_force(bearing, angle, deltas, ball)
 
     out: list[Fault] = []
 
@@ -187,9 +190,40 @@ def _approach(k: BearingConstants, psi: float) -> float:
     return float(quasi_static(psi, k, -1.0, np.empty(n), np.empty(n), np.empty(n))[0])
 
 
-def _ball_force(k: BearingConstants, psi: float) -> float:
-    """Quasi-static load (N) of ball 1 at cage angle psi on the healthy raceway."""
+def ball_deviations(params: ModelParameters) -> np.ndarray:
+    """Each ball's diameter deviation (m) from bearing.ball_size_spread (seeded), or zeros."""
+    b = params.bearing
+    if b.ball_size_spread <= 0.0:
+        return np.zeros(b.n_balls)
+    rng = np.random.Generator(np.random.PCG64([b.ball_size_seed, 11]))
+    return rng.standard_normal(b.n_balls) * b.ball_size_spread
+
+
+def _ball_force(k: BearingConstants, psi: float, deltas: np.ndarray | None = None,
+                ball: int = 0) -> float:
+    """Quasi-static load (N) of ball ``ball`` (0-based) standing at angle psi: the bearing's
+    balls at psi + (j - ball) phi_s (Eq. 22). With diameter deviations, ball j's offset is
+    smaller by delta_j / 2 (a larger ball closes the clearance)."""
     n = k.n_balls
-    forces = np.zeros(n)
-    ball_loads(psi, k, np.empty(n), np.empty(n), np.empty(n), forces)
-    return float(forces[0])
+    if deltas is None or not np.any(deltas):
+        forces = np.zeros(n)
+        ball_loads(psi, k, np.empty(n), np.empty(n), np.empty(n), forces)
+        return float(forces[0])
+    ang = psi + (np.arange(n) - ball) * k.spacing
+    c = np.cos(ang)
+    off = k.offset - 0.5 * deltas
+    # the outer race's sink is ignored here (the entry of a defect: the ball still outside)
+    x = (np.max(off[c > 0] / c[c > 0]) if np.any(c > 0) else 0.0) + 1e-9
+    for _ in range(100):  # Newton on sum K [x c - o]^1.5 c = F_r, from the right
+        d = np.maximum(x * c - off, 0.0)
+        g = np.sum(np.where(c > 0, k.kn * d ** 1.5 * c, 0.0)) - k.radial_load
+        dg = np.sum(np.where(c > 0, 1.5 * k.kn * np.sqrt(d) * c * c, 0.0))
+        if dg <= 0.0:
+            x *= 2.0
+            continue
+        step = g / dg
+        x -= step
+        if abs(step) < 1e-15:
+            break
+    d = max(x * c[ball] - off[ball], 0.0)
+    return float(k.kn * d ** 1.5) if c[ball] > 0 else 0.0

@@ -46,6 +46,13 @@ class BearingGeometry:
         0.0, "Mass of one ball m_b; 0: from the ball diameter and material.density "
         "(2.707 g for Table 1's 8.7 mm ball, whose mass Table 1 gives as 2.7 g)", "kg", 0.0, 50.0,
         "derived; " + TABLE1 + " gives 0.0027 for its ball (the paper's scenarios set it)")
+    ball_size_spread: float = _p(
+        0.0, "Standard deviation of the balls' effective diameters (size, waviness): each "
+        "ball then carries its own load, so the impacts vary once per cage revolution (FTF); "
+        "it acts on the impacts (the load distribution's table keeps nominal balls)", "m",
+        0.0, 20e-6, "off; ISO 3290 grade G10 balls: 0.25 um lot diameter variation, more with "
+        "wear (docs/model.md)")
+    ball_size_seed: int = _p(0, "Seed of the balls' diameter deviations", "", 0, 2 ** 31 - 1)
     inner_groove_curvature: float = _p(
         0.52, "Inner groove radius / ball diameter f_i", "1", 0.5, 0.6,
         "not in the paper; 0.52 is the usual deep-groove value (Harris & Kotzalas, "

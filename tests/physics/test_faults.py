@@ -317,3 +317,26 @@ def test_bad_fault_parameters_name_the_field():
                        ({"defect.count": 2, "defect.spacing_deg": 0.5}, "defect.spacing_deg")):
         with pytest.raises(ParameterError, match=field.replace(".", r"\.")):
             HEALTHY.with_updates({"defect.enabled": True, **upd})
+
+
+def test_ball_size_spread_gives_each_ball_its_own_impact():
+    """bearing.ball_size_spread: each ball (0.5 um deviations, seeded) carries its own load at
+    the defect, so the impact force depends on the ball number (one pattern per cage
+    revolution: FTF) and is the same for the same ball every pass; larger balls strike
+    harder (correlation > 0.6: the neighbours' sizes share in each ball's load); 0 (the
+    default) gives every ball the same impact."""
+    from bearing_sim_ros.physics.derived import ball_deviations
+
+    p = HEALTHY.with_updates({"defect.enabled": True, "defect.angle_deg": 0.0,
+                              "bearing.ball_size_spread": 0.5e-6, "bearing.ball_size_seed": 4})
+    chunk, sim = _run(p, [0.5])
+    ev = chunk.impacts
+    by_ball = {b: ev.force[ev.ball == b] for b in np.unique(ev.ball)}
+    assert len(by_ball) == 7 and all(np.ptp(f) == 0.0 for f in by_ball.values())
+    means = np.array([by_ball[b][0] for b in sorted(by_ball)])
+    assert np.ptp(means) / means.mean() > 0.02
+    deltas = ball_deviations(p)
+    assert np.corrcoef(deltas, means)[0, 1] > 0.6
+    plain, _ = _run(HEALTHY.with_updates({"defect.enabled": True, "defect.angle_deg": 0.0}),
+                    [0.5])
+    assert np.ptp(plain.impacts.force) == 0.0

@@ -41,7 +41,9 @@ class Fault(ABC):
         impact the fault's first effect on the signal can come (monitor attribution)."""
 
 
-#: the healthy bearing's load on a ball at an angle from the load line, from physics.derived
-BallForce = Callable[[float], float]
+#: the healthy bearing's load (N) on a ball standing at an angle from the load line
+#: (``ball_force(angle, ball=0)``, ``ball`` its 0-based index: the balls may differ in size,
+#: bearing.ball_size_spread), from physics.derived
+BallForce = Callable[..., float]
 
 __all__ = ["BallForce", "Fault"]

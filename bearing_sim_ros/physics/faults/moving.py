@@ -89,7 +89,7 @@ class MovingDefect(Fault):
                 if not (n_a * dt <= t - half < n_b * dt):
                     continue
                 ang = math.remainder(ps + i * self.spacing, 2.0 * math.pi)
-                f_co = self.ball_force(ang)
+                f_co = self.ball_force(ang, int(i))
                 if f_co <= 0.0:
                     continue
                 imp = self.meeting(int(j), f_co, r)

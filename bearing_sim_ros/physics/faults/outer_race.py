@@ -70,13 +70,22 @@ class OuterRaceDefect(Fault):
                                         d.edge_radius)
         g = self.geometry
         self.impacts_at: list[Impact] = []
+        #: per defect, the impact of each ball (0-based) when the balls' sizes differ
+        #: (bearing.ball_size_spread), else None: every ball strikes alike
+        self.by_ball: list[list[Impact] | None] = []
         entries, sts = [], []
+
+        def strike(f_co: float) -> Impact:
+            return impact(f_co, ball_mass(params), b.ball_diameter / 2.0, r_o,
+                          kin.cage_speed * b.pitch_diameter / 2.0, kin.cage_speed, g, kn_edge)
+
         for alpha in self.centers:
             entry = alpha - g.theta_d / 2.0
             f_co = ball_force(entry)
-            imp = impact(f_co, ball_mass(params), b.ball_diameter / 2.0, r_o,
-                         kin.cage_speed * b.pitch_diameter / 2.0, kin.cage_speed, g, kn_edge)
+            imp = strike(f_co)
             self.impacts_at.append(imp)
+            self.by_ball.append([strike(ball_force(entry, i)) for i in range(b.n_balls)]
+                                if b.ball_size_spread > 0.0 else None)
             entries.append(entry)
             sts.append(sink_profile_st(f_co, imp.rf, g.theta_d, kin.cage_speed))
         self.impact = self.impacts_at[0]
@@ -105,19 +114,30 @@ class OuterRaceDefect(Fault):
         that carries no load at the entry does not strike. No windows: the sink is in the
         phase table."""
         parts = []
-        for alpha, imp, proj in zip(self.centers, self.impacts_at, self.projections):
-            if imp.force <= 0.0 or imp.contact_force <= 0.0 or n_b <= n_a or (
-                    self.cage_speed <= 0):
+        for alpha, imp, proj, per_ball in zip(self.centers, self.impacts_at, self.projections,
+                                              self.by_ball):
+            if n_b <= n_a or self.cage_speed <= 0:
+                continue
+            if per_ball is None and (imp.force <= 0.0 or imp.contact_force <= 0.0):
                 continue
             js, t = schedule.crossings(alpha, self.spacing, n_a, n_b)
             k = len(t)
             if k == 0:
                 continue
             ball = (-js) % self.n_balls + 1
-            parts.append((ImpactEvents(t, ball.astype(np.int64), np.full(k, imp.force),
-                                       np.full(k, imp.x_cmax), np.full(k, imp.velocity),
-                                       np.full(k, imp.duration)),
-                          Pulses(t, np.full(k, imp.duration), np.full(k, imp.force * proj))))
+            if per_ball is None:
+                cols = [np.full(k, v) for v in (imp.force, imp.x_cmax, imp.velocity,
+                                                 imp.duration)]
+            else:  # each ball strikes with its own load
+                cols = [np.array([getattr(per_ball[i - 1], f) for i in ball])
+                        for f in ("force", "x_cmax", "velocity", "duration")]
+                keep = (cols[0] > 0.0) & np.array([per_ball[i - 1].contact_force > 0.0
+                                                   for i in ball])
+                t, ball, cols = t[keep], ball[keep], [c[keep] for c in cols]
+                if not len(t):
+                    continue
+            parts.append((ImpactEvents(t, ball.astype(np.int64), *cols),
+                          Pulses(t, cols[3].copy(), cols[0] * proj)))
         events, pulses = merge(parts)
         return events, pulses, Windows.empty()
 
