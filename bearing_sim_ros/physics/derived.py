@@ -15,7 +15,7 @@ import numpy as np
 from . import contact, formulations, lubrication
 from .faults import BallDefect, Fault, InnerRaceDefect, OuterRaceDefect
 from .faults.outer_race import ABSENT
-from .kernels.quasi_static import ball_loads, quasi_static
+from .kernels.quasi_static import ball_loads, quasi_static, solve_approach
 from .kernels.types import BearingConstants, DynamicsConstants
 from .kinematics import Kinematics, kinematics
 from .parameters import ModelParameters
@@ -209,21 +209,9 @@ def _ball_force(k: BearingConstants, psi: float, deltas: np.ndarray | None = Non
         forces = np.zeros(n)
         ball_loads(psi, k, np.empty(n), np.empty(n), np.empty(n), forces)
         return float(forces[0])
-    ang = psi + (np.arange(n) - ball) * k.spacing
-    c = np.cos(ang)
+    c = np.cos(psi + (np.arange(n) - ball) * k.spacing)
     off = k.offset - 0.5 * deltas
-    # the outer race's sink is ignored here (the entry of a defect: the ball still outside)
-    x = (np.max(off[c > 0] / c[c > 0]) if np.any(c > 0) else 0.0) + 1e-9
-    for _ in range(100):  # Newton on sum K [x c - o]^1.5 c = F_r, from the right
-        d = np.maximum(x * c - off, 0.0)
-        g = np.sum(np.where(c > 0, k.kn * d ** 1.5 * c, 0.0)) - k.radial_load
-        dg = np.sum(np.where(c > 0, 1.5 * k.kn * np.sqrt(d) * c * c, 0.0))
-        if dg <= 0.0:
-            x *= 2.0
-            continue
-        step = g / dg
-        x -= step
-        if abs(step) < 1e-15:
-            break
-    d = max(x * c[ball] - off[ball], 0.0)
-    return float(k.kn * d ** 1.5) if c[ball] > 0 else 0.0
+    # Eq. 22's own solver (the outer race's sink ignored: the ball is at a defect's entry)
+    x = solve_approach(c, off, np.full(n, k.kn), n, k.radial_load, -1.0)
+    d = x * c[ball] - off[ball]
+    return float(k.kn * d ** 1.5) if (c[ball] > 0.0 and d > 0.0) else 0.0

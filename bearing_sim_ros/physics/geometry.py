@@ -42,10 +42,6 @@ class DefectGeometry:
     race_term: float    # p (0 for the outer race, as printed)
     max_sink: float     # h at the defect centre
 
-    @property
-    def sink_radius_abs(self) -> float:
-        return abs(self.sink_radius)
-
 
 def radii(pitch_diameter: float, ball_diameter: float) -> tuple[float, float, float]:
     """(R_b, R_i, R_o): ball radius and the inner and outer race radii at the ball contact."""

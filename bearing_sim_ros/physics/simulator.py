@@ -21,6 +21,7 @@ import numpy as np
 from ..errors import ParameterError
 from .derived import DerivedConstants, derive
 from .evolution import Evolution
+from .faults.base import merge
 from .formulations import DIRECT, EXPLICIT, LINEAR_MAP, MODULES
 from .kernels.linear_map import MAP_COLUMNS, build_map, integrate_map
 from .kernels.quasi_static import build_table, coefficients, fill_window_tables
@@ -228,6 +229,7 @@ class Simulator:
         a_h, a_s, nlz = np.empty(n_steps), np.empty(n_steps), np.empty(n_steps, dtype=np.int8)
         k = n_steps if self._full else 0
         xs, vs, xh, vh, ce = (np.empty(k) for _ in range(5))
+        whole = Outputs(self._full, xs, vs, xh, vh, a_s, a_h, nlz, ce)
         angles = np.empty(n_steps)
         shaft = np.empty(n_steps) if self.shaft_angle_output else None
         found = []
@@ -237,10 +239,7 @@ class Simulator:
                 self._stair(n)
             stop = min(end, self._evolution.next_after(n))
             i, j = n - n0, stop - n0
-            out = Outputs(self._full, xs[i:j] if k else xs, vs[i:j] if k else vs,
-                          xh[i:j] if k else xh, vh[i:j] if k else vh, a_s[i:j], a_h[i:j],
-                          nlz[i:j], ce[i:j] if k else ce)
-            found.append(self._segment(n, stop, out))
+            found.append(self._segment(n, stop, whole.between(i, j)))
             angles[i:j] = self._schedule.angles(n, stop - n)
             if shaft is not None:
                 shaft[i:j] = self._schedule.shaft_angles_at(np.arange(n, stop, dtype=np.float64))
@@ -250,7 +249,7 @@ class Simulator:
         if self._evolution.due(end):  # a stair at the chunk's end: in force at self.time
             self._stair(end)
         self._step = end
-        nonfinite = self._guard(Outputs(self._full, xs, vs, xh, vh, a_s, a_h, nlz, ce))
+        nonfinite = self._guard(whole)
         full = dict(housing_disp=xh, shaft_disp=xs, housing_vel=vh, shaft_vel=vs,
                     squeeze_damping=ce) if self._full else {}
         return Chunk(n0 * dt, dt, n0, housing_accel=a_h, shaft_accel=a_s, n_lz=nlz,
@@ -309,14 +308,8 @@ class Simulator:
     def _new_events(self, n_a: int, n_b: int) -> tuple[ImpactEvents, Pulses, Windows]:
         """The faults' impacts and windows that start in steps [n_a, n_b), in time order."""
         parts = [f.events(self._schedule, n_a, n_b) for f in self._derived.faults]
-        if len(parts) <= 1:
-            return parts[0] if parts else (ImpactEvents.empty(), Pulses.empty(),
-                                           Windows.empty())
-        events = ImpactEvents.concatenate([e for e, _, _ in parts])
-        pulses = Pulses.concatenate([p for _, p, _ in parts])
-        order = np.argsort(events.t, kind="stable")
-        return (events.select(order), Pulses(*(a[order] for a in pulses)),
-                Windows.concatenate([w for _, _, w in parts]))
+        events, pulses = merge([(e, p) for e, p, _ in parts])
+        return events, pulses, Windows.concatenate([w for _, _, w in parts])
 
 
 def _busy(pulses: Pulses, windows: Windows) -> Pulses:

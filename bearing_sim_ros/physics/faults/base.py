@@ -16,6 +16,8 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from typing import Callable
 
+import numpy as np
+
 from ..kernels.types import Pulses, Windows
 from ..output import ImpactEvents
 from ..schedule import CageSchedule
@@ -46,4 +48,16 @@ class Fault(ABC):
 #: bearing.ball_size_spread), from physics.derived
 BallForce = Callable[..., float]
 
-__all__ = ["BallForce", "Fault"]
+def merge(parts: list[tuple[ImpactEvents, Pulses]]) -> tuple[ImpactEvents, Pulses]:
+    """Impact events and pulses of several sources in time order."""
+    if not parts:
+        return ImpactEvents.empty(), Pulses.empty()
+    if len(parts) == 1:
+        return parts[0]
+    events = ImpactEvents.concatenate([e for e, _ in parts])
+    pulses = Pulses.concatenate([p for _, p in parts])
+    order = np.argsort(events.t, kind="stable")
+    return events.select(order), Pulses(*(a[order] for a in pulses))
+
+
+__all__ = ["BallForce", "Fault", "merge"]

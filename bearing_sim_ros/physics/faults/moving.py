@@ -23,9 +23,9 @@ from ..geometry import DefectGeometry
 from ..kernels.types import WINDOW_GRID, Pulses, Windows
 from ..output import ImpactEvents
 from ..schedule import CageSchedule
-from .base import BallForce, Fault
+from .base import BallForce, Fault, merge
 from .impact import Impact
-from .outer_race import merge, sink_profile_st
+from .outer_race import sink_profile_st
 
 
 @dataclass(frozen=True)

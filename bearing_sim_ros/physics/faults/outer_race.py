@@ -19,7 +19,7 @@ from ..kinematics import Kinematics
 from ..output import ImpactEvents
 from ..parameters import ball_mass
 from ..schedule import CageSchedule
-from .base import BallForce, Fault
+from .base import BallForce, Fault, merge
 from .impact import Impact, impact
 from .sink import sink_depth
 
@@ -142,17 +142,4 @@ class OuterRaceDefect(Fault):
         return events, pulses, Windows.empty()
 
 
-def merge(parts: list[tuple[ImpactEvents, Pulses]]) -> tuple[ImpactEvents, Pulses]:
-    """Impact events and pulses of several sources in time order."""
-    if not parts:
-        return ImpactEvents.empty(), Pulses.empty()
-    if len(parts) == 1:
-        return parts[0]
-    events = ImpactEvents.concatenate([e for e, _ in parts])
-    pulses = Pulses.concatenate([p for _, p in parts])
-    order = np.argsort(events.t, kind="stable")
-    return events.select(order), Pulses(*(a[order] for a in pulses))
-
-
-__all__ = ["ABSENT", "OuterRaceDefect", "SINK_ST_MAX", "ball_in_defect", "merge",
-           "sink_profile_st"]
+__all__ = ["ABSENT", "OuterRaceDefect", "SINK_ST_MAX", "ball_in_defect", "sink_profile_st"]

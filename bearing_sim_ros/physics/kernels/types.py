@@ -175,3 +175,9 @@ class Outputs(NamedTuple):
     a_h: np.ndarray
     n_lz: np.ndarray
     ce: np.ndarray
+
+    def between(self, i: int, j: int) -> "Outputs":
+        """Rows i..j-1 (views: a kernel writing them writes these arrays)."""
+        cut = [a[i:j] if self.full else a for a in (self.xs, self.vs, self.xh, self.vh)]
+        return Outputs(self.full, *cut, self.a_s[i:j], self.a_h[i:j], self.n_lz[i:j],
+                       self.ce[i:j] if self.full else self.ce)
