@@ -57,12 +57,8 @@ def simulate(flat: dict, seconds: float) -> np.ndarray:
     sc = scenario_from_flat(flat)
     stream = SampleStream(sc.model, sc.daq, max_block_samples=sc.node.max_block_samples,
                           origin_ns=0)
-    target = int(round(seconds / sc.model.dt)) + stream.lookahead_steps
-    out = []
-    while stream.sim.step_index < target:
-        blocks, _ = stream.step(min(40000, target - stream.sim.step_index))
-        out += [b.rows["housing_accel"].astype(np.float64) for b in blocks]
-    return np.concatenate(out)
+    return np.concatenate([b.rows["housing_accel"].astype(np.float64)
+                           for blocks, _ in stream.run(seconds, 40000) for b in blocks])
 
 
 def within(real, sim, kind: str) -> bool:

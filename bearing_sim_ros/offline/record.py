@@ -85,9 +85,7 @@ def generate(out: Path, scenario: Scenario, duration: float, *,
         text = stream.info(frame_id, {"scenario": node.scenario, "time_mode": "fast"})
         writer.write(INFO, cdr.encode_string(text), 0, 0)
         target = int(round(duration / model.dt)) + stream.lookahead_steps
-        while stream.sim.step_index < target:
-            n = min(chunk_steps, target - stream.sim.step_index)
-            bs, im = stream.step(n)
+        for bs, im in stream.run(duration, chunk_steps):
             for b in bs:
                 writer.write(ACCEL, encode_table(b, frame_id), b.stamp_ns, b.stamp_ns, blocks)
                 samples += len(b.rows)

@@ -125,6 +125,20 @@ _SIZE = ("as the outer race (defect.*); the 0.007 in (0.178 mm) seeded faults of
          "are the common dataset size")
 
 
+def _length(direction: str):
+    return _p(1e-3, f"Defect length ({direction})", "m", 1e-6, 20e-3, _SIZE)
+
+
+def _depth(body: str):
+    return _p(0.5e-3, f"Defect depth; must exceed the deepest sink of {body}", "m", 1e-7,
+              20e-3, "as defect.depth")
+
+
+def _edge_radius():
+    return _p(1e-5, "Radius of the rounded defect edges", "m", 1e-7, 1e-3,
+              "as defect.edge_radius (" + TABLE2 + ")")
+
+
 @dataclass(frozen=True)
 class InnerDefect:
     """Localized inner-race defect: it turns with the shaft (docs/model.md, inner race)."""
@@ -134,11 +148,9 @@ class InnerDefect:
     angle_deg: float = _p(0.0, "Angle of the defect centre from the load line at t = 0, in the "
                           "direction of shaft rotation (it turns with the shaft)", "deg",
                           -180.0, 180.0, "no source: a user's choice")
-    length: float = _p(1e-3, "Defect length (circumferential)", "m", 1e-6, 20e-3, _SIZE)
-    depth: float = _p(0.5e-3, "Defect depth; must exceed the deepest sink of the ball", "m",
-                      1e-7, 20e-3, "as defect.depth")
-    edge_radius: float = _p(1e-5, "Radius of the rounded defect edges", "m", 1e-7, 1e-3,
-                            "as defect.edge_radius (" + TABLE2 + ")")
+    length: float = _length("circumferential")
+    depth: float = _depth("the ball")
+    edge_radius: float = _edge_radius()
     count: int = _p(1, "Number of inner-race defects of this size", "1", 1, 8, "one")
     spacing_deg: float = _p(90.0, "Angle between neighbouring inner-race defects (count > 1)",
                             "deg", 0.1, 359.9, "no source: a user's choice")
@@ -154,12 +166,9 @@ class BallDefect:
                    "1", 1, 60, "no source: a user's choice")
     angle_deg: float = _p(90.0, "Spin angle of the defect from the ball's outer-race contact at "
                           "t = 0", "deg", -180.0, 180.0, "no source: a user's choice")
-    length: float = _p(1e-3, "Defect length (along the rolling direction)", "m", 1e-6, 20e-3,
-                       _SIZE)
-    depth: float = _p(0.5e-3, "Defect depth; must exceed the deepest sink of a race into it",
-                      "m", 1e-7, 20e-3, "as defect.depth")
-    edge_radius: float = _p(1e-5, "Radius of the rounded defect edges", "m", 1e-7, 1e-3,
-                            "as defect.edge_radius (" + TABLE2 + ")")
+    length: float = _length("along the rolling direction")
+    depth: float = _depth("a race into it")
+    edge_radius: float = _edge_radius()
 
 
 @dataclass(frozen=True)

@@ -65,8 +65,10 @@ def waveform(ax, c: Chunk, title: str, t0: float | None = None, t1: float | None
     ax2.set_ylim(0, max(4, int(n.max()) + 1))
 
 
-def daq_signal(c: Chunk, rate: float, dt: float) -> np.ndarray:
-    daq = VirtualDaq(DaqParameters(daq_rate=rate), dt)
+def daq_signal(c: Chunk, rate: float, dt: float, sensor: bool = False) -> np.ndarray:
+    """The housing channel of a chunk through the virtual DAQ (the sensor model on when
+    ``sensor``)."""
+    daq = VirtualDaq(DaqParameters(daq_rate=rate).with_updates({"sensor.enabled": sensor}), dt)
     return daq.process(c.housing_accel, c.shaft_accel, c.n_lz).housing_accel
 
 

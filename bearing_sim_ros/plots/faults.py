@@ -11,8 +11,6 @@ from pathlib import Path
 
 import numpy as np
 
-from ..daq.parameters import DaqParameters
-from ..daq.virtual_daq import VirtualDaq
 from ..monitor.analysis import amplitude_spectrum, envelope, kurtosis, line_amplitude
 from ..monitor.diagnosis import FaultFrequencies, diagnose
 from ..physics.kinematics import kinematics
@@ -38,9 +36,7 @@ def fault_envelope(params: ModelParameters, seconds: float = 2.0):
     through the virtual DAQ at 51.2 kHz with the sensor model on, envelope band 2-10 kHz."""
     sim = Simulator(params, record="accel")
     c = sim.advance(seconds)
-    daq = VirtualDaq(DaqParameters(daq_rate=RATE).with_updates({"sensor.enabled": True}),
-                     params.dt)
-    x = daq.process(c.housing_accel, c.shaft_accel, c.n_lz).housing_accel
+    x = daq_signal(c, RATE, params.dt, sensor=True)
     band = (2000.0, 10000.0)
     e = envelope(x, RATE, band)
     f, a = amplitude_spectrum(e, RATE)

@@ -8,6 +8,7 @@ with the instant its contact starts. Stamps follow the segment rule of docs/inte
 from __future__ import annotations
 
 from fractions import Fraction
+from typing import Iterator
 
 from ..config.settings import NodeSettings
 from ..daq.parameters import DaqParameters
@@ -91,6 +92,15 @@ class SampleStream:
             accel, peak = self.preview.blocks(blocks, self.origin_ns, starts)
             self.last_preview = PreviewTables(accel, peak, impact_preview(impacts))
         return blocks, impacts
+
+    def run(self, duration: float, chunk_steps: int
+            ) -> Iterator[tuple[list[Table], list[Table]]]:
+        """:meth:`step` in chunks of ``chunk_steps`` until every sample of ``duration``
+        seconds has come out (the DAQ's look-ahead included): the offline loop of bags,
+        datasets and comparisons."""
+        target = int(round(duration / self.model_params.dt)) + self.lookahead_steps
+        while self.sim.step_index < target:
+            yield self.step(min(chunk_steps, target - self.sim.step_index))
 
     def info(self, frame_id: str, extra: dict) -> str:
         """JSON text of ~/stream_info for the current segment (contract.INFO_KEYS)."""

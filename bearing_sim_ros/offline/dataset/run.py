@@ -96,7 +96,6 @@ def _parquet(run: Run, tmp: Path) -> int:
     impacts: dict[str, list] = {"t": [], **{name: [] for name, _, _ in IMPACT_FIELDS}}
     chunk_steps = max(1, int(round(node.chunk_period / model.dt)))
     want = int(round(run.duration * rate))
-    target = int(round(run.duration / model.dt)) + stream.lookahead_steps
     pending: list[np.ndarray] = []
     have = written = 0
     with pq.ParquetWriter(tmp, schema, compression="zstd") as writer:
@@ -109,8 +108,9 @@ def _parquet(run: Run, tmp: Path) -> int:
                 "clipped": rows["clipped"]}, schema=schema))
             written += rows.shape[0]
 
-        while stream.sim.step_index < target and written + have < want:
-            blocks, imps = stream.step(min(chunk_steps, target - stream.sim.step_index))
+        for blocks, imps in stream.run(run.duration, chunk_steps):
+            if written >= want:
+                break
             for b in blocks:
                 pending.append(b.rows)
                 have += b.rows.shape[0]

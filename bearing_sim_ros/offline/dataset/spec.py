@@ -36,7 +36,7 @@ import yaml
 
 from ...config.files import read_parameter_files, without_rcl_names
 from ...config.scenario import all_entries, scenario_from_flat
-from ...errors import BearingSimError, ConfigFileError
+from ...errors import BearingSimError, ConfigFileError, UnknownParameterError
 
 FORMATS = ("parquet", "mcap")
 #: the fault axis: its values and the parameter group each enables
@@ -170,7 +170,6 @@ def load_spec(path: str | Path) -> Spec:
     axes = []
     for name, raw in sweep.items():
         if name not in names and name not in LABEL_AXES:
-            from ...errors import UnknownParameterError
             raise _fail(f"sweep.{name}", str(UnknownParameterError(name, sorted(names))))
         values = _axis_values(name, raw, seed)
         if name == "fault":
@@ -181,7 +180,6 @@ def load_spec(path: str | Path) -> Spec:
         axes.append((name, values))
     for name in fixed:
         if name not in names:
-            from ...errors import UnknownParameterError
             raise _fail(f"set.{name}", str(UnknownParameterError(name, sorted(names))))
     spec = Spec(path, files, {**base_flat, **fixed}, float(duration), fmt, seed, repeats, axes,
                 text)
