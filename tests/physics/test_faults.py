@@ -340,3 +340,20 @@ def test_ball_size_spread_gives_each_ball_its_own_impact():
     plain, _ = _run(HEALTHY.with_updates({"defect.enabled": True, "defect.angle_deg": 0.0}),
                     [0.5])
     assert np.ptp(plain.impacts.force) == 0.0
+
+
+def test_two_outer_race_spalls_both_strike():
+    """defect.count = 2, 15 deg apart, both inside the load zone: every ball strikes each
+    spall, so there are twice the impacts of one spall (to one impact at the run's ends),
+    at the two centres' crossing times."""
+    one = HEALTHY.with_updates({"defect.enabled": True, "defect.angle_deg": -7.5})
+    two = one.with_updates({"defect.count": 2, "defect.spacing_deg": 15.0})
+    a, _ = _run(one, [0.3])
+    b, sim = _run(two, [0.3])
+    assert len(a.impacts) > 10
+    assert abs(len(b.impacts) - 2 * len(a.impacts)) <= 1
+    centres = sim.derived.outer_race.centers
+    psi = sim.schedule.angles_at(b.impacts.t / two.dt)
+    ang = np.remainder(psi + (b.impacts.ball - 1) * sim.derived.spacing + np.pi,
+                       2 * np.pi) - np.pi
+    assert np.all(np.min(np.abs(ang[:, None] - np.array(centres)[None, :]), axis=1) < 1e-6)
