@@ -164,7 +164,8 @@ def scipy_baseline(params: ModelParameters, span: float) -> tuple[float, int]:
         j = math.floor((w * t - alpha) / k.spacing)
         t0 = (alpha + j * k.spacing) / w
         if 0 <= t - t0 <= imp.duration:
-            return imp.force * m.outer_race.projection * math.sin(math.pi * (t - t0) / imp.duration)
+            return (imp.force * m.outer_race.project(m.outer_race.edge_angles[0])
+                    * math.sin(math.pi * (t - t0) / imp.duration))
         return 0.0
 
     def rhs(t, y):

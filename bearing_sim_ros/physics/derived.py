@@ -14,6 +14,7 @@ import numpy as np
 
 from . import contact, formulations, lubrication
 from .faults import BallDefect, Fault, InnerRaceDefect, OuterRaceDefect
+from .faults.base import Strike
 from .faults.outer_race import ABSENT
 from .kernels.quasi_static import ball_loads, quasi_static, solve_approach
 from .kernels.types import BearingConstants, DynamicsConstants
@@ -120,16 +121,23 @@ def derive(params: ModelParameters) -> DerivedConstants:
     if d.enabled:
         deltas = ball_deviations(params)
         outer = OuterRaceDefect(params, kin, kn_def, kn_edge,
-                                lambda psi, i=0: _ball_force(healthy, psi, deltas, i))
+                                lambda psi, i=0, load=None: _ball_force(healthy, psi, deltas, i,
+                                                                        load))
         faults = (outer,)
         bearing = healthy._replace(outer=outer.constants)
     faults += _moving_faults(params, kin, e_eff, kn_i, kn_o, kn, bearing)
+    forcing = _shaft_forcing(params, kin)
+    strike = Strike(params.radial_load, params.forcing.bearing_share,
+                    complex(forcing[1], forcing[2]), complex(forcing[3], forcing[4]),
+                    params.structure.cross_axis)
+    for fault in faults:
+        fault.strike = strike
     kh, static_s, static_h, reaction = formulations.MODULES[formulation.name].load_path(
         params.radial_load, s.shaft_stiffness, s.housing_stiffness, _approach(bearing, 0.0))
     dynamics = DynamicsConstants(formulation.code, 1.0 / s.shaft_mass, 1.0 / s.housing_mass,
                                  s.shaft_stiffness, s.shaft_damping, s.housing_damping,
                                  params.radial_load, kh, static_s, static_h, reaction,
-                                 1.5 * kn ** (2.0 / 3.0), *_shaft_forcing(params, kin))
+                                 1.5 * kn ** (2.0 / 3.0), *forcing)
     return DerivedConstants(params, kin, e_eff, kn_i, kn_o, kn_e, kn, kn_def, kn_edge, film,
                             film_load, offset, damping, formulation, faults, bearing, dynamics)
 
@@ -144,8 +152,8 @@ def _moving_faults(params: ModelParameters, kin: Kinematics, e_eff: float, kn_i:
     paper = params.contact.calibration == "paper"
     deltas = ball_deviations(params)
 
-    def force(angle: float, ball: int = 0) -> float:
-        return _ball_force(bearing, angle, deltas, ball)
+    def force(angle: float, ball: int = 0, load: float | None = None) -> float:
+        return _ball_force(bearing, angle, deltas, ball, load)
 
     out: list[Fault] = []
 
@@ -200,11 +208,16 @@ def ball_deviations(params: ModelParameters) -> np.ndarray:
 
 
 def _ball_force(k: BearingConstants, psi: float, deltas: np.ndarray | None = None,
-                ball: int = 0) -> float:
+                ball: int = 0, load: float | None = None) -> float:
     """Quasi-static load (N) of ball ``ball`` (0-based) standing at angle psi: the bearing's
-    balls at psi + (j - ball) phi_s (Eq. 22). With diameter deviations, ball j's offset is
-    smaller by delta_j / 2 (a larger ball closes the clearance)."""
+    balls at psi + (j - ball) phi_s (Eq. 22) under the radial load ``load`` (None: F_r).
+    With diameter deviations, ball j's offset is smaller by delta_j / 2 (a larger ball
+    closes the clearance)."""
     n = k.n_balls
+    if load is not None and load != k.radial_load:
+        if load <= 0.0:
+            return 0.0
+        k = k._replace(radial_load=load)
     if deltas is None or not np.any(deltas):
         forces = np.zeros(n)
         ball_loads(psi, k, np.empty(n), np.empty(n), np.empty(n), forces)
@@ -214,4 +227,4 @@ def _ball_force(k: BearingConstants, psi: float, deltas: np.ndarray | None = Non
     # Eq. 22's own solver (the outer race's sink ignored: the ball is at a defect's entry)
     x = solve_approach(c, off, np.full(n, k.kn), n, k.radial_load, -1.0)
     d = x * c[ball] - off[ball]
-    return float(k.kn * d ** 1.5) if (c[ball] > 0.0 and d > 0.0) else 0.0
+    return float(k.kn * d ** 1.5) if d > 0.0 else 0.0

@@ -41,7 +41,7 @@ class BearingGeometry:
     pitch_diameter: float = _p(32.94e-3, "Pitch diameter D_p", "m", 1e-3, 2.0, TABLE1)
     ball_diameter: float = _p(8.7e-3, "Ball diameter d_b", "m", 1e-4, 0.5, TABLE1)
     n_balls: int = _p(7, "Number of balls Z", "1", 3, 60, TABLE1)
-    clearance: float = _p(10e-6, "Diametral clearance p_d", "m", 0.0, 1e-3, TABLE1)
+    clearance: float = _p(10e-6, "Diametral clearance p_d", "m", -50e-6, 1e-3, TABLE1)
     ball_mass: float = _p(
         0.0, "Mass of one ball m_b; 0: from the ball diameter and material.density "
         "(2.707 g for Table 1's 8.7 mm ball, whose mass Table 1 gives as 2.7 g)", "kg", 0.0, 50.0,
@@ -205,6 +205,13 @@ class Forcing:
                                    "(manufacturers' data)")
     misalignment_phase_deg: float = _p(0.0, "Angle of the 2X force from the load line at t = 0",
                                        "deg", -180.0, 180.0)
+    bearing_share: float = _p(
+        0.0, "Share of the shaft forcing in the bearing's load where a defect strikes: the "
+        "impacts meet F_r + share x the 1X/2X force (0: the impacts meet F_r, as before)",
+        "1", 0.0, 1.0,
+        "off; a rotor on two bearings carries its forces through them (statics: the other "
+        "bearing's span share), which the 2-DOF model's shaft spring k_s does not represent "
+        "(docs/model.md, shaft forcing)")
 
 
 @dataclass(frozen=True)
@@ -262,6 +269,12 @@ class Structure:
                               0.0, 1e7, TABLE1)
     housing_damping: float = _p(769.78, "Housing material damping c_h (Eq. 31)", "N s/m",
                                 0.0, 1e7, TABLE1)
+    cross_axis: float = _p(
+        0.0, "Cross-axis transmission kappa: how much of an impact's part across the load "
+        "line the housing carries to it (the load-line pulse is sqrt(cos^2 + kappa^2 sin^2) "
+        "of the impact; 0: the 1-D projection cos, the paper's model)", "1", 0.0, 1.0,
+        "0: the paper; a real housing's two radial directions ring through different modes "
+        "(docs/model.md, cross-axis transmission)")
 
 
 @dataclass(frozen=True)

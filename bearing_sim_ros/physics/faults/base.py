@@ -13,7 +13,9 @@ pulses of the integrator.
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
+from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
@@ -30,6 +32,13 @@ class Fault(ABC):
     name: str = ""
     #: the label a dataset and the monitor use (outer race, inner race, rolling element)
     label: str = ""
+    #: what its impacts meet (set by physics.derived: the load, constant F_r unless
+    #: forcing.bearing_share, and the cross-axis transmission)
+    strike: "Strike | None" = None
+
+    def project(self, angle: float) -> float:
+        """The load-line part of a unit impact along ``angle`` (rad from the load line)."""
+        return math.cos(angle) if self.strike is None else self.strike.project(angle)
 
     @abstractmethod
     def events(self, schedule: CageSchedule, n_a: int, n_b: int
@@ -44,9 +53,46 @@ class Fault(ABC):
 
 
 #: the healthy bearing's load (N) on a ball standing at an angle from the load line
-#: (``ball_force(angle, ball=0)``, ``ball`` its 0-based index: the balls may differ in size,
-#: bearing.ball_size_spread), from physics.derived
+#: (``ball_force(angle, ball=0, load=None)``, ``ball`` its 0-based index: the balls may differ
+#: in size, bearing.ball_size_spread; ``load`` the bearing's radial load, None: F_r), from
+#: physics.derived
 BallForce = Callable[..., float]
+
+
+@dataclass(frozen=True)
+class Strike:
+    """What an impact meets: the bearing's radial load, F_r + share x the shaft forcing's
+    load-line force Re(f1 e^(i theta)) + Re(f2 e^(2 i theta)) at the shaft angle of the
+    impact (forcing.bearing_share), and the housing's cross-axis transmission kappa of the
+    impact's transverse part (structure.cross_axis; docs/model.md)."""
+
+    radial_load: float
+    share: float = 0.0
+    f1: complex = 0j
+    f2: complex = 0j
+    cross_axis: float = 0.0
+
+    def project(self, angle: float) -> float:
+        """The load-line part of a unit impact along ``angle`` (rad from the load line):
+        cos(angle), or with the cross-axis transmission kappa the magnitude
+        sqrt(cos^2 + kappa^2 sin^2) with the sign of cos."""
+        c = math.cos(angle)
+        if self.cross_axis == 0.0:
+            return c
+        return math.copysign(math.hypot(c, self.cross_axis * math.sin(angle)), c)
+
+    @property
+    def varies(self) -> bool:
+        return self.share > 0.0 and (self.f1 != 0 or self.f2 != 0)
+
+    def at(self, schedule: CageSchedule, t: np.ndarray) -> np.ndarray:
+        """The load (N, >= 0) at times ``t`` (s)."""
+        t = np.asarray(t, dtype=np.float64)
+        if not self.varies:
+            return np.full(t.shape, self.radial_load)
+        e = np.exp(1j * schedule.shaft_angles_at(t / schedule.dt))
+        force = (self.f1 * e).real + (self.f2 * e * e).real
+        return np.maximum(self.radial_load + self.share * force, 0.0)
 
 def merge(parts: list[tuple[ImpactEvents, Pulses]]) -> tuple[ImpactEvents, Pulses]:
     """Impact events and pulses of several sources in time order."""
@@ -60,4 +106,4 @@ def merge(parts: list[tuple[ImpactEvents, Pulses]]) -> tuple[ImpactEvents, Pulse
     return events.select(order), Pulses(*(a[order] for a in pulses))
 
 
-__all__ = ["BallForce", "Fault", "merge"]
+__all__ = ["BallForce", "Fault", "Strike", "merge"]

@@ -61,7 +61,7 @@ class InnerRaceDefect(MovingDefect):
 
     def projection(self, j: int, ball_angle: float) -> float:
         # the race moves past the ball: the trailing edge is behind it, eta before its radius
-        return math.cos(ball_angle - self.geometry.eta)
+        return self.project(ball_angle - self.geometry.eta)
 
 
 __all__ = ["InnerRaceDefect"]

@@ -69,6 +69,7 @@ class MovingDefect(Fault):
                ) -> tuple[ImpactEvents, Pulses, Windows]:
         dt = schedule.dt
         parts, windows = [], []
+        varies = self.strike is not None and self.strike.varies
         for track in self.tracks:
             rate = self._rate(schedule, track, n_a)
             if n_b <= n_a or rate <= 0.0:
@@ -89,7 +90,8 @@ class MovingDefect(Fault):
                 if not (n_a * dt <= t - half < n_b * dt):
                     continue
                 ang = math.remainder(ps + i * self.spacing, 2.0 * math.pi)
-                f_co = self.ball_force(ang, int(i))
+                f_co = self.ball_force(ang, int(i), float(self.strike.at(schedule, t))
+                                       if varies else None)
                 if f_co <= 0.0:
                     continue
                 imp = self.meeting(int(j), f_co, r)

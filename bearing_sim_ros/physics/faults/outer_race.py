@@ -79,6 +79,9 @@ class OuterRaceDefect(Fault):
             return impact(f_co, ball_mass(params), b.ball_diameter / 2.0, r_o,
                           kin.cage_speed * b.pitch_diameter / 2.0, kin.cage_speed, g, kn_edge)
 
+        self._strike, self._ball_force = strike, ball_force
+        self._entries = entries
+
         for alpha in self.centers:
             entry = alpha - g.theta_d / 2.0
             f_co = ball_force(entry)
@@ -94,8 +97,7 @@ class OuterRaceDefect(Fault):
                                              g.theta_d, tuple(sts) + (0.0,) * pad,
                                              g.sink_ratio, g.sink_radius)
         # the edge pushes the outer ring along O_B -> O_t: eta ahead of the radius at alpha
-        self.projections = [math.cos(alpha + g.eta) for alpha in self.centers]
-        self.projection = self.projections[0]
+        self.edge_angles = [alpha + g.eta for alpha in self.centers]
 
     @property
     def constants(self) -> OuterRaceConstants:
@@ -114,18 +116,32 @@ class OuterRaceDefect(Fault):
         that carries no load at the entry does not strike. No windows: the sink is in the
         phase table."""
         parts = []
-        for alpha, imp, proj, per_ball in zip(self.centers, self.impacts_at, self.projections,
-                                              self.by_ball):
+        varies = self.strike is not None and self.strike.varies
+        for alpha, imp, edge, per_ball, entry in zip(self.centers, self.impacts_at,
+                                                     self.edge_angles, self.by_ball,
+                                                     self._entries):
+            proj = self.project(edge)
             if n_b <= n_a or self.cage_speed <= 0:
                 continue
-            if per_ball is None and (imp.force <= 0.0 or imp.contact_force <= 0.0):
+            if per_ball is None and not varies and (imp.force <= 0.0
+                                                    or imp.contact_force <= 0.0):
                 continue
             js, t = schedule.crossings(alpha, self.spacing, n_a, n_b)
             k = len(t)
             if k == 0:
                 continue
             ball = (-js) % self.n_balls + 1
-            if per_ball is None:
+            if varies:  # each impact meets the load in force at its time
+                loads = self.strike.at(schedule, t)
+                per_event = [self._strike(self._ball_force(entry, int(i) - 1, float(f)))
+                             for i, f in zip(ball, loads)]
+                cols = [np.array([getattr(m, f) for m in per_event])
+                        for f in ("force", "x_cmax", "velocity", "duration")]
+                keep = (cols[0] > 0.0) & np.array([m.contact_force > 0.0 for m in per_event])
+                t, ball, cols = t[keep], ball[keep], [c[keep] for c in cols]
+                if not len(t):
+                    continue
+            elif per_ball is None:
                 cols = [np.full(k, v) for v in (imp.force, imp.x_cmax, imp.velocity,
                                                  imp.duration)]
             else:  # each ball strikes with its own load

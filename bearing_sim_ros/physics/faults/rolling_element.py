@@ -62,7 +62,7 @@ class BallDefect(MovingDefect):
                       rate * self.ball_radius, rate, g, self.kn_edges[j % 2])
 
     def projection(self, j: int, ball_angle: float) -> float:
-        return math.cos(ball_angle)
+        return self.project(ball_angle)
 
 
 __all__ = ["BallDefect"]

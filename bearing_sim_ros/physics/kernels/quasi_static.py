@@ -17,16 +17,34 @@ from ..schedule import half_step_angle, shaft_angle
 from . import equations
 
 
+@njit(cache=True, inline="always")
+def _balance(x, cosv, offv, knv, n, fr):
+    """(g, dg/dx) of Eq. 22's balance g(x) = sum_i K_n,i [x cos psi_i - o_i]_+^1.5 cos psi_i
+    - F_r."""
+    g = -fr
+    dg = 0.0
+    for i in range(n):
+        d = x * cosv[i] - offv[i]
+        if d > 0.0:
+            sq = math.sqrt(d)
+            g += knv[i] * d * sq * cosv[i]
+            dg += 1.5 * knv[i] * sq * cosv[i] * cosv[i]
+    return g, dg
+
+
 @njit(cache=True)
 def solve_approach(cosv, offv, knv, n, fr, x_guess):
     """Solve Eq. 22 for the relative approach x (m) of the rings.
 
     sum_i K_n,i [x cos psi_i - o_i]_+^1.5 cos psi_i = F_r, for the n balls given
     by their cos psi_i, offsets o_i = p_d/2 + h_s,i + h_min (Eq. 21) and K_n,i.
-    The left side is convex and increasing in x, so Newton's method started on
-    the right of the root decreases monotonically to it; the start is the warm
-    guess if it lies right of the root, else an upper bound from the most
-    favourably placed ball carrying the whole load.
+    The left side increases with x. With offsets >= 0 only balls with cos psi_i > 0 carry
+    load and it is convex, so Newton's method started on the right of the root decreases
+    monotonically to it; the start is the warm guess if it lies right of the root, else an
+    upper bound from the most favourably placed ball carrying the whole load (and, with a
+    negative clearance, the approach at which the balls across the load line unload). A
+    preload (o_i < 0) loads balls with cos psi_i <= 0 too and the balance is no longer
+    convex: the iterates then stay in a bracket, halving it when a Newton step leaves it.
     """
     best = -1
     for i in range(n):
@@ -34,30 +52,34 @@ def solve_approach(cosv, offv, knv, n, fr, x_guess):
             best = i
     c = cosv[best]
     x_hi = (offv[best] + (fr / (knv[best] * c)) ** (2.0 / 3.0)) / c
+    for i in range(n):
+        if cosv[i] < 0.0 and offv[i] < 0.0 and offv[i] / cosv[i] > x_hi:
+            x_hi = offv[i] / cosv[i]
+    hi = x_hi
+    lo = 0.0
+    if _balance(lo, cosv, offv, knv, n, fr)[0] > 0.0:
+        lo = -x_hi
     x = x_hi
     if x_guess > 0.0 and x_guess < x_hi:
-        g = -fr
-        for i in range(n):
-            d = x_guess * cosv[i] - offv[i]
-            if cosv[i] > 0.0 and d > 0.0:
-                g += knv[i] * d * math.sqrt(d) * cosv[i]
-        if g >= 0.0:
+        if _balance(x_guess, cosv, offv, knv, n, fr)[0] >= 0.0:
             x = x_guess
     for _ in range(200):
-        g = -fr
-        dg = 0.0
-        for i in range(n):
-            d = x * cosv[i] - offv[i]
-            if cosv[i] > 0.0 and d > 0.0:
-                sq = math.sqrt(d)
-                g += knv[i] * d * sq * cosv[i]
-                dg += 1.5 * knv[i] * sq * cosv[i] * cosv[i]
+        g, dg = _balance(x, cosv, offv, knv, n, fr)
+        if g > 0.0:
+            hi = x
+        else:
+            lo = x
+        if not (dg > 0.0):
+            x = 0.5 * (lo + hi)
+            continue
         step = g / dg
         x_new = x - step
-        if not (step > 1e-14 * x):
-            if x_new > 0.0 and step > 0.0:
+        if not (abs(step) > 1e-14 * abs(x)):
+            if lo < x_new < hi or (x_new > 0.0 and step > 0.0):
                 x = x_new
             break
+        if not (lo < x_new < hi):
+            x_new = 0.5 * (lo + hi)
         x = x_new
     return x
 
@@ -98,7 +120,7 @@ def solve_loads(k, x_guess, cosv, offv, knv, in_defect, hs):
     s_cos = 0.0
     for i in range(n):
         d = x * cosv[i] - offv[i]
-        if cosv[i] > 0.0 and d > 0.0:
+        if d > 0.0:
             sq = math.sqrt(d)
             f = knv[i] * d * sq
             c2 = cosv[i] * cosv[i]
@@ -219,7 +241,7 @@ def ball_loads(psi, k, cosv, offv, knv, out_force):
     x = quasi_static(psi, k, -1.0, cosv, offv, knv)[0]
     for i in range(k.n_balls):
         d = x * cosv[i] - offv[i]
-        out_force[i] = knv[i] * d * math.sqrt(d) if (cosv[i] > 0.0 and d > 0.0) else 0.0
+        out_force[i] = knv[i] * d * math.sqrt(d) if d > 0.0 else 0.0
     return x
 
 
