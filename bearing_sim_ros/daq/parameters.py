@@ -77,6 +77,18 @@ class Transmission:
         "off; no source for a value: identified per machine (docs/validation.md)")
     noise_modulation_phase_deg: float = _p(0.0, "Shaft angle of the modulation's maximum",
                                            "deg", -180.0, 180.0)
+    band_noise: float = _p(0.0, "Machine vibration in a band at the sensor (the density at "
+                           "the band's centre, through R_n(s) = 2 zeta_n w_n s / (s^2 + "
+                           "2 zeta_n w_n s + w_n^2)); modulated like machine_noise",
+                           "(m/s^2)/sqrt(Hz)", 0.0, 10.0,
+                           "off; components elsewhere in the machine ring through their own "
+                           "path (the CWRU normal record: 4.1-4.4 kHz, docs/validation.md)")
+    band_noise_hz: float = _p(4200.0, "Centre f_n of the band of band_noise", "Hz", 10.0, 1e6,
+                              "no source: the CWRU normal record's 4.1-4.4 kHz band",
+                              lo_open=True)
+    band_noise_damping: float = _p(0.03, "Damping ratio zeta_n of the band (its noise "
+                                   "bandwidth is pi zeta_n f_n)", "1", 1e-4, 1.0,
+                                   "no source: the CWRU normal record's band, 250 Hz wide")
     seed: int = _p(0, "Seed of the machine's vibration", "", 0, 2 ** 31 - 1)
 
 

@@ -24,7 +24,10 @@ Sec. 1: the signal "is modified by the transmission path"). Applied at the simul
 rate (1/dt, 2 MHz by default) before the
 anti-aliasing filter, where the bilinear transform (prewarped at f_k) is exact to 1e-5 at
 every frequency the DAQ keeps; the noise is white over that rate's band (the filter keeps
-its density below 0.45 fs). Each mode is a compiled biquad whose state carries across chunks,
+its density below 0.45 fs). Vibration that reaches the sensor through its own path
+(``band_noise``: another component ringing in a band) is white noise through the band-pass
+2 zeta_n w_n s / (s^2 + 2 zeta_n w_n s + w_n^2), added after the modes from its own
+stream. Each mode is a compiled biquad whose state carries across chunks,
 and the noise is drawn sample by sample in order: any chunking gives the same samples.
 """
 
@@ -41,13 +44,16 @@ from .parameters import Transmission
 N_MODES = 3
 
 
-def _biquad(f0: float, zeta: float, rate: float) -> tuple[np.ndarray, np.ndarray]:
-    """(b, a) of R(s) = s^2 / (s^2 + 2 zeta w0 s + w0^2) by the bilinear transform
-    prewarped at f0."""
+def _biquad(f0: float, zeta: float, rate: float, band: bool = False
+            ) -> tuple[np.ndarray, np.ndarray]:
+    """(b, a) of R(s) = s^2 / (s^2 + 2 zeta w0 s + w0^2), or with ``band`` of the band-pass
+    2 zeta w0 s / (s^2 + 2 zeta w0 s + w0^2) (1 at f0), by the bilinear transform prewarped
+    at f0."""
     w0 = 2.0 * math.pi * f0
     c = w0 / math.tan(w0 / (2.0 * rate))  # s = c (1 - z^-1) / (1 + z^-1)
     d2, d1, d0 = 1.0, 2.0 * zeta * w0, w0 * w0
-    b = np.array([c * c, -2.0 * c * c, c * c])
+    b = (np.array([d1 * c, 0.0, -d1 * c]) if band else
+         np.array([c * c, -2.0 * c * c, c * c]))
     a = np.array([d2 * c * c + d1 * c + d0, 2.0 * (d0 - d2 * c * c), d2 * c * c - d1 * c + d0])
     return b / a[0], a / a[0]
 
@@ -84,14 +90,32 @@ class TransmissionPath:
         self._state = np.zeros((len(self.modes), 2))
         self.noise_rms = config.machine_noise * math.sqrt(self.rate / 2.0)
         self._rng = np.random.Generator(np.random.PCG64([config.seed, 7]))
+        # the band's own source and path (an independent stream: machine_noise unchanged)
+        self.band_rms = (config.band_noise * math.sqrt(self.rate / 2.0)
+                         if config.band_noise_hz < 0.45 * self.rate else 0.0)
+        if self.band_rms > 0.0:
+            bb, ba = _biquad(config.band_noise_hz, config.band_noise_damping, self.rate, True)
+            self._band_b, self._band_a = bb.reshape(1, 3), ba.reshape(1, 3)
+            self._band_state = np.zeros((1, 2))
+            self._band_rng = np.random.Generator(np.random.PCG64([config.seed, 8]))
 
     @property
     def enabled(self) -> bool:
-        return bool(self.modes) or self.config.machine_noise > 0.0 or self.direct != 1.0
+        return (bool(self.modes) or self.noise_rms > 0.0 or self.band_rms > 0.0
+                or self.direct != 1.0)
 
     @property
     def needs_shaft_angle(self) -> bool:
-        return self.noise_rms > 0.0 and self.config.noise_modulation > 0.0
+        return (self.noise_rms > 0.0 or self.band_rms > 0.0) and (
+            self.config.noise_modulation > 0.0)
+
+    def _modulation(self, shaft_angle: np.ndarray | None) -> np.ndarray | float:
+        if not self.needs_shaft_angle:
+            return 1.0
+        if shaft_angle is None:
+            raise ValueError("transmission.noise_modulation needs the shaft angle")
+        phase = math.radians(self.config.noise_modulation_phase_deg)
+        return 1.0 + self.config.noise_modulation * np.cos(shaft_angle - phase)
 
     def apply(self, x: np.ndarray, shaft_angle: np.ndarray | None = None) -> np.ndarray:
         """The sensor's reading of the housing acceleration ``x`` (one chunk, in order);
@@ -99,16 +123,16 @@ class TransmissionPath:
         if not self.enabled or x.size == 0:
             return x
         a_in = np.asarray(x, dtype=np.float64)
+        mod = self._modulation(shaft_angle)
         if self.noise_rms > 0.0:
-            n = self._rng.standard_normal(a_in.shape[0]) * self.noise_rms
-            if self.needs_shaft_angle:
-                if shaft_angle is None:
-                    raise ValueError("transmission.noise_modulation needs the shaft angle")
-                phase = math.radians(self.config.noise_modulation_phase_deg)
-                n *= 1.0 + self.config.noise_modulation * np.cos(shaft_angle - phase)
-            a_in = a_in + n
+            a_in = a_in + self._rng.standard_normal(a_in.shape[0]) * self.noise_rms * mod
         out = np.empty(a_in.shape[0])
         _cascade(a_in, self.direct, self._gains, self._b, self._a, self._state, out)
+        if self.band_rms > 0.0:
+            n = self._band_rng.standard_normal(a_in.shape[0]) * self.band_rms * mod
+            band = np.empty(a_in.shape[0])
+            _cascade(n, 0.0, np.ones(1), self._band_b, self._band_a, self._band_state, band)
+            out += band
         return out
 
     def response(self, f_hz: np.ndarray) -> np.ndarray:

@@ -96,3 +96,27 @@ def test_machine_vibration_modulated_once_per_revolution():
     upd = {**base, "transmission.noise_modulation": 0.8}
     assert np.array_equal(_stream_signal(upd, [40000], 0.3), _stream_signal(upd, [7, 33333, 101],
                                                                               0.3))
+
+
+def test_band_noise_density_at_its_centre_and_independent_of_machine_noise():
+    """transmission.band_noise: white noise through 2 zeta w s / (s^2 + 2 zeta w s + w^2)
+    at the sensor: its density at band_noise_hz is band_noise (Welch, +-10 %), its noise
+    bandwidth pi zeta f_n (the power, +-10 %), and it is its own stream: the machine_noise
+    samples are unchanged by it (to 1e-12)."""
+    from scipy.signal import welch
+
+    rate, d, f_n, zeta = 48000.0, 0.02, 4200.0, 0.03
+    base = {"transmission.machine_noise": 0.003, "transmission.seed": 4}
+    band = {**base, "transmission.band_noise": d, "transmission.band_noise_hz": f_n,
+            "transmission.band_noise_damping": zeta}
+    zeros = np.zeros(480000)
+    y = _path(band, rate).apply(zeros)
+    x = _path(base, rate).apply(zeros)
+    only = y - x
+    f, p = welch(only, rate, nperseg=8192)
+    near = np.abs(f - f_n) < 30.0
+    assert np.sqrt(np.mean(p[near])) == pytest.approx(d, rel=0.1)
+    assert np.mean(only ** 2) == pytest.approx(d * d * np.pi * zeta * f_n, rel=0.1)
+    assert f[np.argmax(p)] == pytest.approx(f_n, abs=30.0)
+    y2 = _path({**band, "transmission.band_noise": 0.0}, rate).apply(zeros)
+    assert np.allclose(y2, x, rtol=0, atol=1e-12)
