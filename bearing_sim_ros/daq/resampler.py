@@ -1,14 +1,23 @@
 """Stateful anti-aliasing resampler from the simulator's rate 1/dt to a DAQ rate.
 
-Like a delta-sigma DAQ's digital filter: a linear-phase low-pass (windowed sinc,
-Kaiser beta 10.06 for 100 dB) with its cutoff at the output Nyquist frequency and a
-transition from 0.45 fs to 0.55 fs, so the band to 0.45 fs is flat and everything
-that would alias into it is rejected by about 100 dB (docs/daq.md).
+Like a delta-sigma DAQ's digital filter: linear phase, flat to 0.45 fs, everything that
+would alias into the band rejected by about 100 dB (docs/daq.md). Two implementations of
+the same response:
 
-Output sample k is the filtered signal *at* t_k = k / fs (zero group delay): its
-window reaches ``lookahead`` input samples past t_k, so it comes out once the input
-covers that far. The output count is therefore a function of the input count only,
-identical for any chunking, and stamps never drift (k is an integer).
+- the **single stage** (``multistage=False``): a windowed sinc (Kaiser beta 10.06) with
+  its cutoff at the output Nyquist frequency and a transition from 0.45 fs to 0.55 fs,
+  evaluated at each output instant; its cost per output grows with the decimation ratio
+  (about 2,500 taps per sample at 51.2 kHz from 2 MHz);
+- the **multistage** cascade (the default): one to three integer decimators (centred,
+  symmetric Kaiser FIRs for 130 dB, each with its passband to 0.45 fs and its stop band
+  where its output rate would fold onto 0..0.55 fs), then the same fractional stage at a
+  ratio between 2 and 4, where its window is short. The factors are chosen to minimise
+  the multiply-adds per second (:func:`plan`).
+
+Output sample k is the filtered signal *at* t_k = k / fs (zero group delay): every stage is
+centred on its output instant, and an output is released once the input reaches
+``lookahead`` samples past it, the same rule for both: the output count is a function of
+the input count only, identical for any chunking, and stamps never drift (k is an integer).
 """
 
 from __future__ import annotations
@@ -81,10 +90,192 @@ def _resample(buf, buf_start, n_in, pos_i, pos_r, q, rem, up, table, n_phase, ha
     return count, pos_i, pos_r
 
 
-class Resampler:
-    """One channel from ``input_rate`` to ``output_rate`` (Hz, exact rationals)."""
+class _History:
+    """The input a stage's windows can still reach: ``view()`` holds absolute samples
+    ``start`` .. ``n - 1``."""
 
-    def __init__(self, input_rate: float | Fraction, output_rate: float | Fraction) -> None:
+    def __init__(self) -> None:
+        self._store = np.zeros(0)
+        self._fill = 0
+        self.start = 0  # absolute index of _store[0]
+        self.n = 0      # samples received
+
+    def append(self, x: np.ndarray) -> np.ndarray:
+        if self._fill + x.size > self._store.size:
+            grown = np.empty(max(2 * self._store.size, self._fill + x.size))
+            grown[:self._fill] = self._store[:self._fill]
+            self._store = grown
+        self._store[self._fill:self._fill + x.size] = x
+        self._fill += x.size
+        self.n += x.size
+        return self._store[:self._fill]
+
+    def keep_from(self, index: int) -> None:
+        """Forget the samples before absolute ``index`` (moved down once they are half)."""
+        drop = max(index, self.start) - self.start
+        if drop > self._fill // 2:
+            self._store[:self._fill - drop] = self._store[drop:self._fill]
+            self._fill -= drop
+            self.start += drop
+
+
+class _Fractional:
+    """The fractional stage: the windowed sinc at every output instant, ``ratio`` input
+    samples per output (an exact rational)."""
+
+    def __init__(self, ratio: Fraction) -> None:
+        self.down, self.up = ratio.numerator, ratio.denominator
+        probe_half = math.ceil(HALF_WINDOW_OUTPUT_PERIODS * max(1.0, float(ratio)))
+        self.phases = int(min(self.up, max(1, MAX_TABLE // (2 * probe_half))))
+        self._table, self.half = design_phases(self.up, self.down, self.phases)
+        self._q, self._rem = divmod(self.down, self.up)
+        self.reset()
+
+    @property
+    def taps(self) -> int:
+        return 2 * self.half
+
+    @property
+    def exact(self) -> bool:
+        return self.phases == self.up
+
+    def reset(self) -> None:
+        self._in = _History()
+        self._pos_i, self._pos_r = 0, 0
+        self.n_out = 0
+
+    def process(self, x: np.ndarray, limit: int) -> np.ndarray:
+        """Feed input; return the next outputs whose window it covers, at most ``limit``."""
+        buf = self._in.append(x)
+        out = np.empty(max(limit, 0))
+        count, self._pos_i, self._pos_r = _resample(
+            buf, self._in.start, self._in.n, self._pos_i, self._pos_r, self._q, self._rem,
+            self.up, self._table, self.phases, self.half, out)
+        self.n_out += count
+        self._in.keep_from(self._pos_i - self.half)
+        return out[:count]
+
+
+#: stop-band attenuation of the integer stages (dB): their pass-band ripple (3e-7) leaves
+#: the fractional stage's 8e-5 dB within the 1e-4 dB budget
+STAGE_ATTENUATION = 130.0
+
+
+def design_decimator(factor: int, rate_in: float, output_rate: float) -> np.ndarray:
+    """Centred, symmetric low-pass (odd length, unit DC gain) for decimating by ``factor``
+    from ``rate_in`` ahead of a DAQ at ``output_rate``: flat to 0.45 output_rate, at least
+    STAGE_ATTENUATION dB down from rate_in / factor - 0.55 output_rate (what would fold onto
+    0..0.55 output_rate)."""
+    fp = 0.45 * output_rate / rate_in
+    fs = (rate_in / factor - 0.55 * output_rate) / rate_in
+    a = STAGE_ATTENUATION
+    n = int(math.ceil((a - 8.0) / (2.285 * 2.0 * math.pi * (fs - fp)))) + 1
+    half = n // 2 + 1
+    t = np.arange(-half, half + 1, dtype=np.float64)
+    fc = 0.5 * (fp + fs)
+    beta = 0.1102 * (a - 8.7)
+    window = special.i0(beta * np.sqrt(1.0 - (t / half) ** 2)) / special.i0(beta)
+    h = 2.0 * fc * np.sinc(2.0 * fc * t) * window
+    return h / h.sum()
+
+
+def _cost(factors: tuple[int, ...], ratio: float, output_rate: float) -> float:
+    """Multiply-adds per output sample of a cascade, from the Kaiser length formula."""
+    cost, rate_in = 0.0, ratio * output_rate
+    for m in factors:
+        fp = 0.45 * output_rate / rate_in
+        fs = (rate_in / m - 0.55 * output_rate) / rate_in
+        taps = (STAGE_ATTENUATION - 8.0) / (2.285 * 2.0 * math.pi * (fs - fp))
+        rate_in /= m
+        cost += taps * rate_in / output_rate
+    final = rate_in / output_rate
+    return cost + 2.0 * math.ceil(HALF_WINDOW_OUTPUT_PERIODS * final)
+
+
+def plan(ratio: Fraction, output_rate: float) -> tuple[int, ...]:
+    """The integer factors (first stage first) of the cheapest cascade for ``ratio`` input
+    samples per output: up to three stages, each factor 2-16, leaving the fractional stage a
+    ratio of at least 2; () when the ratio is below 4 (one stage is cheapest)."""
+    r = float(ratio)
+    best, best_cost = (), _cost((), r, output_rate)
+    if r < 4.0:
+        return best
+
+    def search(prefix: tuple[int, ...], product: int) -> None:
+        nonlocal best, best_cost
+        for m in range(2, 17):
+            if product * m * 2 > r:
+                break
+            seq = prefix + (m,)
+            c = _cost(seq, r, output_rate)
+            if c < best_cost:
+                best, best_cost = seq, c
+            if len(seq) < 3:
+                search(seq, product * m)
+
+    search((), 1)
+    return best
+
+
+@njit(cache=True, fastmath=True)
+def _decimate(buf, buf_start, n_in, j0, factor, h, half, out):
+    """Outputs j0, j0 + 1, ... of the centred FIR h (2 half + 1 symmetric taps) at input
+    index j factor, while their window lies inside the input; returns the count."""
+    count = 0
+    j = j0
+    width = 2 * half + 1
+    while count < out.shape[0]:
+        c = j * factor
+        if c + half >= n_in:
+            break
+        lo = c - half - buf_start
+        acc = 0.0
+        if c - half >= 0:  # a plain dot product (vectorised; folding the symmetric taps
+            seg = buf[lo:lo + width]  # halves the multiplies but defeats SIMD)
+            for t in range(width):
+                acc += seg[t] * h[t]
+        else:  # the window starts before t = 0: the signal is zero there
+            for t in range(half - c, width):
+                acc += h[t] * buf[lo + t]
+        out[count] = acc
+        count += 1
+        j += 1
+    return count
+
+
+class _Decimator:
+    """An integer stage: output j is the filtered input at index j factor."""
+
+    def __init__(self, factor: int, taps: np.ndarray) -> None:
+        self.factor, self.h = factor, np.ascontiguousarray(taps)
+        self.half = (taps.size - 1) // 2
+        self.reset()
+
+    def reset(self) -> None:
+        self._in = _History()
+        self.n_out = 0
+
+    def available(self, n_in: int) -> int:
+        """Outputs that ``n_in`` inputs complete."""
+        last = n_in - 1 - self.half
+        return 0 if last < 0 else last // self.factor + 1
+
+    def process(self, x: np.ndarray) -> np.ndarray:
+        buf = self._in.append(x)
+        out = np.empty(max(self.available(self._in.n) - self.n_out, 0))
+        count = _decimate(buf, self._in.start, self._in.n, self.n_out, self.factor, self.h,
+                          self.half, out)
+        self.n_out += count
+        self._in.keep_from(self.n_out * self.factor - self.half)
+        return out[:count]
+
+
+class Resampler:
+    """One channel from ``input_rate`` to ``output_rate`` (Hz, exact rationals); the
+    multistage cascade by default, the single stage with ``multistage=False``."""
+
+    def __init__(self, input_rate: float | Fraction, output_rate: float | Fraction,
+                 multistage: bool = True) -> None:
         fin, fout = Fraction(str(input_rate)), Fraction(str(output_rate))
         if fout > fin:
             raise ParameterError("daq_rate", float(fout),
@@ -93,41 +284,63 @@ class Resampler:
         self.input_rate, self.output_rate = fin, fout
         self.down, self.up = ratio.numerator, ratio.denominator
         self.identity = ratio == 1
+        self.factors = plan(ratio, float(fout)) if multistage and not self.identity else ()
+        self._stages = []
+        rate = float(fin)
+        for m in self.factors:
+            self._stages.append(_Decimator(m, design_decimator(m, rate, float(fout))))
+            rate /= m
+        decimation = math.prod(self.factors)
+        self._final = None if self.identity else _Fractional(ratio / decimation)
         if self.identity:
             self.half, self.phases = 0, 1
-            self._table = np.ones((1, 1))
         else:
-            probe_half = math.ceil(HALF_WINDOW_OUTPUT_PERIODS * max(1.0, float(ratio)))
-            self.phases = int(min(self.up, max(1, MAX_TABLE // (2 * probe_half))))
-            self._table, self.half = design_phases(self.up, self.down, self.phases)
-        self._q, self._rem = divmod(self.down, self.up)
+            self.phases = self._final.phases
+            # in input samples: the fractional window (one more sample when its phases are
+            # rounded), then each integer stage's half-length at its input rate
+            self.half = (self._final.half + (0 if self._final.exact else 1)) * decimation
+            scale = 1
+            for stage in self._stages:
+                self.half += stage.half * scale
+                scale *= stage.factor
         self.reset()
 
     @property
     def exact(self) -> bool:
         """True when every output instant falls on a phase of the table (no rounding)."""
-        return self.phases == self.up
+        return self.identity or self._final.exact
+
+    @property
+    def taps_per_output(self) -> float:
+        """Multiply-adds per output sample (the integer stages' included)."""
+        if self.identity:
+            return 0.0
+        cost, rate = 0.0, float(self.input_rate)
+        for stage in self._stages:
+            rate /= stage.factor
+            cost += stage.h.size * rate / float(self.output_rate)
+        return cost + self._final.taps
 
     @property
     def lookahead(self) -> int:
-        """Input samples needed past an output instant before it can come out."""
+        """Input samples needed past an output instant before it comes out."""
         return self.half
 
     def reset(self) -> None:
-        self._store = np.zeros(0)  # input history; valid part is _store[:_fill]
-        self._fill = 0
-        self._buf_start = 0      # absolute input index of _store[0]
-        self._n_in = 0           # input samples received
-        self._pos_i, self._pos_r = 0, 0
+        for stage in self._stages:
+            stage.reset()
+        if self._final is not None:
+            self._final.reset()
+        self._n_in = 0
         self.n_out = 0
 
     def outputs_available(self, n_in: int) -> int:
-        """How many outputs exist in total once ``n_in`` inputs have arrived."""
+        """How many outputs exist in total once ``n_in`` inputs have arrived: output k is
+        out once floor(k down / up) + lookahead <= n_in - 1."""
         if n_in <= 0:
             return 0
         if self.identity:
             return n_in
-        # output k is out once floor(k down / up) + half <= n_in - 1 (phase rounding aside)
         last = n_in - 1 - self.half
         if last < 0:
             return 0
@@ -136,29 +349,12 @@ class Resampler:
     def process(self, x: np.ndarray) -> np.ndarray:
         """Feed the next input samples; return every output that became complete."""
         x = np.asarray(x, dtype=np.float64)
+        self._n_in += x.size
         if self.identity:
-            self._n_in += x.size
             self.n_out += x.size
             return x.copy()
-        if self._fill + x.size > self._store.size:
-            grown = np.empty(max(2 * self._store.size, self._fill + x.size))
-            grown[:self._fill] = self._store[:self._fill]
-            self._store = grown
-        self._store[self._fill:self._fill + x.size] = x
-        self._fill += x.size
-        buf = self._store[:self._fill]
-        n_in = self._n_in + x.size
-        expected = self.outputs_available(n_in) - self.n_out + 2
-        out = np.empty(max(expected, 0))
-        count, self._pos_i, self._pos_r = _resample(
-            buf, self._buf_start, n_in, self._pos_i, self._pos_r, self._q, self._rem,
-            self.up, self._table, self.phases, self.half, out)
-        self.n_out += count
-        self._n_in = n_in
-        # keep what the next window can still reach (moved down once it is half the store)
-        drop = max(self._pos_i - self.half, self._buf_start) - self._buf_start
-        if drop > self._fill // 2:
-            self._store[:self._fill - drop] = self._store[drop:self._fill]
-            self._fill -= drop
-            self._buf_start += drop
-        return out[:count]
+        for stage in self._stages:
+            x = stage.process(x)
+        out = self._final.process(x, self.outputs_available(self._n_in) - self.n_out)
+        self.n_out += out.size
+        return out

@@ -55,14 +55,29 @@ def solve_approach(cosv, offv, knv, n, fr, x_guess):
     for i in range(n):
         if cosv[i] < 0.0 and offv[i] < 0.0 and offv[i] / cosv[i] > x_hi:
             x_hi = offv[i] / cosv[i]
-    hi = x_hi
-    lo = 0.0
-    if _balance(lo, cosv, offv, knv, n, fr)[0] > 0.0:
-        lo = -x_hi
     x = x_hi
     if x_guess > 0.0 and x_guess < x_hi:
         if _balance(x_guess, cosv, offv, knv, n, fr)[0] >= 0.0:
             x = x_guess
+    preload = False
+    for i in range(n):
+        if offv[i] < 0.0:
+            preload = True
+    if not preload:  # convex: plain Newton from the right, decreasing to the root
+        for _ in range(200):
+            g, dg = _balance(x, cosv, offv, knv, n, fr)
+            step = g / dg
+            x_new = x - step
+            if not (step > 1e-14 * x):
+                if x_new > 0.0 and step > 0.0:
+                    x = x_new
+                break
+            x = x_new
+        return x
+    hi = x_hi
+    lo = 0.0
+    if _balance(lo, cosv, offv, knv, n, fr)[0] > 0.0:
+        lo = -x_hi
     for _ in range(200):
         g, dg = _balance(x, cosv, offv, knv, n, fr)
         if g > 0.0:
