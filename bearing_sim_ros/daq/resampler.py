@@ -53,7 +53,7 @@ def design_phases(up: int, down: int, phases: int) -> tuple[np.ndarray, int]:
     return np.ascontiguousarray(w), half
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=True, nogil=True)
 def _resample(buf, buf_start, n_in, pos_i, pos_r, q, rem, up, table, n_phase, half, out):
     """Write outputs while their window lies inside the input; return the count and the
     position (pos_i, pos_r) of the next output: input index pos_i + pos_r / up."""
@@ -217,7 +217,7 @@ def plan(ratio: Fraction, output_rate: float) -> tuple[int, ...]:
     return best
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=True, nogil=True)
 def _decimate(buf, buf_start, n_in, j0, factor, h, half, out):
     """Outputs j0, j0 + 1, ... of the centred FIR h (2 half + 1 symmetric taps) at input
     index j factor, while their window lies inside the input; returns the count."""

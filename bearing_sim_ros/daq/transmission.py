@@ -58,7 +58,7 @@ def _biquad(f0: float, zeta: float, rate: float, band: bool = False
     return b / a[0], a / a[0]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _cascade(x, direct, gains, b, a, state, out):
     """out = direct x + sum_k gains[k] biquad_k(x), each biquad in transposed direct form II
     with its state (2 values) carried in ``state[k]``."""

@@ -3,11 +3,15 @@
 The same :class:`~bearing_sim_ros.stream.sample_stream.SampleStream` as the node
 (time_mode 'fast', t = 0 at the start) cut into the same blocks, encoded to CDR directly
 and written with :class:`~bearing_sim_ros.bag.writer.BagWriter`, as fast as the machine
-allows.
+allows: the stream (physics and DAQ, compiled without the GIL) runs in a thread of its
+own while this one encodes, compresses (zstd releases the GIL too) and writes, a few chunks
+behind (``pipeline=False``: one after the other). The bag is the same byte for byte.
 """
 
 from __future__ import annotations
 
+import queue
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -63,9 +67,58 @@ class GenerationResult:
     impacts: int
 
 
+#: chunks the stream may run ahead of the writer
+PIPELINE_DEPTH = 4
+
+
+def _chunks(stream: SampleStream, duration: float, chunk_steps: int, pipeline: bool):
+    """(blocks, impacts, preview tables) of each chunk of the run, in order; with
+    ``pipeline`` computed by a producer thread up to PIPELINE_DEPTH chunks ahead."""
+    def produce():
+        for bs, im in stream.run(duration, chunk_steps):
+            yield bs, im, stream.last_preview if stream.preview is not None else None
+
+    if not pipeline:
+        yield from produce()
+        return
+    q: queue.Queue = queue.Queue(maxsize=PIPELINE_DEPTH)
+    stop = threading.Event()
+    done = object()
+
+    def worker():
+        try:
+            for item in produce():
+                while not stop.is_set():
+                    try:
+                        q.put(item, timeout=0.1)
+                        break
+                    except queue.Full:
+                        continue
+                if stop.is_set():
+                    return
+            q.put(done)
+        except BaseException as e:  # handed to the consumer, raised there
+            q.put(e)
+
+    thread = threading.Thread(target=worker, name="bearing-sim-stream", daemon=True)
+    thread.start()
+    try:
+        while True:
+            item = q.get()
+            if item is done:
+                break
+            if isinstance(item, BaseException):
+                raise item
+            yield item
+    finally:
+        stop.set()
+        thread.join()
+
+
 def generate(out: Path, scenario: Scenario, duration: float, *,
              options: BagOptions | None = None,
-             progress: Callable[[float], None] | None = None) -> GenerationResult:
+             progress: Callable[[float], None] | None = None,
+             pipeline: bool = True) -> GenerationResult:
     """Write ``duration`` seconds of the scenario's stream into a new bag at ``out``."""
     model, daq, node = scenario.model, scenario.daq, scenario.node
     stream = SampleStream(model, daq, max_block_samples=node.max_block_samples, origin_ns=0,
@@ -85,7 +138,8 @@ def generate(out: Path, scenario: Scenario, duration: float, *,
         text = stream.info(frame_id, {"scenario": node.scenario, "time_mode": "fast"})
         writer.write(INFO, cdr.encode_string(text), 0, 0)
         target = int(round(duration / model.dt)) + stream.lookahead_steps
-        for bs, im in stream.run(duration, chunk_steps):
+        done = 0
+        for bs, im, pv in _chunks(stream, duration, chunk_steps, pipeline):
             for b in bs:
                 writer.write(ACCEL, encode_table(b, frame_id), b.stamp_ns, b.stamp_ns, blocks)
                 samples += len(b.rows)
@@ -93,13 +147,13 @@ def generate(out: Path, scenario: Scenario, duration: float, *,
             for i in im:
                 writer.write(IMPACTS, encode_table(i, frame_id), i.stamp_ns, i.stamp_ns, impacts)
                 impacts += 1
-            if stream.preview is not None:
-                pv = stream.last_preview
+            if pv is not None:
                 for topic, tables in zip(PREVIEW_TOPICS, (pv.accel, pv.peak, pv.impacts)):
                     for t in tables:
                         writer.write(topic, encode_vector3(t, frame_id), t.stamp_ns, t.stamp_ns)
+            done = min(target, done + chunk_steps)
             if progress:
-                progress(min(1.0, stream.sim.step_index / target))
+                progress(done / target)
     finally:
         writer.close()
     return GenerationResult(out, duration, time.perf_counter() - t0, samples, blocks, impacts)

@@ -253,3 +253,38 @@ def test_type_hashes_and_stream_info_in_every_split_file(tmp_path):
             infos = [m for _, c, m in r.iter_messages(topics=[INFO])]
         assert len(infos) == 1 and json.loads(cdr.decode_string(infos[0].data))[
             "sample_rate_hz"] == 51200.0
+
+
+def test_pipelined_generation_writes_the_same_bag(tmp_path):
+    """The stream's thread (issue "Speed where users wait") changes nothing: the MCAP file
+    is the same byte for byte as the one written one chunk after the other, with the preview
+    topics and impacts on."""
+    sc = scenario(daq_rate=51200.0)
+    sc = Scenario(sc.model, sc.daq, NodeSettings(preview_rate=50.0))
+    files = []
+    for pipeline in (True, False):
+        out = tmp_path / f"p{int(pipeline)}" / "bag"  # the name is inside the file
+        generate(out, sc, 0.3, pipeline=pipeline)
+        files.append(sorted(out.glob("*.mcap")))
+    assert len(files[0]) == len(files[1]) == 1
+    assert files[0][0].read_bytes() == files[1][0].read_bytes()
+
+
+def test_an_error_in_the_stream_thread_reaches_the_caller_and_keeps_the_bag(tmp_path,
+                                                                           monkeypatch):
+    calls = {"n": 0}
+    real = SampleStream.step
+
+    def failing(self, n):
+        calls["n"] += 1
+        if calls["n"] == 20:
+            raise RuntimeError("stream failed")
+        return real(self, n)
+
+    monkeypatch.setattr(SampleStream, "step", failing)
+    out = tmp_path / "broken"
+    with pytest.raises(RuntimeError, match="stream failed"):
+        generate(out, scenario(daq_rate=12e3), 2.0)
+    monkeypatch.undo()
+    meta = reindex(out, log=lambda *_: None)["rosbag2_bagfile_information"]
+    assert meta["message_count"] >= 19  # the chunks before the failure are in the bag

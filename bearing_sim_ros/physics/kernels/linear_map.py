@@ -42,7 +42,7 @@ def _unit_shaft_force(dyn, u):
     return (dyn.inv_ms, u[1], u[2], u[3], u[4], 0.0, u[6], u[7], u[8], u[9])
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def build_map(dyn, tab, w_dt, dt):
     """Fill ``tab.maps`` (n_map + 1, MAP_COLUMNS): for a step starting at cage phase
     j phi_s / n_map, the RK4 step as a linear map y_next = M y + g (M, g are the RK4 step
@@ -78,7 +78,7 @@ def build_map(dyn, tab, w_dt, dt):
         out[j, 23] = c1[3]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def block_angles(ph, n_first, nb, angs):
     """cage_angle(ph, n) for n = n_first .. n_first + nb - 1 into angs, the same operations,
     with the slip clock's knot followed step by step instead of divided for."""
@@ -117,7 +117,7 @@ def _rotations(ws_dt):
     return r
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def block_forces(ph, dyn, n_first, nb, rot, fb):
     """The shaft force at the start and the middle of steps n_first .. into fb[:, 0:2]: the
     shaft angle exact at every absolute multiple of ANCHOR steps, rotated by k omega_s dt in
@@ -234,7 +234,7 @@ def stage_coefficients(psi, t, tab, win, w0):
     return c0, c1, c2, nlz, w0
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
     """The fast path: runs of steps outside the events ``ev`` (Events: impact pulses and
     the windows of moving defects, merged into ``ev.busy``) go through :func:`map_run`; a

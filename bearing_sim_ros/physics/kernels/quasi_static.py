@@ -186,7 +186,7 @@ def window_table_coefficients(t, win, w):
     return row_at(tab, g, (t - win.t0[w]) / (win.t1[w] - win.t0[w]) * g, 0)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def fill_window_tables(win, first, ph, k, dyn):
     """Fill the tables of windows first.. (kernels/types.Windows.table): Eq. 22 solved
     with the sinks of every window active at each grid time, at the cage angle of that time
@@ -269,7 +269,7 @@ def coefficients(psi, k, dyn, x_guess, cosv, offv, knv):
     return c0, c1, c2, np.int64(nlz), x
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def build_table(k, dyn, n_grid, table):
     """The formulation's coefficients c0, c1, c2 and N_LZ in the rows of ``table``
     (n_grid + 1, 4) on a uniform grid of cage phases over one ball spacing [0, phi_s]: at

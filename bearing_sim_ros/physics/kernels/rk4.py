@@ -72,7 +72,7 @@ def step_linear(xs, vs, xh, vh, r1, rm, re, dt):
             vh + sixth * (a1h + 2.0 * a2h + 2.0 * a3h + a4h))
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, ev, out, direct):
     """Advance ``state`` = [x_s, v_s, x_h, v_h, x_q guess] by n_steps explicit RK4 steps.
 

@@ -1,0 +1,96 @@
+"""Offline generation against the physics alone, in one run (issue "Speed where users wait",
+item 2; docs/benchmarks.md).
+
+    .venv/bin/python benchmarks/bench_record.py [--seconds 5] [--rounds 3]
+                                                [--rates 51200,2000000]
+
+For each DAQ rate, alternating rounds of: the physics alone (Simulator.step in the node's
+20 ms chunks, the default scenario), ``bearing-sim record``'s generator with its pipeline
+(the stream in its own thread) and without it. Prints the best of the rounds in x real
+time and the ratio of record to physics, then where a sequential record spends its time
+(cProfile, cumulative: physics, DAQ, block tables, CDR, bag writing with compression).
+Run it on an otherwise idle machine: the pipeline needs the second core.
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import platform
+import pstats
+import tempfile
+import time
+from pathlib import Path
+
+from bearing_sim_ros.config.scenario import scenario_from_flat
+from bearing_sim_ros.offline.record import generate
+from bearing_sim_ros.physics.simulator import Simulator
+
+#: (label, file suffix, function) of the profile's rows
+PARTS = (("physics (Simulator.step)", "physics/simulator.py", "step"),
+         ("DAQ (VirtualDaq.process)", "daq/virtual_daq.py", "process"),
+         ("block tables (SampleStream.step less the two)", "stream/sample_stream.py", "step"),
+         ("CDR (encode_table)", "offline/record.py", "encode_table"),
+         ("bag write (BagWriter.write)", "bag/writer.py", "write"),
+         ("  of it zstd", "zstandard/__init__.py", "compress"))
+
+
+def physics(scenario, seconds: float) -> float:
+    sim = Simulator(scenario.model)
+    steps = int(round(scenario.node.chunk_period / scenario.model.dt))
+    t0 = time.perf_counter()
+    for _ in range(int(round(seconds / scenario.node.chunk_period))):
+        sim.step(steps)
+    return seconds / (time.perf_counter() - t0)
+
+
+def record(scenario, seconds: float, pipeline: bool) -> float:
+    with tempfile.TemporaryDirectory() as d:
+        r = generate(Path(d) / "bag", scenario, seconds, pipeline=pipeline)
+    return seconds / r.elapsed
+
+
+def profile(scenario, seconds: float) -> None:
+    with tempfile.TemporaryDirectory() as d:
+        pr = cProfile.Profile()
+        t0 = time.perf_counter()
+        pr.enable()
+        generate(Path(d) / "bag", scenario, seconds, pipeline=False)
+        pr.disable()
+        total = time.perf_counter() - t0
+    stats = pstats.Stats(pr).stats
+    cum = {}
+    for label, suffix, fn in PARTS:
+        cum[label] = sum(v[3] for (f, _, name), v in stats.items()
+                         if f.endswith(suffix) and name == fn)
+    cum[PARTS[2][0]] -= cum[PARTS[0][0]] + cum[PARTS[1][0]]
+    print(f"  profile of a sequential record of {seconds:g} s (cProfile, {total:.3f} s in all):")
+    for label, _, _ in PARTS:
+        print(f"    {label:46s} {cum[label]:7.3f} s  {100 * cum[label] / total:5.1f} %")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--seconds", type=float, default=5.0)
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--rates", default="51200,2000000")
+    a = ap.parse_args()
+    print(f"# bench_record  {time.strftime('%Y-%m-%d %H:%M')}  {platform.processor() or ''} "
+          f"{platform.machine()}, {a.seconds:g} s per run, best of {a.rounds}")
+    for rate in (float(r) for r in a.rates.split(",")):
+        sc = scenario_from_flat({"daq_rate": rate})
+        record(sc, 0.1, True)  # compile and warm
+        best = {"physics": 0.0, "record": 0.0, "record, no pipeline": 0.0}
+        for _ in range(a.rounds):
+            best["physics"] = max(best["physics"], physics(sc, a.seconds))
+            best["record"] = max(best["record"], record(sc, a.seconds, True))
+            best["record, no pipeline"] = max(best["record, no pipeline"],
+                                              record(sc, a.seconds, False))
+        print(f"{rate:g} Hz: " + ", ".join(f"{k} {v:.1f}x" for k, v in best.items())
+              + f"; record / physics {best['record'] / best['physics']:.2f}, without the "
+              f"pipeline {best['record, no pipeline'] / best['physics']:.2f}", flush=True)
+        profile(sc, a.seconds)
+
+
+if __name__ == "__main__":
+    main()
