@@ -20,7 +20,7 @@ def mean_coefficients(d: DerivedConstants, grid: int = 4096) -> tuple[float, flo
     """The formulation's ball stiffness c1 (N/m) and squeeze damping c2 (N s/m) averaged
     over one ball spacing."""
     table = np.empty((grid + 1, 4))
-    build_table(d.bearing, d.dynamics, grid, table)
+    build_table(d.bearing, d.dynamics, grid, table, 0, grid + 1)
     return float(np.mean(table[:-1, 1])), float(np.mean(table[:-1, 2]))
 
 

@@ -23,8 +23,9 @@ from .derived import DerivedConstants, derive
 from .evolution import Evolution
 from .faults.base import merge
 from .formulations import DIRECT, EXPLICIT, LINEAR_MAP, MODULES
+from .kernels.blocks import fill_rows
 from .kernels.linear_map import MAP_COLUMNS, build_map, integrate_map
-from .kernels.quasi_static import build_table, coefficients, fill_window_tables
+from .kernels.quasi_static import TABLE_BLOCK, build_table, coefficients, fill_window_tables
 from .kernels.rk4 import integrate_explicit
 from .kernels.types import Events, Outputs, Pulses, Tables, Windows
 from .output import Chunk, ImpactEvents
@@ -192,12 +193,12 @@ class Simulator:
             self._tables.move_to_end(key)
             return self._tables[key]
         table = np.empty((n_grid + 1, 4))
-        build_table(k, d.dynamics, n_grid, table)
+        fill_rows(build_table, n_grid + 1, TABLE_BLOCK, k, d.dynamics, n_grid, table)
         if self._method == LINEAR_MAP:
             n_map = int(min(MAX_GRID, max(MIN_GRID // 2, math.ceil(period / self._dt))))
             tab = Tables(k.spacing, table, n_grid, np.empty((n_map + 1, MAP_COLUMNS)), n_map,
                          np.zeros((n_map + 1, 4)) if forced else _UNFORCED)
-            build_map(d.dynamics, tab, w_dt, self._dt)
+            fill_rows(build_map, n_map + 1, TABLE_BLOCK, d.dynamics, tab, w_dt, self._dt)
         else:  # the explicit loop reads the phase table only
             tab = _NO_TABLES._replace(table=table, n_grid=n_grid, spacing=k.spacing)
         self._tables[key] = tab

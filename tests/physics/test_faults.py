@@ -436,3 +436,25 @@ def test_cross_axis_transmission_of_impacts_across_the_load_line():
         want = np.sign(c) * np.sqrt(c * c + kappa * kappa * s * s)
         assert np.allclose(pulses.peak / events.force, want, rtol=0, atol=1e-12)
         assert np.any(np.abs(c) < 0.3)
+
+
+def test_tables_filled_in_parallel_equal_one_run():
+    """The phase table and the step maps filled in parallel row ranges (kernels/blocks.py)
+    equal the same builders run over all rows in one call, bit for bit: every block's
+    Newton run restarts at its first row wherever the ranges are cut."""
+    from bearing_sim_ros.physics.kernels.blocks import fill_rows
+    from bearing_sim_ros.physics.kernels.linear_map import build_map
+    from bearing_sim_ros.physics.kernels.quasi_static import TABLE_BLOCK, build_table
+
+    sim = Simulator(HEALTHY.with_updates({"defect.enabled": True}))
+    d, tab = sim.derived, sim._table
+    n_grid = tab.n_grid
+    one = np.empty((n_grid + 1, 4))
+    build_table(d.bearing, d.dynamics, n_grid, one, 0, n_grid + 1)
+    assert np.array_equal(one, tab.table)
+    split = np.empty_like(one)
+    fill_rows(build_table, n_grid + 1, TABLE_BLOCK, d.bearing, d.dynamics, n_grid, split)
+    assert np.array_equal(split, one)
+    maps = tab._replace(maps=np.empty_like(tab.maps))
+    build_map(d.dynamics, maps, d.kin.cage_speed * HEALTHY.dt, HEALTHY.dt, 0, tab.n_map + 1)
+    assert np.array_equal(maps.maps, tab.maps)

@@ -43,14 +43,14 @@ def _unit_shaft_force(dyn, u):
 
 
 @njit(cache=True, nogil=True)
-def build_map(dyn, tab, w_dt, dt):
-    """Fill ``tab.maps`` (n_map + 1, MAP_COLUMNS): for a step starting at cage phase
-    j phi_s / n_map, the RK4 step as a linear map y_next = M y + g (M, g are the RK4 step
-    applied to the unit vectors and to zero), and c0, c1, c2, N_LZ at the step start; with a
-    shaft force, ``tab.forced`` the step's response to a unit force on the shaft held over
-    the step. Without impact force: steps with a pulse are integrated explicitly."""
+def build_map(dyn, tab, w_dt, dt, j0, j1):
+    """Fill rows j0 .. j1 - 1 of ``tab.maps`` (n_map + 1, MAP_COLUMNS): for a step starting
+    at cage phase j phi_s / n_map, the RK4 step as a linear map y_next = M y + g (M, g are
+    the RK4 step applied to the unit vectors and to zero), and c0, c1, c2, N_LZ at the step
+    start; with a shaft force, ``tab.forced`` the step's response to a unit force on the
+    shaft held over the step. Without impact force: steps with a pulse are integrated explicitly."""
     out, n_map = tab.maps, tab.n_map
-    for j in range(n_map + 1):
+    for j in range(j0, j1):  # rows j0 .. j1 - 1, each its own
         psi = j * tab.spacing / n_map
         c1 = table_coefficients(psi, tab)
         cm = table_coefficients(psi + 0.5 * w_dt, tab)

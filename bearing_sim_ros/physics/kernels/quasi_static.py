@@ -269,18 +269,27 @@ def coefficients(psi, k, dyn, x_guess, cosv, offv, knv):
     return c0, c1, c2, np.int64(nlz), x
 
 
+#: grid points of the phase table solved in one warm-started run (the runs may go in
+#: parallel threads; a constant, so the table is the same whatever the number of threads)
+TABLE_BLOCK = 2048
+
+
 @njit(cache=True, nogil=True)
-def build_table(k, dyn, n_grid, table):
-    """The formulation's coefficients c0, c1, c2 and N_LZ in the rows of ``table``
-    (n_grid + 1, 4) on a uniform grid of cage phases over one ball spacing [0, phi_s]: at
-    steady conditions (and with stationary faults) the solution repeats with phi_s."""
+def build_table(k, dyn, n_grid, table, j0, j1):
+    """Rows j0 .. j1 - 1 of the phase table (n_grid + 1, 4): the formulation's coefficients
+    c0, c1, c2 and N_LZ on a uniform grid of cage phases over one ball spacing [0, phi_s]
+    (at steady conditions, and with stationary faults, the solution repeats with phi_s).
+    Blocks of TABLE_BLOCK rows from j0 (a multiple of it) each warm-start Newton from their
+    previous point, the first from the bound."""
     n = k.n_balls
     cosv = np.empty(n)
     offv = np.empty(n)
     knv = np.empty(n)
     h = k.spacing / n_grid
     x = -1.0
-    for j in range(n_grid + 1):
+    for j in range(j0, j1):
+        if j % TABLE_BLOCK == 0:
+            x = -1.0
         c0, c1, c2, nlz, x = coefficients(j * h, k, dyn, x, cosv, offv, knv)
         table[j, 0] = c0
         table[j, 1] = c1
