@@ -113,6 +113,7 @@ class BearingSimNode(Node):
         self.create_service(SetBool, c.PAUSE_SERVICE, self._on_pause)
         self.create_service(Trigger, c.RESET_SERVICE, self._on_reset)
         self.add_on_set_parameters_callback(self._on_parameters)
+        self.add_post_set_parameters_callback(self._after_parameters)
 
         self._publish_info()
         period = 0.001 if self._fast else np_.chunk_period
@@ -144,7 +145,10 @@ class BearingSimNode(Node):
         self._pub_info.publish(String(data=self.stream.info(self.node_params.frame_id, extra)))
 
     # -- the loop -------------------------------------------------------------
-    def _tick(self) -> None:
+    def _tick(self, apply: bool = True) -> None:
+        """Simulate and publish up to now; ``apply``: changes waiting are applied at the
+        start of each chunk (False: the parameters in force run on, to apply a change at
+        the step of now)."""
         if self._paused:
             return
         t0 = time.perf_counter()
@@ -166,7 +170,7 @@ class BearingSimNode(Node):
             self._stats["overruns"] += 1
         while todo > 0:
             n = min(todo, self._chunk_steps)
-            self._run_chunk(n)
+            self._run_chunk(n, apply)
             todo -= n
         busy = time.perf_counter() - t0
         self._stats["busy"] += busy
@@ -181,8 +185,9 @@ class BearingSimNode(Node):
                     self.get_logger().warn(
                         f"behind the clock by {lag * 1e3:.1f} ms; catching up, no sample dropped")
 
-    def _run_chunk(self, n: int) -> None:
-        self._apply_pending()
+    def _run_chunk(self, n: int, apply: bool = True) -> None:
+        if apply:
+            self._apply_pending()
         before = self.stream.sim.nonfinite_steps
         blocks, impacts = self.stream.step(n)
         if self.stream.sim.nonfinite_steps != before:
@@ -229,6 +234,18 @@ class BearingSimNode(Node):
             return SetParametersResult(successful=False, reason=str(e))
         self._pending = merged
         return SetParametersResult(successful=True)
+
+    def _after_parameters(self, changes: list[Parameter]) -> None:
+        """A change is in (a ``*_cmd`` topic or SetParameters): in real time the stream is
+        first brought up to now with the parameters in force, then the change is applied
+        there, so it takes effect at the sample of now (plus the DAQ's look-ahead) instead
+        of at the next chunk; stream_info says so at once. Paused, it waits for the
+        resume."""
+        if self._paused or not self._pending:
+            return
+        if not self._fast and self._clock_started:
+            self._tick(apply=False)
+        self._apply_pending()
 
     def _apply_pending(self) -> None:
         if not self._pending:
