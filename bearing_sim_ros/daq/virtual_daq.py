@@ -81,7 +81,17 @@ class VirtualDaq:
         h = self._housing.process(self._path.apply(housing_accel, shaft_angle))
         s = self._shaft.process(shaft_accel)
         n = h.shape[0]
-        # N_LZ at the step nearest to each sample instant
+        nlz = self._nlz_at_samples(k0, n, n_lz)
+        h, clipped = self._sensor_h.apply(h)
+        s, _ = self._sensor_s.apply(s)
+        self.n_out += n
+        return DaqBlock(k0, self.rate, h, s, nlz, clipped)
+
+    def _nlz_at_samples(self, k0: int, n: int, n_lz: np.ndarray) -> np.ndarray:
+        """N_LZ at the step nearest to each of samples k0 .. k0 + n - 1 (every step is a
+        sample at 1/dt)."""
+        if self._housing.identity:
+            return np.asarray(n_lz, dtype=np.int8)
         buf = np.concatenate([self._nlz_buf, np.asarray(n_lz, dtype=np.int8)])
         idx = np.floor((k0 + np.arange(n)) * (self._housing.down / self._housing.up) + 0.5)
         idx = idx.astype(np.int64) - self._nlz_start
@@ -90,7 +100,4 @@ class VirtualDaq:
         keep = max(0, min(keep, buf.size))
         self._nlz_buf = buf[keep:].copy()
         self._nlz_start += keep
-        h, clipped = self._sensor_h.apply(h)
-        s, _ = self._sensor_s.apply(s)
-        self.n_out += n
-        return DaqBlock(k0, self.rate, h, s, nlz, clipped)
+        return nlz

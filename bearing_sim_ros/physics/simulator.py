@@ -293,6 +293,10 @@ class Simulator:
         """No non-finite sample leaves the simulator: should the integration ever diverge,
         the bad steps read 0 (rest), the state restarts at equilibrium at the current cage
         angle and the count is returned (reported by the node on /diagnostics)."""
+        # one pass each: a sum of finite accelerations (|a| << 1e300) is finite
+        if math.isfinite(float(np.sum(out.a_s)) + float(np.sum(out.a_h))) and (
+                np.isfinite(self._state[:4]).all()):
+            return 0
         ok = np.isfinite(out.a_s) & np.isfinite(out.a_h)
         if ok.all() and np.isfinite(self._state[:4]).all():
             return 0
