@@ -1,0 +1,262 @@
+"""One virtual bearing's stream on a node: its publishers and command topics, its pacing to
+the node's clock, its pending parameter changes, its statistics and diagnostics. The
+``bearing_sim`` node has one (its topics ``~/accel`` ...), the fleet node one per bearing
+(``/<name>/bearing_sim/accel`` ...): the same contract either way (stream/contract.py).
+"""
+
+from __future__ import annotations
+
+import time
+from fractions import Fraction
+from typing import Any, Callable
+
+from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Vector3Stamped
+from rclpy.node import Node
+from rclpy.qos import (
+    DurabilityPolicy,
+    HistoryPolicy,
+    QoSProfile,
+    ReliabilityPolicy,
+    qos_profile_sensor_data,
+)
+from rclpy.qos_overriding_options import QoSOverridingOptions
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import PointCloud2
+from std_msgs.msg import Float64, String
+
+from ..config.scenario import Scenario
+from ..errors import BearingSimError
+from ..stream import contract
+from ..stream.sample_stream import SampleStream
+from ..stream.tables import history_depth
+from . import messages
+
+
+class StreamChannel:
+    """``fqn`` None: the node's own topics (relative names); else the fully qualified name a
+    bearing_sim node of that name would have (``/pump/bearing_sim``). ``on_command(name,
+    value)`` receives the ``*_cmd`` topics (default: :meth:`change` at once)."""
+
+    def __init__(self, node: Node, scenario: Scenario, fqn: str | None = None, *,
+                 clock: bool = False,
+                 on_command: Callable[[str, float], None] | None = None) -> None:
+        self.node, self.fqn = node, fqn
+        self.model_params, self.daq_params, self.node_params = (
+            scenario.model, scenario.daq, scenario.node)
+        np_ = self.node_params
+        self.fast = np_.time_mode == "fast"
+        self.stream = SampleStream(self.model_params, self.daq_params,
+                                   max_block_samples=np_.max_block_samples,
+                                   origin_ns=0 if self.fast else self._now_ns(),
+                                   preview_rate=np_.preview_rate)
+        self.rate: Fraction = self.stream.rate
+        # on an external /clock (use_sim_time) the time is 0 until the first message: the
+        # stream starts at the first time the clock gives
+        self.clock_started = self.fast or self._now_ns() > 0
+        self.chunk_steps = max(1, int(round(np_.chunk_period / self.model_params.dt)))
+        self.pending: dict[str, Any] = {}
+        self.stats = {"samples": 0, "blocks": 0, "impacts": 0, "overruns": 0,
+                      "max_lag": 0.0, "lag": 0.0, "busy": 0.0, "simulated": 0.0}
+
+        depth = np_.qos_depth or history_depth(self.rate, np_.chunk_period,
+                                               np_.max_block_samples)
+        qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
+                         reliability=ReliabilityPolicy.RELIABLE if np_.reliable
+                         else qos_profile_sensor_data.reliability,
+                         durability=DurabilityPolicy.VOLATILE)
+        latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                             reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        c = contract
+        # rclpy's QoS overriding: -p qos_overrides./bearing_sim/accel.publisher.depth:=500 ...
+        overridable = QoSOverridingOptions.with_default_policies()
+        self._pub_accel = node.create_publisher(PointCloud2, self.topic(c.ACCEL), qos,
+                                                qos_overriding_options=overridable)
+        self._pub_impacts = node.create_publisher(
+            PointCloud2, self.topic(c.IMPACTS),
+            QoSProfile(depth=c.IMPACTS.qos.depth, reliability=qos.reliability),
+            qos_overriding_options=overridable)
+        self._pub_info = node.create_publisher(String, self.topic(c.STREAM_INFO), latched)
+        self._pub_preview = [node.create_publisher(Vector3Stamped, self.topic(spec),
+                                                   spec.qos.depth)
+                             for spec in c.PREVIEW] if np_.preview_rate > 0 else []
+        self._pub_clock = (node.create_publisher(Clock, c.CLOCK_TOPIC.relative,
+                                                 c.CLOCK_TOPIC.qos.depth)
+                           if clock and self.fast else None)
+        command = on_command or (lambda name, value: self.change({name: float(value)}))
+        node.create_subscription(Float64, self.topic(c.SPEED_CMD),
+                                 lambda m: command("speed_rpm", m.data), c.SPEED_CMD.qos.depth)
+        node.create_subscription(Float64, self.topic(c.LOAD_CMD),
+                                 lambda m: command("radial_load", m.data),
+                                 c.LOAD_CMD.qos.depth)
+
+    def topic(self, spec: contract.TopicSpec) -> str:
+        return spec.relative if self.fqn is None else spec.absolute(self.fqn)
+
+    @property
+    def label(self) -> str:
+        return "~" if self.fqn is None else self.fqn
+
+    def _now_ns(self) -> int:
+        return self.node.get_clock().now().nanoseconds
+
+    # -- segments and stream_info ---------------------------------------------
+    def start_segment(self, reset: bool = False) -> None:
+        """New stamp origin: the next DAQ sample is stamped now (its simulated time in fast
+        mode)."""
+        origin = int(round(self.stream.sim.time * 1e9)) if self.fast else self._now_ns()
+        if reset:
+            self.stream.reset(0 if self.fast else origin)
+        else:
+            self.stream.start_segment(origin)
+        self.publish_info()
+
+    def publish_info(self) -> None:
+        extra = {"scenario": self.node_params.scenario, "time_mode": self.node_params.time_mode}
+        self._pub_info.publish(String(data=self.stream.info(self.node_params.frame_id, extra)))
+
+    # -- the loop -------------------------------------------------------------
+    def catch_up(self, apply: bool = True) -> None:
+        """Simulate and publish up to now; ``apply``: changes waiting are applied at the
+        start of each chunk (False: the parameters in force run on, to apply a change at
+        the step of now)."""
+        t0 = time.perf_counter()
+        st = self.stream
+        if not self.clock_started:
+            now = self._now_ns()
+            if now <= 0:
+                return
+            st.origin_ns = now  # nothing published yet: the first segment starts here
+            self.clock_started = True
+            self.publish_info()
+        if self.fast:
+            due = st.sim.step_index + self.chunk_steps
+        else:
+            elapsed = (self._now_ns() - st.origin_ns) * 1e-9
+            due = st.seg_step0 + int(elapsed / self.model_params.dt) + st.lookahead_steps
+        todo = due - st.sim.step_index
+        if todo > 2 * self.chunk_steps:
+            self.stats["overruns"] += 1
+        while todo > 0:
+            n = min(todo, self.chunk_steps)
+            self.run_chunk(n, apply)
+            todo -= n
+        self.stats["busy"] += time.perf_counter() - t0
+        if not self.fast:
+            published = st.published_time()
+            now_sim = st.seg_t_sim + (self._now_ns() - st.origin_ns) * 1e-9
+            lag = max(0.0, now_sim - published)
+            self.stats["lag"] = lag
+            if lag > self.stats["max_lag"]:
+                self.stats["max_lag"] = lag
+                if lag > 2 * self.node_params.chunk_period:
+                    self.node.get_logger().warn(
+                        f"{self.label}: behind the clock by {lag * 1e3:.1f} ms; catching up, "
+                        "no sample dropped")
+
+    def run_chunk(self, n: int, apply: bool = True) -> None:
+        if apply:
+            self.apply_pending()
+        before = self.stream.sim.nonfinite_steps
+        blocks, impacts = self.stream.step(n)
+        if self.stream.sim.nonfinite_steps != before:
+            self.node.get_logger().error(
+                f"{self.label}: the integration was not finite in "
+                f"{self.stream.sim.nonfinite_steps - before} steps: they read 0 and the model "
+                "restarted at equilibrium (no non-finite sample was published)")
+        self.stats["simulated"] += n * self.model_params.dt
+        frame = self.node_params.frame_id
+        for b in blocks:
+            self._pub_accel.publish(messages.table_message(b.stamp_ns, frame, b.rows))
+            self.stats["samples"] += len(b.rows)
+        self.stats["blocks"] += len(blocks)
+        for i in impacts:
+            self._pub_impacts.publish(messages.table_message(i.stamp_ns, frame, i.rows))
+        self.stats["impacts"] += len(impacts)
+        if self._pub_preview:
+            pv = self.stream.last_preview
+            for pub, tables in zip(self._pub_preview, (pv.accel, pv.peak, pv.impacts)):
+                for t in tables:
+                    pub.publish(messages.vector3_message(t.stamp_ns, frame, t.rows[0]))
+        if self._pub_clock is not None and blocks:
+            end_ns = self.stream.stamp_ns(self.stream.virtual_daq.n_out)
+            self._pub_clock.publish(Clock(clock=messages.ns_to_time(end_ns)))
+
+    # -- parameter changes ----------------------------------------------------
+    def propose(self, updates: dict[str, Any]) -> str | None:
+        """Validate ``updates`` with the changes already waiting: None and queued, or the
+        reason they are refused (nothing changes)."""
+        try:
+            merged = {**self.pending, **updates}
+            self.model_params.with_updates(merged)  # validate the whole change
+        except BearingSimError as e:
+            return str(e)
+        self.pending = merged
+        return None
+
+    def bring_in(self) -> None:
+        """Apply the waiting changes at the step of now: in real time the stream is first
+        brought up to now with the parameters in force, so a change takes effect at the
+        sample of its arrival (plus the DAQ's look-ahead) and stream_info says so at once."""
+        if not self.pending:
+            return
+        if not self.fast and self.clock_started:
+            self.catch_up(apply=False)
+        self.apply_pending()
+
+    def change(self, updates: dict[str, Any]) -> bool:
+        """Validate and bring in ``updates`` (a fleet member's command); a refused one is
+        logged and changes nothing."""
+        reason = self.propose(updates)
+        if reason is not None:
+            self.node.get_logger().warn(f"{self.label}: rejected {updates}: {reason}")
+            return False
+        self.bring_in()
+        return True
+
+    def apply_pending(self) -> None:
+        if not self.pending:
+            return
+        updates, self.pending = self.pending, {}
+        self.model_params = self.model_params.with_updates(updates)
+        self.stream.update(self.model_params)
+        self.node.get_logger().info(
+            f"{self.label}: applied " + ", ".join(f"{k}={v}" for k, v in updates.items()))
+        self.publish_info()
+
+    # -- diagnostics ----------------------------------------------------------
+    def status(self, name: str, paused: bool = False) -> DiagnosticStatus:
+        s = self.stats
+        rtf = s["simulated"] / s["busy"] if s["busy"] > 0 else 0.0
+        level = DiagnosticStatus.OK
+        message = "running" if not paused else "paused"
+        if s["lag"] > 1.0:
+            level, message = DiagnosticStatus.ERROR, f"{s['lag']:.2f} s behind the clock"
+        elif s["lag"] > 2 * self.node_params.chunk_period:
+            level, message = DiagnosticStatus.WARN, f"{s['lag'] * 1e3:.0f} ms behind the clock"
+        nonfinite = self.stream.sim.nonfinite_steps
+        now = self.stream.sim.current_params
+        if nonfinite and level < DiagnosticStatus.ERROR:
+            level = DiagnosticStatus.ERROR
+            message = (f"the integration was not finite in {nonfinite} steps (replaced by 0, "
+                       "model restarted at equilibrium)")
+        values = {"nonfinite_steps": str(nonfinite), "real_time_factor": f"{rtf:.2f}",
+                  "lag_s": f"{s['lag']:.6f}",
+                  "max_lag_s": f"{s['max_lag']:.6f}", "overruns": str(s["overruns"]),
+                  "samples_published": str(s["samples"]), "blocks_published": str(s["blocks"]),
+                  "impacts_published": str(s["impacts"]), "daq_rate_hz": f"{float(self.rate):g}",
+                  "simulated_s": f"{self.stream.sim.time:.6f}",
+                  "speed_rpm": f"{self.model_params.speed_rpm:g}",
+                  "radial_load_n": f"{self.model_params.radial_load:g}",
+                  # in force now (a ramp's present value, a growing defect's present size)
+                  "speed_rpm_in_force": f"{now.speed_rpm:g}",
+                  "radial_load_n_in_force": f"{now.radial_load:g}",
+                  "defect_length_m_in_force": f"{now.defect.length:g}",
+                  "scenario": self.node_params.scenario}
+        return DiagnosticStatus(level=level, name=name, message=message,
+                                hardware_id="virtual_bearing",
+                                values=[KeyValue(key=k, value=v) for k, v in values.items()])
+
+
+__all__ = ["StreamChannel"]
