@@ -33,6 +33,7 @@ setup(
             "bearing_sim_node = bearing_sim_ros.ros.node:main",
             "bearing_sim_recorder = bearing_sim_ros.ros.recorder_node:main",
             "bearing_monitor = bearing_sim_ros.ros.monitor_node:main",
+            "bearing_fleet_node = bearing_sim_ros.ros.fleet_node:main",
         ],
     },
 )

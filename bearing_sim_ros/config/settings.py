@@ -93,6 +93,19 @@ class RecorderSettings:
 
 
 @dataclass(frozen=True)
+class FleetSettings:
+    """Parameters of the bearing_fleet node (ros/fleet_node.py), read-only."""
+
+    fleet_file: str = _p("", "Fleet file: the bearings, each a scenario (config/fleet.py, "
+                         "config/fleets/example.yaml)", "")
+    diagnostics_period: float = _p(1.0, "How often /diagnostics is published", "s", 0.05,
+                                   60.0)
+
+    def __post_init__(self) -> None:
+        specs.validate_ranges(self)
+
+
+@dataclass(frozen=True)
 class MonitorSettings:
     """Parameters of the bearing_monitor node (levels: docs/monitor.md)."""
 

@@ -112,6 +112,12 @@ class StreamChannel:
             self.stream.start_segment(origin)
         self.publish_info()
 
+    def start_now(self) -> None:
+        """Nothing published yet: the first segment starts now (a fleet builds its bearings
+        one after the other; each starts when all are built)."""
+        if self.stats["samples"] == 0 and not self.fast and self.clock_started:
+            self.stream.origin_ns = self._now_ns()
+
     def publish_info(self) -> None:
         extra = {"scenario": self.node_params.scenario, "time_mode": self.node_params.time_mode}
         self._pub_info.publish(String(data=self.stream.info(self.node_params.frame_id, extra)))
