@@ -1,0 +1,143 @@
+"""The CWRU rig side by side with the simulator (docs/validation.md, "A real machine"): the
+four real records of the SKF 6205 at 1797 rpm (the data's README) and the calibrated
+scenarios ``config/cwru_6205_*.yaml``, compared by the figures of
+:mod:`bearing_sim_ros.monitor.signature` with the tolerances of the calibration:
+
+- rms within a factor 2, kurtosis and crest factor within +-50 %, the median of the energy
+  above 1 kHz within +-15 %, the envelope spectrum's lines over its floor at the fault
+  frequency, 1X and FTF within a factor 3.
+
+``benchmarks/cwru_compare.py`` prints the table, ``benchmarks/cwru_identify.py`` identifies
+the shared parameters, the tests assert the tolerances.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from ..config.files import read_parameter_file
+from ..config.scenario import scenario_from_flat
+from ..monitor.diagnosis import FaultFrequencies
+from ..monitor.signature import Signature, signature
+from ..physics.kinematics import kinematics
+from ..stream.sample_stream import SampleStream
+from .recordings import read_recording
+
+
+@dataclass(frozen=True)
+class Case:
+    """One record of the rig and the scenario that models it."""
+
+    name: str
+    record: str        # file in the data directory
+    rate: float        # its sampling rate (Hz)
+    config: str        # the scenario's parameter file in config/
+    fault: str         # the line the envelope is read at: bpfo, bpfi or 2bsf
+
+
+CASES = (Case("normal", "1797_Normal.npz", 48000.0, "cwru_6205_normal.yaml", "bpfo"),
+         Case("outer race @6", "1797_OR@6_7_DE12.npz", 12000.0, "cwru_6205_outer_race.yaml",
+              "bpfo"),
+         Case("inner race", "1797_IR_7_DE12.npz", 12000.0, "cwru_6205_inner_race.yaml",
+              "bpfi"),
+         Case("ball", "1797_B_7_DE12.npz", 12000.0, "cwru_6205_ball.yaml", "2bsf"))
+
+#: the parameter groups that make a case's fault, and the names that are the record's own
+#: (everything else is shared by the four)
+FAULT_GROUPS = ("defect.", "inner_defect.", "ball_defect.")
+OWN = ("scenario", "daq_rate")
+
+#: (label, tolerance) of the figures compared, in the order of :func:`figures`
+FIGURES = (("rms", "x2"), ("kurtosis", "rel50"), ("crest", "rel50"), ("E50", "rel15"),
+           ("env fault", "x3"), ("env 1X", "x3"), ("env FTF", "x3"))
+
+
+def figures(s: Signature) -> tuple[float, ...]:
+    return (s.rms, s.kurtosis, s.crest, s.energy_hz[1], s.env_fault, s.env_1x, s.env_ftf)
+
+
+def error(real: float, sim: float, kind: str) -> float:
+    """The deviation of ``sim`` from ``real`` in units of the tolerance ``kind``: |e| <= 1
+    is within (relative tolerances as written, factors on a log scale)."""
+    if kind in ("rel50", "rel15"):
+        return (sim - real) / (abs(real) * (0.5 if kind == "rel50" else 0.15))
+    if sim <= 0.0 or real <= 0.0:
+        return math.inf
+    return math.log(sim / real) / math.log(2.0 if kind == "x2" else 3.0)
+
+
+@dataclass(frozen=True)
+class Comparison:
+    case: Case
+    real: Signature
+    sim: Signature
+
+    @property
+    def errors(self) -> tuple[float, ...]:
+        return tuple(error(r, s, kind) for r, s, (_, kind) in
+                     zip(figures(self.real), figures(self.sim), FIGURES))
+
+    @property
+    def within(self) -> tuple[bool, ...]:
+        return tuple(abs(e) <= 1.0 for e in self.errors)
+
+
+def scenario_parameters(case: Case, config_dir: Path,
+                        overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """The case's flat parameters: its file, then ``overrides`` (shared changes)."""
+    return {**read_parameter_file(Path(config_dir) / case.config), **(overrides or {})}
+
+
+def simulate(flat: Mapping[str, Any], seconds: float) -> np.ndarray:
+    """The housing channel of ``seconds`` of the scenario (m/s^2), as a bag would hold it."""
+    sc = scenario_from_flat(dict(flat))
+    stream = SampleStream(sc.model, sc.daq, max_block_samples=sc.node.max_block_samples,
+                          origin_ns=0)
+    return np.concatenate([b.rows["housing_accel"].astype(np.float64)
+                           for blocks, _ in stream.run(seconds, 40000) for b in blocks])
+
+
+def compare_case(case: Case, data_dir: Path, config_dir: Path,
+                 overrides: Mapping[str, Any] | None = None, seconds: float = 0.0
+                 ) -> Comparison:
+    """The real record's figures and the scenario's, simulated as long as the record (or
+    ``seconds``) at the record's rate."""
+    flat = {**scenario_parameters(case, config_dir, overrides), "daq_rate": case.rate}
+    kin = kinematics(float(flat["speed_rpm"]), float(flat["bearing.pitch_diameter"]),
+                     float(flat["bearing.ball_diameter"]), int(flat["bearing.n_balls"]))
+    fr = FaultFrequencies.of(kin)
+    fault_hz = {"bpfo": kin.bpfo, "bpfi": kin.bpfi, "2bsf": 2.0 * kin.bsf}[case.fault]
+    real = read_recording(Path(data_dir) / case.record, rate=case.rate)
+    sim = simulate(flat, seconds or real.accel.size / case.rate)
+    return Comparison(case, signature(real.accel, case.rate, fr, fault_hz),
+                      signature(sim, case.rate, fr, fault_hz))
+
+
+def compare(data_dir: Path, config_dir: Path, overrides: Mapping[str, Any] | None = None,
+            seconds: float = 0.0) -> list[Comparison]:
+    return [compare_case(c, data_dir, config_dir, overrides, seconds) for c in CASES]
+
+
+def shared_parameters(config_dir: Path) -> dict[str, Any]:
+    """The parameters the four scenarios share (all but their faults, names and rates); raises
+    ValueError if the files disagree on one."""
+    shared: dict[str, Any] | None = None
+    for case in CASES:
+        flat = {k: v for k, v in read_parameter_file(Path(config_dir) / case.config).items()
+                if not k.startswith(FAULT_GROUPS) and k not in OWN}
+        if shared is None:
+            shared = flat
+        elif flat != shared:
+            diff = sorted(k for k in set(flat) | set(shared) if flat.get(k) != shared.get(k))
+            raise ValueError(f"{case.config} differs from {CASES[0].config} in {diff}")
+    return shared or {}
+
+
+__all__ = ["CASES", "Case", "Comparison", "FAULT_GROUPS", "FIGURES", "OWN", "compare",
+           "compare_case", "error", "figures", "scenario_parameters", "shared_parameters",
+           "simulate"]

@@ -1,0 +1,155 @@
+"""Identify the CWRU rig's shared parameters from its four records (docs/validation.md,
+"A real machine", the procedure): a coordinate search over the structure, noise, load, slip
+and shaft parameters that are the same for every record, minimising the summed squared
+deviations of the figures of bearing_sim_ros/offline/cwru.py in units of their tolerances
+(each capped at 3 tolerances, so that a figure the model cannot reach does not drag the
+others). The faults themselves stay as the records' (0.007 in, the data's README).
+
+    .venv/bin/python benchmarks/cwru_identify.py [--budget 80] [--seconds 0] [--set N=V ...]
+                                                 [--only NAME,...] [--write]
+
+Starts from config/cwru_6205_*.yaml (and ``--set``), prints every accepted step and the
+result as ``--set`` arguments; ``--write`` writes the result into the four files (their
+shared block; the faults stay). Deterministic (every seed fixed). One evaluation simulates
+the four records' lengths (15-20 s on the 2-core machine).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from pathlib import Path
+
+import yaml
+
+from bearing_sim_ros.config.files import parse_assignment, read_parameter_file
+from bearing_sim_ros.offline.cwru import CASES, FAULT_GROUPS, OWN, compare, shared_parameters
+
+ROOT = Path(__file__).resolve().parents[1]
+DATA = ROOT.parent / "shared" / "data" / "cwru"
+CONFIG = ROOT / "config"
+
+#: (name, lower, upper, log scale?, first relative (log) or absolute step)
+SEARCH = (
+    ("radial_load", 50.0, 2000.0, True, 0.4),
+    ("bearing.clearance", -30e-6, 20e-6, False, 5e-6),
+    ("structure.cross_axis", 0.0, 1.0, False, 0.25),
+    ("slip.std", 2e-4, 0.02, True, 0.7),
+    ("transmission.direct", 0.0, 1.0, False, 0.05),
+    ("transmission.mode1_hz", 2800.0, 4000.0, True, 0.03),
+    ("transmission.mode1_damping", 0.005, 0.1, True, 0.3),
+    ("transmission.mode1_participation", 0.01, 2.0, True, 0.4),
+    ("transmission.mode2_hz", 1000.0, 3200.0, True, 0.08),
+    ("transmission.mode2_participation", 0.0, 1.0, False, 0.03),
+    ("transmission.mode2_damping", 0.005, 0.2, True, 0.3),
+    ("transmission.mode3_hz", 800.0, 2000.0, True, 0.08),
+    ("transmission.mode3_participation", 0.0, 1.0, False, 0.02),
+    ("transmission.machine_noise", 1e-4, 0.05, True, 0.4),
+    ("transmission.band_noise", 1e-3, 0.2, True, 0.3),
+    ("transmission.noise_modulation", 0.0, 1.0, False, 0.15),
+    ("forcing.unbalance", 1e-5, 1e-2, True, 0.5),
+    ("bearing.ball_size_spread", 0.0, 5e-6, False, 0.5e-6),
+)
+
+
+def loss(overrides: dict, seconds: float, config: Path) -> tuple[float, int]:
+    total, fails = 0.0, 0
+    for c in compare(DATA, config, overrides, seconds):
+        for e in c.errors:
+            total += min(e * e, 9.0)
+            fails += abs(e) > 1.0
+    return total, fails
+
+
+def nest(flat: dict) -> dict:
+    out: dict = {}
+    for name, value in flat.items():
+        node = out
+        *path, leaf = name.split(".")
+        for p in path:
+            node = node.setdefault(p, {})
+        node[leaf] = value
+    return out
+
+
+def write(shared: dict, config: Path) -> None:
+    """Each scenario file: its comment lines, the shared block, its fault and name."""
+    for case in CASES:
+        path = config / case.config
+        text = path.read_text()
+        comments = [line for line in text.splitlines() if line.startswith("#")]
+        flat = read_parameter_file(path)
+        own = {k: v for k, v in flat.items() if k.startswith(FAULT_GROUPS) or k in OWN}
+        body = yaml.safe_dump({"bearing_sim": {"ros__parameters": nest({**shared, **own})}},
+                              sort_keys=False, default_flow_style=False)
+        path.write_text("\n".join(comments) + "\n" + body)
+        print(f"wrote {path}")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--budget", type=int, default=80, help="evaluations at most")
+    ap.add_argument("--seconds", type=float, default=0.0,
+                    help="simulated seconds per case (0: the real records' lengths)")
+    ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                    help="start from (or fix) a shared parameter")
+    ap.add_argument("--only", default="", help="comma-separated names to search (default all)")
+    ap.add_argument("--write", action="store_true",
+                    help="write the result into config/cwru_6205_*.yaml")
+    ap.add_argument("--config", type=Path, default=CONFIG,
+                    help="directory of the cwru_6205_*.yaml to start from and write")
+    a = ap.parse_args()
+    start = shared_parameters(a.config)
+    x = dict(parse_assignment(s) for s in a.set)
+    only = set(filter(None, a.only.split(",")))
+    space = [row for row in SEARCH if not only or row[0] in only]
+    defaults = {"transmission.mode2_hz": 2700.0, "transmission.mode2_participation": 0.0,
+                "transmission.mode3_hz": 1320.0, "transmission.mode3_participation": 0.0,
+                "bearing.clearance": 10e-6, "structure.cross_axis": 0.0,
+                "bearing.ball_size_spread": 0.0, "forcing.unbalance": 1e-4,
+                "transmission.band_noise": 0.01}
+    for name, *_ in space:
+        x[name] = float(x.get(name, start.get(name, defaults.get(name, 0.0))))
+    steps = {name: step for name, _, _, _, step in space}
+    best, fails = loss(x, a.seconds, a.config)
+    used = 1
+    print(f"# cwru_identify {time.strftime('%Y-%m-%d %H:%M')}  start: loss {best:.3f}, "
+          f"{fails} figures outside", flush=True)
+    while used < a.budget:
+        improved = False
+        for name, lo, hi, log, _ in space:
+            for sign in (1.0, -1.0):
+                if used >= a.budget:
+                    break
+                v = x[name]
+                if log:
+                    w = max(v, lo) * math.exp(sign * steps[name])
+                else:
+                    w = v + sign * steps[name]
+                w = min(max(w, lo), hi)
+                if w == v:
+                    continue
+                trial = {**x, name: w}
+                f, n = loss(trial, a.seconds, a.config)
+                used += 1
+                if f < best:
+                    best, fails, x, improved = f, n, trial, True
+                    print(f"  {used:3d}: {name} = {w:.6g}: loss {f:.3f}, {n} outside",
+                          flush=True)
+                    break
+        if not improved:
+            for name in steps:
+                steps[name] /= 2.0
+            if all(steps[n] < 1e-3 * max(abs(x[n]), 1e-9) for n in steps):
+                break
+    print(f"# {used} evaluations: loss {best:.3f}, {fails} figures outside")
+    print(" ".join(f"--set {n}={v:.6g}" if isinstance(v, float) else f"--set {n}={v}"
+                   for n, v in x.items()))
+    if a.write:
+        write({**start, **{n: (float(f"{v:.4g}") if isinstance(v, float) else v)
+                           for n, v in x.items()}}, a.config)
+
+
+if __name__ == "__main__":
+    main()

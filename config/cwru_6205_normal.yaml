@@ -1,0 +1,37 @@
+# The CWRU drive-end bearing (SKF 6205-2RS, 9 balls, 7.94 mm, pitch 39.04 mm) at 1797 rpm, no
+# fault (the baseline record, 48 kHz), with the shared parameters identified from the rig's
+# four records (benchmarks/cwru_identify.py; docs/validation.md "A real machine": the
+# procedure, the side-by-side table and what does not match). The shared block is the same in
+# all four cwru_6205_*.yaml (tested); only the fault differs. The records:
+# ../shared/data/cwru/.
+bearing_sim:
+  ros__parameters:
+    speed_rpm: 1797.0
+    radial_load: 50.0
+    bearing:
+      n_balls: 9
+      ball_diameter: 0.00794
+      pitch_diameter: 0.03904
+      clearance: -5.0e-06
+      ball_size_spread: 3.5e-06
+    structure:
+      cross_axis: 0.75
+    slip:
+      std: 0.001
+    forcing:
+      unbalance: 6.1e-4
+      bearing_share: 0.5
+    sensor:
+      enabled: true
+    transmission:
+      direct: 0.0
+      mode1_hz: 3350.0
+      mode1_damping: 0.0081
+      mode1_participation: 0.15
+      machine_noise: 0.005
+      noise_modulation: 0.35
+      band_noise: 0.027
+    daq_rate: 48000.0
+    defect:
+      enabled: false
+    scenario: cwru_6205_normal

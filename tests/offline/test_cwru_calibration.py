@@ -1,0 +1,70 @@
+"""The calibrated CWRU scenarios against the rig's four records (issue 14, items 3-4;
+docs/validation.md "A real machine"): config/cwru_6205_*.yaml share one parameter set and
+differ in their fault only; simulated as long as each record at its rate, every figure is
+within the calibration's tolerance (rms x2, kurtosis and crest +-50 %, energy median above
+1 kHz +-15 %, envelope lines over the floor at the fault frequency, 1X and FTF x3) except
+the gaps docs/validation.md names, which are asserted to remain outside (so that the
+document stays true: a model that reaches one must update both)."""
+
+from pathlib import Path
+
+import pytest
+
+from bearing_sim_ros.config.files import read_parameter_file
+from bearing_sim_ros.config.scenario import scenario_from_flat
+from bearing_sim_ros.offline.cwru import (
+    CASES,
+    FIGURES,
+    compare_case,
+    scenario_parameters,
+    shared_parameters,
+    simulate,
+)
+from bearing_sim_ros.offline.recordings import ExternalRecording, analyze_recording
+
+ROOT = Path(__file__).resolve().parents[2]
+CWRU_DIR = ROOT.parent / "shared" / "data" / "cwru"
+CONFIG = ROOT / "config"
+#: the figures the calibration does not reach (docs/validation.md, "What does not match")
+GAPS = {"inner race": {"E50"}, "ball": {"env fault"}}
+#: each scenario's fault: the enabled fault groups
+FAULTS = {"normal": set(), "outer race @6": {"defect"}, "inner race": {"inner_defect"},
+          "ball": {"ball_defect"}}
+
+
+def test_the_four_scenarios_share_everything_but_their_fault():
+    shared = shared_parameters(CONFIG)  # raises if one file differs outside its fault
+    assert shared["speed_rpm"] == 1797.0 and shared["bearing.n_balls"] == 9
+    for case in CASES:
+        flat = read_parameter_file(CONFIG / case.config)
+        on = {g for g in ("defect", "inner_defect", "ball_defect") if flat.get(f"{g}.enabled")}
+        assert on == FAULTS[case.name], case.config
+        for g in on:  # the records' 0.007 in EDM faults, 0.011 in deep
+            assert flat[f"{g}.length"] == pytest.approx(0.1778e-3)
+            assert flat[f"{g}.depth"] == pytest.approx(0.2794e-3)
+        assert flat["daq_rate"] == case.rate
+
+
+@pytest.mark.parametrize("case", CASES, ids=lambda c: c.name)
+def test_each_record_within_the_calibration_tolerances(case):
+    assert CWRU_DIR.is_dir(), f"{CWRU_DIR} is missing: the CWRU records belong beside the repo"
+    c = compare_case(case, CWRU_DIR, CONFIG)
+    gaps = GAPS.get(case.name, set())
+    outside = {label for (label, _), ok in zip(FIGURES, c.within) if not ok}
+    report = {label: round(e, 2) for (label, _), e in zip(FIGURES, c.errors)}
+    assert outside == gaps, (case.name, report)
+
+
+#: what the monitor names each simulated scenario (the ball: where the real record gives
+#: only weak evidence, docs/validation.md)
+NAMED = {"normal": "healthy", "outer race @6": "outer race", "inner race": "inner race",
+         "ball": "rolling element"}
+
+
+@pytest.mark.parametrize("case", CASES, ids=lambda c: c.name)
+def test_the_monitor_names_each_calibrated_scenario(case):
+    flat = {**scenario_parameters(case, CONFIG), "daq_rate": case.rate}
+    x = simulate(flat, 5.0)
+    rec = ExternalRecording(CONFIG / case.config, x, case.rate, "sim", None)
+    report, _ = analyze_recording(rec, scenario_from_flat(flat).model)
+    assert report.diagnosis.fault == NAMED[case.name]
