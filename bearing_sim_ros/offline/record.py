@@ -3,9 +3,10 @@
 The same :class:`~bearing_sim_ros.stream.sample_stream.SampleStream` as the node
 (time_mode 'fast', t = 0 at the start) cut into the same blocks, encoded to CDR directly
 and written with :class:`~bearing_sim_ros.bag.writer.BagWriter`, as fast as the machine
-allows: the stream (physics and DAQ, compiled without the GIL) runs in a thread of its
-own while this one encodes, compresses (zstd releases the GIL too) and writes, a few chunks
-behind (``pipeline=False``: one after the other). The bag is the same byte for byte.
+allows, in three stages: the physics (compiled, without the GIL) in a thread of its own,
+the DAQ and the CDR encoding in the caller's, and from WRITER_THREAD_RATE on the bag writing
+(compression and file writes release the GIL) in a third, each a few chunks behind the one
+before (``pipeline=False``: one after the other). The bag is the same byte for byte.
 """
 
 from __future__ import annotations
@@ -69,17 +70,23 @@ class GenerationResult:
 
 #: chunks the stream may run ahead of the writer
 PIPELINE_DEPTH = 4
+#: DAQ rate (Hz) from which the bag writing gets a thread of its own: at 2 MHz compression
+#: and writes take as long as the physics; at 51.2 kHz a third thread only contends for the
+#: GIL (benchmarks/bench_record.py: 0.87x against 0.65x of the physics there)
+WRITER_THREAD_RATE = 250_000
 
 
 def _chunks(stream: SampleStream, duration: float, chunk_steps: int, pipeline: bool):
     """(blocks, impacts, preview tables) of each chunk of the run, in order; with
-    ``pipeline`` computed by a producer thread up to PIPELINE_DEPTH chunks ahead."""
-    def produce():
-        for bs, im in stream.run(duration, chunk_steps):
-            yield bs, im, stream.last_preview if stream.preview is not None else None
+    ``pipeline`` the physics runs in a producer thread up to PIPELINE_DEPTH chunks ahead and
+    the DAQ here, beside the encoding and writing."""
+    def delivered(chunk):
+        bs, im = stream.deliver(chunk)
+        return bs, im, stream.last_preview if stream.preview is not None else None
 
     if not pipeline:
-        yield from produce()
+        for chunk in stream.chunks(duration, chunk_steps):
+            yield delivered(chunk)
         return
     q: queue.Queue = queue.Queue(maxsize=PIPELINE_DEPTH)
     stop = threading.Event()
@@ -87,7 +94,7 @@ def _chunks(stream: SampleStream, duration: float, chunk_steps: int, pipeline: b
 
     def worker():
         try:
-            for item in produce():
+            for item in stream.chunks(duration, chunk_steps):
                 while not stop.is_set():
                     try:
                         q.put(item, timeout=0.1)
@@ -109,10 +116,48 @@ def _chunks(stream: SampleStream, duration: float, chunk_steps: int, pipeline: b
                 break
             if isinstance(item, BaseException):
                 raise item
-            yield item
+            yield delivered(item)
     finally:
         stop.set()
         thread.join()
+
+
+class _WriterThread:
+    """BagWriter.write in a thread of its own, in order (compression and file writes release
+    the GIL); its first error is raised on the next write or at :meth:`finish`, and what was
+    written before it stays (the caller closes the bag)."""
+
+    def __init__(self, writer: BagWriter) -> None:
+        self.writer = writer
+        self.error: BaseException | None = None
+        self._q: queue.Queue = queue.Queue(maxsize=256)
+        self._thread = threading.Thread(target=self._run, name="bearing-sim-writer",
+                                        daemon=True)
+        self._thread.start()
+
+    def _run(self) -> None:
+        while True:
+            item = self._q.get()
+            if item is None:
+                return
+            if self.error is None:
+                try:
+                    self.writer.write(*item)
+                except BaseException as e:  # raised in the caller's thread
+                    self.error = e
+
+    def write(self, *args) -> None:
+        if self.error is not None:
+            raise self.error
+        self._q.put(args)
+
+    def finish(self) -> None:
+        """Wait for every write; raise the first error if one failed."""
+        if self._thread.is_alive():
+            self._q.put(None)
+            self._thread.join()
+        if self.error is not None:
+            raise self.error
 
 
 def generate(out: Path, scenario: Scenario, duration: float, *,
@@ -127,16 +172,19 @@ def generate(out: Path, scenario: Scenario, duration: float, *,
     opts = options or BagOptions()
     opts.custom_data.setdefault("scenario", node.scenario)
     opts.custom_data.setdefault("generator", "bearing-sim record (offline, simulated time)")
-    writer = BagWriter(out, opts)
+    bag = BagWriter(out, opts)
     t0 = time.perf_counter()
     samples = blocks = impacts = 0
     frame_id = node.frame_id
+    writer: BagWriter | _WriterThread = bag
     try:
         for info in topics(history_depth(stream.rate, node.chunk_period, node.max_block_samples),
                            preview=node.preview_rate > 0):
-            writer.add_topic(info)
+            bag.add_topic(info)
         text = stream.info(frame_id, {"scenario": node.scenario, "time_mode": "fast"})
-        writer.write(INFO, cdr.encode_string(text), 0, 0)
+        bag.write(INFO, cdr.encode_string(text), 0, 0)
+        if pipeline and stream.rate >= WRITER_THREAD_RATE:
+            writer = _WriterThread(bag)
         target = int(round(duration / model.dt)) + stream.lookahead_steps
         done = 0
         for bs, im, pv in _chunks(stream, duration, chunk_steps, pipeline):
@@ -154,6 +202,12 @@ def generate(out: Path, scenario: Scenario, duration: float, *,
             done = min(target, done + chunk_steps)
             if progress:
                 progress(done / target)
+        if isinstance(writer, _WriterThread):
+            writer.finish()
     finally:
-        writer.close()
+        try:
+            if isinstance(writer, _WriterThread):
+                writer.finish()
+        finally:
+            bag.close()
     return GenerationResult(out, duration, time.perf_counter() - t0, samples, blocks, impacts)

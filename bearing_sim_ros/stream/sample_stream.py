@@ -73,7 +73,11 @@ class SampleStream:
 
     def step(self, n: int) -> tuple[list[Table], list[Table]]:
         """Simulate n steps: (sample blocks, impacts) that became complete."""
-        chunk = self.sim.step(n)
+        return self.deliver(self.sim.step(n))
+
+    def deliver(self, chunk) -> tuple[list[Table], list[Table]]:
+        """The DAQ and the tables of the simulator's next chunk (``sim.step``'s output, in
+        order): (sample blocks, impacts) that became complete."""
         block = self.virtual_daq.process(chunk.housing_accel, chunk.shaft_accel, chunk.n_lz,
                                          chunk.shaft_angle)
         blocks, starts = [], []  # starts: each block's first sample within the segment
@@ -98,9 +102,15 @@ class SampleStream:
         """:meth:`step` in chunks of ``chunk_steps`` until every sample of ``duration``
         seconds has come out (the DAQ's look-ahead included): the offline loop of bags,
         datasets and comparisons."""
+        for chunk in self.chunks(duration, chunk_steps):
+            yield self.deliver(chunk)
+
+    def chunks(self, duration: float, chunk_steps: int) -> Iterator:
+        """The simulator's chunks of :meth:`run` (for :meth:`deliver`, which may run in
+        another thread, in order)."""
         target = int(round(duration / self.model_params.dt)) + self.lookahead_steps
         while self.sim.step_index < target:
-            yield self.step(min(chunk_steps, target - self.sim.step_index))
+            yield self.sim.step(min(chunk_steps, target - self.sim.step_index))
 
     def info(self, frame_id: str, extra: dict) -> str:
         """JSON text of ~/stream_info for the current segment (contract.INFO_KEYS)."""

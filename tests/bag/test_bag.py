@@ -272,16 +272,18 @@ def test_pipelined_generation_writes_the_same_bag(tmp_path):
 
 def test_an_error_in_the_stream_thread_reaches_the_caller_and_keeps_the_bag(tmp_path,
                                                                            monkeypatch):
-    calls = {"n": 0}
-    real = SampleStream.step
+    from bearing_sim_ros.physics.simulator import Simulator
 
-    def failing(self, n):
+    calls = {"n": 0}
+    real = Simulator.step
+
+    def failing(self, n):  # in the stream's thread
         calls["n"] += 1
         if calls["n"] == 20:
             raise RuntimeError("stream failed")
         return real(self, n)
 
-    monkeypatch.setattr(SampleStream, "step", failing)
+    monkeypatch.setattr(Simulator, "step", failing)
     out = tmp_path / "broken"
     with pytest.raises(RuntimeError, match="stream failed"):
         generate(out, scenario(daq_rate=12e3), 2.0)
