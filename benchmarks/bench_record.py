@@ -29,7 +29,8 @@ from bearing_sim_ros.physics.simulator import Simulator
 #: (label, file suffix, function) of the profile's rows
 PARTS = (("physics (Simulator.step)", "physics/simulator.py", "step"),
          ("DAQ (VirtualDaq.process)", "daq/virtual_daq.py", "process"),
-         ("block tables (SampleStream.step less the two)", "stream/sample_stream.py", "step"),
+         ("block tables (SampleStream.deliver less the DAQ)", "stream/sample_stream.py",
+          "deliver"),
          ("CDR (encode_table)", "offline/record.py", "encode_table"),
          ("bag write (BagWriter.write)", "bag/writer.py", "write"),
          ("  of it zstd", "zstandard/__init__.py", "compress"))
@@ -63,7 +64,7 @@ def profile(scenario, seconds: float) -> None:
     for label, suffix, fn in PARTS:
         cum[label] = sum(v[3] for (f, _, name), v in stats.items()
                          if f.endswith(suffix) and name == fn)
-    cum[PARTS[2][0]] -= cum[PARTS[0][0]] + cum[PARTS[1][0]]
+    cum[PARTS[2][0]] -= cum[PARTS[1][0]]
     print(f"  profile of a sequential record of {seconds:g} s (cProfile, {total:.3f} s in all):")
     for label, _, _ in PARTS:
         print(f"    {label:46s} {cum[label]:7.3f} s  {100 * cum[label] / total:5.1f} %")
