@@ -301,7 +301,9 @@ class ModelParameters:
                           "no impacts)", "rpm", 0.0, 20000.0, TABLE1)
     radial_load: float = _p(100.0, "Radial load F_r on the housing", "N", 0.0, 1e6,
                             TABLE1, lo_open=True)
-    dt: float = _p(5e-7, "RK4 time step", "s", 1e-9, 5e-7, "paper Sec. 3")
+    dt: float = _p(5e-7, "RK4 time step (up to 2 us for offline runs at DAQ rates of tens "
+                   "of kHz: docs/benchmarks.md, a longer step)", "s", 1e-9, 2e-6,
+                   "paper Sec. 3: 0.5 us")
     formulation: str = _p(
         "rig", "Equations of motion and load path (docs/model.md, Eq. 30): 'rig', the paper's "
         "dead-weight rig, the housing hanging on the balls; 'grounded', the housing on k_h to "

@@ -37,7 +37,7 @@ def test_round_trip_flat():
 @pytest.mark.parametrize("name,value,fragment", [
     ("radial_load", -10.0, "(0, 1e+06] N"),
     ("speed_rpm", -1.0, "[0, 20000] rpm"),
-    ("dt", 1e-6, "[1e-09, 5e-07] s"),
+    ("dt", 5e-6, "[1e-09, 2e-06] s"),
     ("bearing.n_balls", 2.5, "number"),
     ("contact.calibration", "magic", "'hertz', 'paper'"),
 ])

@@ -169,3 +169,24 @@ def test_record_accel_only_matches_full():
     lean = Simulator(DEFAULT, record="accel").advance(0.01)
     np.testing.assert_array_equal(full.housing_accel, lean.housing_accel)
     assert lean.housing_disp is None and lean.squeeze_damping is None
+
+
+@pytest.mark.parametrize("upd,tol", [({}, 2.4e-3), ({"defect.enabled": False}, 5e-5)])
+def test_a_longer_step_at_a_low_daq_rate_stays_within_the_convergence_figures(upd, tol):
+    """dt = 2 us (4x the paper's) for offline runs at 51.2 kHz: the DAQ's filter removes the
+    band of the longer step's errors, so the housing channel stays within the convergence
+    figure of halving dt in docs/validation.md (2.4e-3 relative RMS with the defect; healthy
+    measured 1e-5, bounded at 5e-5) of the paper's step (benchmarks/bench_dt.py)."""
+    from bearing_sim_ros.config.scenario import scenario_from_flat
+    from bearing_sim_ros.stream.sample_stream import SampleStream
+
+    out = []
+    for dt in (5e-7, 2e-6):
+        sc = scenario_from_flat({**upd, "daq_rate": 51200.0, "dt": dt})
+        st = SampleStream(sc.model, sc.daq, max_block_samples=sc.node.max_block_samples)
+        out.append(np.concatenate([b.rows["housing_accel"].astype(np.float64)
+                                   for bs, _ in st.run(0.25, 40000) for b in bs]))
+    ref, x = out
+    assert x.size == ref.size == 12800
+    err = np.sqrt(np.mean((x - ref) ** 2) / np.mean(ref ** 2))
+    assert err <= tol, err
