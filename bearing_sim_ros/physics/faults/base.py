@@ -94,6 +94,23 @@ class Strike:
         force = (self.f1 * e).real + (self.f2 * e * e).real
         return np.maximum(self.radial_load + self.share * force, 0.0)
 
+def struck(t: np.ndarray, ball: np.ndarray, impacts: list, projection
+           ) -> tuple[ImpactEvents, Pulses] | None:
+    """The impact events and force pulses of balls ``ball`` (1-based) striking at times
+    ``t``, each with its Impact (faults/impact.py); those without force or whose ball
+    carried no load are left out (None if none is left). ``projection``: the load-line part
+    of each pulse (one value, or one per impact)."""
+    keep = np.array([m.force > 0.0 and m.contact_force > 0.0 for m in impacts], dtype=bool)
+    if not keep.any():
+        return None
+    kept = [m for m, k in zip(impacts, keep) if k]
+    ev = ImpactEvents(t[keep], np.asarray(ball, dtype=np.int64)[keep],
+                      *(np.array([getattr(m, f) for m in kept])
+                        for f in ("force", "x_cmax", "velocity", "duration")))
+    proj = np.asarray(projection)[keep] if np.ndim(projection) else projection
+    return ev, Pulses(ev.t, ev.duration.copy(), ev.force * proj)
+
+
 def merge(parts: list[tuple[ImpactEvents, Pulses]]) -> tuple[ImpactEvents, Pulses]:
     """Impact events and pulses of several sources in time order."""
     if not parts:
@@ -106,4 +123,4 @@ def merge(parts: list[tuple[ImpactEvents, Pulses]]) -> tuple[ImpactEvents, Pulse
     return events.select(order), Pulses(*(a[order] for a in pulses))
 
 
-__all__ = ["BallForce", "Fault", "Strike", "merge"]
+__all__ = ["BallForce", "Fault", "Strike", "merge", "struck"]

@@ -23,7 +23,7 @@ from ..geometry import DefectGeometry
 from ..kernels.types import WINDOW_GRID, Pulses, Windows
 from ..output import ImpactEvents
 from ..schedule import CageSchedule
-from .base import BallForce, Fault, merge
+from .base import BallForce, Fault, merge, struck
 from .impact import Impact
 from .outer_race import sink_profile_st
 
@@ -106,18 +106,11 @@ class MovingDefect(Fault):
             windows.append(Windows(*(np.array(c, dtype=np.int64 if k == 2 else np.float64)
                                      for k, c in enumerate(cols[:9])),
                                    np.zeros((len(rows), WINDOW_GRID + 1, 4))))
-            t = np.array(cols[9])
-            imps = [imp for imp in cols[10] if imp.force > 0.0]
-            keep = np.array([imp.force > 0.0 for imp in cols[10]])
-            if not imps:
-                continue
-            ev = ImpactEvents(t[keep], np.array(cols[2], dtype=np.int64)[keep] + 1,
-                              np.array([m.force for m in imps]),
-                              np.array([m.x_cmax for m in imps]),
-                              np.array([m.velocity for m in imps]),
-                              np.array([m.duration for m in imps]))
-            proj = np.array(cols[11])[keep]
-            parts.append((ev, Pulses(t[keep], ev.duration.copy(), ev.force * proj)))
+            # the ball carried load at each meeting (f_co > 0 above): those with force strike
+            part = struck(np.array(cols[9]), np.array(cols[2], dtype=np.int64) + 1,
+                          list(cols[10]), np.array(cols[11]))
+            if part is not None:
+                parts.append(part)
         events, pulses = merge(parts)
         return events, pulses, Windows.concatenate(windows)
 

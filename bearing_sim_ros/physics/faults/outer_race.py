@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from ..geometry import OUTER, defect_geometry
@@ -19,7 +18,7 @@ from ..kinematics import Kinematics
 from ..output import ImpactEvents
 from ..parameters import ball_mass
 from ..schedule import CageSchedule
-from .base import BallForce, Fault, merge
+from .base import BallForce, Fault, merge, struck
 from .impact import Impact, impact
 from .sink import sink_depth
 
@@ -79,7 +78,7 @@ class OuterRaceDefect(Fault):
             return impact(f_co, ball_mass(params), b.ball_diameter / 2.0, r_o,
                           kin.cage_speed * b.pitch_diameter / 2.0, kin.cage_speed, g, kn_edge)
 
-        self._strike, self._ball_force = strike, ball_force
+        self._impact_at, self._ball_force = strike, ball_force
         self._entries = entries
 
         for alpha in self.centers:
@@ -133,27 +132,15 @@ class OuterRaceDefect(Fault):
             ball = (-js) % self.n_balls + 1
             if varies:  # each impact meets the load in force at its time
                 loads = self.strike.at(schedule, t)
-                per_event = [self._strike(self._ball_force(entry, int(i) - 1, float(f)))
-                             for i, f in zip(ball, loads)]
-                cols = [np.array([getattr(m, f) for m in per_event])
-                        for f in ("force", "x_cmax", "velocity", "duration")]
-                keep = (cols[0] > 0.0) & np.array([m.contact_force > 0.0 for m in per_event])
-                t, ball, cols = t[keep], ball[keep], [c[keep] for c in cols]
-                if not len(t):
-                    continue
-            elif per_ball is None:
-                cols = [np.full(k, v) for v in (imp.force, imp.x_cmax, imp.velocity,
-                                                 imp.duration)]
-            else:  # each ball strikes with its own load
-                cols = [np.array([getattr(per_ball[i - 1], f) for i in ball])
-                        for f in ("force", "x_cmax", "velocity", "duration")]
-                keep = (cols[0] > 0.0) & np.array([per_ball[i - 1].contact_force > 0.0
-                                                   for i in ball])
-                t, ball, cols = t[keep], ball[keep], [c[keep] for c in cols]
-                if not len(t):
-                    continue
-            parts.append((ImpactEvents(t, ball.astype(np.int64), *cols),
-                          Pulses(t, cols[3].copy(), cols[0] * proj)))
+                impacts = [self._impact_at(self._ball_force(entry, int(i) - 1, float(f)))
+                           for i, f in zip(ball, loads)]
+            elif per_ball is not None:  # each ball strikes with its own load
+                impacts = [per_ball[i - 1] for i in ball]
+            else:
+                impacts = [imp] * k
+            part = struck(t, ball, impacts, proj)
+            if part is not None:
+                parts.append(part)
         events, pulses = merge(parts)
         return events, pulses, Windows.empty()
 
