@@ -24,7 +24,7 @@ from ..config.files import read_parameter_file
 from ..config.scenario import scenario_from_flat
 from ..monitor.diagnosis import FaultFrequencies
 from ..monitor.signature import Signature, signature
-from ..physics.kinematics import kinematics
+from ..physics.kinematics import Kinematics, kinematics
 from ..stream.sample_stream import SampleStream
 from .recordings import read_recording
 
@@ -93,6 +93,13 @@ def scenario_parameters(case: Case, config_dir: Path,
     return {**read_parameter_file(Path(config_dir) / case.config), **(overrides or {})}
 
 
+def frequencies(flat: Mapping[str, Any]) -> tuple[Kinematics, FaultFrequencies]:
+    """The kinematics and the monitor's fault frequencies of a scenario's flat parameters."""
+    kin = kinematics(float(flat["speed_rpm"]), float(flat["bearing.pitch_diameter"]),
+                     float(flat["bearing.ball_diameter"]), int(flat["bearing.n_balls"]))
+    return kin, FaultFrequencies.of(kin)
+
+
 def simulate(flat: Mapping[str, Any], seconds: float) -> np.ndarray:
     """The housing channel of ``seconds`` of the scenario (m/s^2), as a bag would hold it."""
     sc = scenario_from_flat(dict(flat))
@@ -108,9 +115,7 @@ def compare_case(case: Case, data_dir: Path, config_dir: Path,
     """The real record's figures and the scenario's, simulated as long as the record (or
     ``seconds``) at the record's rate."""
     flat = {**scenario_parameters(case, config_dir, overrides), "daq_rate": case.rate}
-    kin = kinematics(float(flat["speed_rpm"]), float(flat["bearing.pitch_diameter"]),
-                     float(flat["bearing.ball_diameter"]), int(flat["bearing.n_balls"]))
-    fr = FaultFrequencies.of(kin)
+    kin, fr = frequencies(flat)
     fault_hz = {"bpfo": kin.bpfo, "bpfi": kin.bpfi, "2bsf": 2.0 * kin.bsf}[case.fault]
     real = read_recording(Path(data_dir) / case.record, rate=case.rate)
     sim = simulate(flat, seconds or real.accel.size / case.rate)
@@ -139,5 +144,5 @@ def shared_parameters(config_dir: Path) -> dict[str, Any]:
 
 
 __all__ = ["CASES", "Case", "Comparison", "FAULT_GROUPS", "FIGURES", "OWN", "compare",
-           "compare_case", "error", "figures", "scenario_parameters", "shared_parameters",
-           "simulate"]
+           "compare_case", "error", "figures", "frequencies", "scenario_parameters",
+           "shared_parameters", "simulate"]

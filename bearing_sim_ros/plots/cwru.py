@@ -12,10 +12,9 @@ import numpy as np
 from scipy.signal import welch
 
 from ..monitor.analysis import amplitude_spectrum, envelope, spectral_kurtosis_band
-from ..monitor.diagnosis import FaultFrequencies, envelope_floor
-from ..offline.cwru import CASES, Case, scenario_parameters, simulate
+from ..monitor.diagnosis import envelope_floor
+from ..offline.cwru import CASES, Case, frequencies, scenario_parameters, simulate
 from ..offline.recordings import read_recording
-from ..physics.kinematics import kinematics
 from .common import plt_module, save
 
 
@@ -23,9 +22,7 @@ def case_figure(case: Case, data_dir: Path, config_dir: Path, out: Path,
                 overrides: dict | None = None) -> Path:
     plt = plt_module()
     flat = {**scenario_parameters(case, config_dir, overrides), "daq_rate": case.rate}
-    kin = kinematics(float(flat["speed_rpm"]), float(flat["bearing.pitch_diameter"]),
-                     float(flat["bearing.ball_diameter"]), int(flat["bearing.n_balls"]))
-    fr = FaultFrequencies.of(kin)
+    kin, fr = frequencies(flat)
     real = read_recording(Path(data_dir) / case.record, rate=case.rate).accel
     real = real - real.mean()
     sim = simulate(flat, real.size / case.rate)
