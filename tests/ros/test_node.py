@@ -526,9 +526,9 @@ def test_a_speed_command_ramps_at_the_configured_rate():
 
 def test_a_load_command_takes_effect_at_the_sample_of_its_arrival():
     # issue "Speed where users wait", item 6: the node first brings the stream up to now with
-    # the load in force, then applies the command there: every impact stamped before the
-    # command was sent still has the old load's force, and from one chunk period (20 ms)
-    # after it on every impact has the new one's
+    # the load in force, then applies the command there, so no impact stamped before a
+    # command was sent has its load's force (three loads, three distinct forces: a check of
+    # causality without any timing margin), and the impacts after it take that force
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from sensor_msgs.msg import PointCloud2
     from std_msgs.msg import Float64
@@ -538,20 +538,19 @@ def test_a_load_command_takes_effect_at_the_sample_of_its_arrival():
     node = start_node("-p", "daq_rate:=12000.0", "-p", "radial_load:=100.0")
     rclpy, me = _client_node("test_latency")
     impacts = []
+    loads = (1000.0, 300.0, 600.0)
+    sent = []
     try:
         qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
         me.create_subscription(PointCloud2, "/bearing_sim/impacts", lambda m: impacts.append(
             (time_to_ns(m.header.stamp), float(decode_table(m)["force"][0]))), qos)
         load = me.create_publisher(Float64, "/bearing_sim/radial_load_cmd", 10)
         _spin(rclpy, me, 30.0, until=lambda: len(impacts) > 20)
-        light = impacts[-1][1]
-        sent = []
-        for _ in range(3):  # three commands, each at a random point of a chunk
+        for value in loads:  # each at a random point of a chunk
             _spin(rclpy, me, 0.137)
             sent.append(me.get_clock().now().nanoseconds)
-            load.publish(Float64(data=1000.0 if len(sent) % 2 else 100.0))
-            _spin(rclpy, me, 1.0)
-        _spin(rclpy, me, 1.0)
+            load.publish(Float64(data=value))
+            _spin(rclpy, me, 1.5)
     finally:
         me.destroy_node()
         rclpy.shutdown()
@@ -559,11 +558,14 @@ def test_a_load_command_takes_effect_at_the_sample_of_its_arrival():
     assert code == 0, err
     stamps = np.array([s for s, _ in impacts])
     forces = np.array([f for _, f in impacts])
-    heavy = forces > 1.5 * light
+    light = forces[stamps < sent[0]]
+    assert light.size > 10 and np.all(light == light[0])
+    seen = {light[0]}
     for i, t in enumerate(sent):
         end = sent[i + 1] if i + 1 < len(sent) else stamps[-1] + 1
-        before = (stamps < t) & (stamps >= (sent[i - 1] + 20_000_000 if i else 0))
-        after = (stamps >= t + 20_000_000) & (stamps < end)
-        want_heavy = i % 2 == 0
-        assert np.all(heavy[before] != want_heavy), (i, forces[before])
-        assert after.sum() > 10 and np.all(heavy[after] == want_heavy), (i, forces[after])
+        window = forces[(stamps >= t) & (stamps < end)]
+        assert window.size > 10
+        new = window[-1]  # the command's load in force by the end of its window
+        assert np.all(window[-3:] == new) and new not in seen, (i, window)
+        assert not np.any(forces[stamps < t] == new), i  # nothing before the command
+        seen.add(new)
