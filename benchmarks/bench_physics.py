@@ -48,9 +48,14 @@ def real_time_factor(sim: Simulator, seconds: float, chunk: float) -> float:
     return n_chunks * chunk / (time.perf_counter() - t0)
 
 
-def kernel_ns_per_step(params: ModelParameters, steps: int = 1_000_000) -> tuple[float, float]:
-    """ns per step of the map loop and of the explicit RK4 loop on the same table, kernels
-    only (no Python, no allocation), interleaved three times; the best of each."""
+def kernel_ns_per_step(params: ModelParameters, steps: int = 1_000_000,
+                       rounds: int = 5) -> dict[str, float]:
+    """ns per step of the map loop, of the map loop as it was before the issue "Speed where
+    users wait" (benchmarks/reference_kernel.py, on the same table) and of the explicit RK4
+    loop on the same table: kernels only (no Python, no allocation), interleaved ``rounds``
+    times; the best of each."""
+    from reference_kernel import reference_map_run
+
     from bearing_sim_ros.physics.kernels.linear_map import integrate_map
     from bearing_sim_ros.physics.kernels.rk4 import integrate_explicit
     from bearing_sim_ros.physics.kernels.types import Events, Outputs, Pulses, Windows
@@ -63,18 +68,29 @@ def kernel_ns_per_step(params: ModelParameters, steps: int = 1_000_000) -> tuple
     ph = sim.schedule.phase(0, steps)
     pulses = Events(Pulses.empty(), Windows.empty(), Pulses.empty())
     start = np.concatenate([sim.state, [0.0]])
-    best = {"map": math.inf, "explicit": math.inf}
-    for _ in range(3):
+    best = {"map": math.inf, "reference": math.inf, "explicit": math.inf}
+    for _ in range(rounds):
         for name in best:
             state = start.copy()
             t0 = time.perf_counter()
             if name == "map":
                 integrate_map(state, 0, steps, ph, d.dynamics, tab, d.bearing, pulses, out)
+            elif name == "reference":
+                reference_map_run(state, 0, steps, 0, ph, d.dynamics, tab, out)
             else:
                 integrate_explicit(state, 0, steps, ph, d.dynamics, d.bearing, tab, pulses, out,
                                    False)
             best[name] = min(best[name], (time.perf_counter() - t0) / steps * 1e9)
-    return best["map"], best["explicit"]
+    return best
+
+
+def print_kernels(params: ModelParameters) -> None:
+    ns = kernel_ns_per_step(params)
+    ns_map, ns_ref, ns_explicit = ns["map"], ns["reference"], ns["explicit"]
+    print(f"kernels alone (best of 5, interleaved): map {ns_map:.1f} ns/step "
+          f"({500 / ns_map:.1f}x), the map kernel before issue 15 {ns_ref:.1f} ns/step "
+          f"(today's {ns_ref / ns_map:.2f}x faster), explicit RK4 on the same table "
+          f"{ns_explicit:.1f} ns/step ({500 / ns_explicit:.1f}x)")
 
 
 _CHILD = """
@@ -191,11 +207,17 @@ def main() -> None:
     ap.add_argument("--reference", metavar="GITREF",
                     help="also run the default path of this git revision, alternating with "
                          "this tree in the same run (e.g. 9432593, before the restructuring)")
+    ap.add_argument("--kernels", action="store_true",
+                    help="only the kernels alone: today's map loop, the one before issue 15 "
+                         "and the explicit RK4 loop, side by side")
     a = ap.parse_args()
     params = ModelParameters()
     cpu = platform.processor() or platform.machine()
     print(f"# bench_physics  {time.strftime('%Y-%m-%d %H:%M')}  {cpu}"
           f"  cores={os.cpu_count()}  python {platform.python_version()}")
+    if a.kernels:
+        print_kernels(params)
+        return
     t0 = time.perf_counter()
     Simulator(params)
     print(f"start-up (derive + table, numba cache warm): {time.perf_counter() - t0:.3f} s")
@@ -216,7 +238,6 @@ def main() -> None:
     rtf_all = real_time_factor(Simulator(params), a.seconds, 0.05)
     rtf_direct = real_time_factor(Simulator(params, method="direct"), 0.2, 0.05)
     rtf_ivp, calls = scipy_baseline(params, a.baseline_ms * 1e-3)
-    ns_map, ns_explicit = kernel_ns_per_step(params)
     print(f"linear-map path, 50 ms chunks, accelerations only : {rtf_accel:8.2f} x real time "
           f"({1e9 / (rtf_accel * 2e6):.1f} ns/step)")
     print(f"linear-map path, 50 ms chunks, all outputs        : {rtf_all:8.2f} x real time")
@@ -225,9 +246,7 @@ def main() -> None:
     print("linear-map path per fault type (accelerations only, best of 3): " + ", ".join(
         f"{f} {v:.2f}x" for f, v in per_fault.items()))
     print(f"direct path (Eq. 22 at every RK4 stage)      : {rtf_direct:8.2f} x real time")
-    print(f"kernels alone: map {ns_map:.1f} ns/step ({500 / ns_map:.1f}x), explicit RK4 on the "
-          f"same table {ns_explicit:.1f} ns/step ({500 / ns_explicit:.1f}x): "
-          f"map {ns_explicit / ns_map:.2f}x faster")
+    print_kernels(params)
     print(f"scipy solve_ivp RK45 baseline ({a.baseline_ms:g} ms, {calls} RHS calls): "
           f"{rtf_ivp:.5f} x real time")
     print(f"ratio table/baseline: {rtf_accel / rtf_ivp:,.0f}x   direct/baseline: "

@@ -190,3 +190,64 @@ def test_a_longer_step_at_a_low_daq_rate_stays_within_the_convergence_figures(up
     assert x.size == ref.size == 12800
     err = np.sqrt(np.mean((x - ref) ** 2) / np.mean(ref ** 2))
     assert err <= tol, err
+
+
+def test_map_kernel_applies_the_interpolated_map():
+    """kernels/linear_map.map_run moves the state by (1 - w)(M_j y + g_j) + w (M_j+1 y + g_j+1)
+    instead of interpolating the row first: the same map. Against the row interpolated
+    and applied in numpy, step by step over 3000 steps of the default defective case
+    (the outer race in the table): the states agree to 1e-10 (rounding of a different
+    order of operations, carried over the steps), and the
+    accelerations (the formulation's equations, kernels/equations.accel_free) to 1e-9
+    of their range (a_h is a difference of large ball forces)."""
+    from bearing_sim_ros.physics.kernels import equations
+    from bearing_sim_ros.physics.kernels.linear_map import map_run
+    from bearing_sim_ros.physics.kernels.types import Outputs
+
+    sim = Simulator(ModelParameters(), record="all")
+    sim.advance(0.002)
+    d, tab = sim.derived, sim.tables
+    n0, n = sim.step_index, 3000
+    ph = sim.schedule.phase(n0, n)
+    out = Outputs(True, *(np.empty(n) for _ in range(6)), np.empty(n, dtype=np.int8),
+                  np.empty(n))
+    y0 = np.concatenate([sim.state, [0.0]])
+    y = y0.copy()
+    map_run(y, 0, n, n0, ph, d.dynamics, tab, out)
+    # the reference: the row interpolated, then applied
+    state = y0[:4].copy()
+    scale = tab.n_map / tab.spacing
+    a_h = np.empty(n)
+    dyn = d.dynamics
+    for k in range(n):
+        np.testing.assert_allclose([out.xs[k], out.vs[k], out.xh[k], out.vh[k]], state,
+                                   rtol=1e-10, atol=1e-11 * np.abs(state).max())
+        u = (ph.psi_ref + ph.w_dt * (n0 + k - ph.n_ref)) * scale
+        u -= tab.n_map * np.floor(u / tab.n_map)
+        j = min(int(u), tab.n_map - 1)
+        w = u - j
+        row = tab.maps[j] + w * (tab.maps[j + 1] - tab.maps[j])
+        r = equations.rows(dyn, row[20], row[21], row[22], 0.0, 0.0)
+        a_h[k] = equations.accel(r, *state)[1]
+        state = row[:16].reshape(4, 4) @ state + row[16:20]
+    np.testing.assert_allclose(out.a_h, a_h, rtol=0, atol=1e-9 * np.ptp(a_h))
+
+
+@pytest.mark.parametrize("formulation", ["rig", "grounded", "paper"])
+def test_free_accelerations_equal_the_equations_rows(formulation):
+    """equations.accel_free (the map kernel's outputs, no impact force) equals rows + accel
+    with fimp = 0, for every formulation, with and without a shaft force: 1e-12 of the
+    largest term (random states of 10 um and 1 mm/s, coefficients of the tables' size)."""
+    from bearing_sim_ros.physics.kernels import equations
+
+    dyn = Simulator(ModelParameters().with_updates({"formulation": formulation})).derived.dynamics
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        xs, xh = rng.normal(0, 1e-5, 2)
+        vs, vh = rng.normal(0, 1e-3, 2)
+        c0, c1, c2 = rng.uniform(0, 2e-5), rng.uniform(1e7, 1e8), rng.uniform(0, 1e3)
+        fsh = rng.choice([0.0, rng.normal(0, 50)])
+        ref = equations.accel(equations.rows(dyn, c0, c1, c2, 0.0, fsh), xs, vs, xh, vh)
+        got = equations.accel_free(dyn, c0, c1, c2, fsh, xs, vs, xh, vh)
+        scale = c1 * 1e-4 * max(dyn.inv_ms, dyn.inv_mh) + abs(dyn.static_s) * dyn.inv_ms
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * scale)

@@ -28,8 +28,12 @@ from .rk4 import pulse, step_linear
 
 #: columns of a map-table row: M (4x4, row major), g (4), c0, c1, c2, N_LZ at the step start
 MAP_COLUMNS = 24
+#: the hot loop's fast-math: contraction to fused multiply-adds but no reassociation, so
+#: each product of a state with a map row keeps the shallow tree it is written as (the
+#: recurrence's latency)
+FLAGS = {"nnan", "ninf", "nsz", "arcp", "contract", "afn"}
 #: steps whose maps are interpolated together before they are applied
-MAP_BLOCK = 1024
+MAP_BLOCK = 256
 
 
 @njit(cache=True)
@@ -142,14 +146,15 @@ def block_forces(ph, dyn, n_first, nb, rot, fb):
         fb[b, 1] = force_at(dyn, c * hc - s * hs, s * hc + c * hs)
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=FLAGS)
 def map_run(y, i0, i1, n0, ph, dyn, tab, out):
-    """Steps n0 + i0 .. n0 + i1 - 1 (absolute) without impact force, each as
-    its interpolated linear map: the hot loop of the fast path. Per block, a first pass
-    interpolates every step's row (independent, vectorizable), a second applies them
-    (the recurrence: one 4x4 product per step). A shaft force (forcing.*) enters as its
-    value at the step's middle times the tabulated unit response (the RK4 stages would
-    differ by O((omega_s dt)^2), 1e-9 of it at 2 MHz)."""
+    """Steps n0 + i0 .. n0 + i1 - 1 (absolute) without impact force, each as its
+    interpolated linear map: the hot loop of the fast path. Per block, a first pass finds
+    every step's row j and weight w (independent, vectorizable); the second moves the
+    state to (1 - w)(M_j y + g_j) + w (M_j+1 y + g_j+1): the interpolated map applied to y,
+    as two products with the table's rows (no interpolated row written and read back).
+    A shaft force (forcing.*) enters as its value at the step's middle times the tabulated
+    unit response (the RK4 stages would differ by O((omega_s dt)^2), 1e-9 of it at 2 MHz)."""
     xs, vs, xh, vh = y[0], y[1], y[2], y[3]
     mp, n_map = tab.maps, tab.n_map
     scale = n_map / tab.spacing
@@ -161,10 +166,10 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out):
     psi_ref, w_dt, n_ref = ph.psi_ref, ph.w_dt, ph.n_ref
     out_xs, out_vs, out_xh, out_vh = out.xs, out.vs, out.xh, out.vh
     out_as, out_ah, out_nlz, out_ce = out.a_s, out.a_h, out.n_lz, out.ce
-    buf = np.empty((MAP_BLOCK, MAP_COLUMNS))
-    nlz = np.empty(MAP_BLOCK, dtype=np.int8)
+    rows = np.empty(MAP_BLOCK, dtype=np.int64)
+    weights = np.empty(MAP_BLOCK)
     angs = np.empty(MAP_BLOCK)
-    fb = np.zeros((MAP_BLOCK, 6))  # force at the step start, at its middle, its response
+    fb = np.zeros((MAP_BLOCK, 2))  # the shaft force at the step start and at its middle
     rot = _rotations(ph.ws_dt) if forced else np.zeros((1, 2))
     i = i0
     while i < i1:
@@ -174,52 +179,59 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out):
                 angs[b] = psi_ref + w_dt * (n0 + i + b - n_ref)
         else:
             block_angles(ph, n0 + i, nb, angs)
-        if forced:
-            block_forces(ph, dyn, n0 + i, nb, rot, fb)
         for b in range(nb):
             u = angs[b] * scale
             u -= n_map * math.floor(u * inv)
             j = min(int(u), n_map - 1)
-            w = u - j
+            rows[b] = j
+            weights[b] = u - j
+        if forced:
+            block_forces(ph, dyn, n0 + i, nb, rot, fb)
+        for b in range(nb):
+            j = rows[b]
+            w = weights[b]
             lo = mp[j]
             hi = mp[j + 1]
-            row = buf[b]
-            for q in range(MAP_COLUMNS):
-                row[q] = lo[q] + w * (hi[q] - lo[q])
-            nlz[b] = lo[23] if w < 0.5 else hi[23]
-            if forced:
-                for q in range(4):
-                    fb[b, 2 + q] = fm[j, q] + w * (fm[j + 1, q] - fm[j, q])
-        for b in range(nb):
-            mv = buf[b]
+            c0 = lo[20] + w * (hi[20] - lo[20])
+            c1 = lo[21] + w * (hi[21] - lo[21])
+            c2 = lo[22] + w * (hi[22] - lo[22])
             # the outputs: the formulation's equations at the step start (no pulse here)
-            if forced:
-                r = equations.rows(dyn, mv[20], mv[21], mv[22], 0.0, fb[b, 0])
-            else:  # a literal 0: the same operations as without forcing, bit for bit
-                r = equations.rows(dyn, mv[20], mv[21], mv[22], 0.0, 0.0)
-            a_s, a_h = equations.accel(r, xs, vs, xh, vh)
+            a_s, a_h = equations.accel_free(dyn, c0, c1, c2, fb[b, 0] if forced else 0.0,
+                                            xs, vs, xh, vh)
             out_as[i + b] = a_s
             out_ah[i + b] = a_h
-            out_nlz[i + b] = nlz[b]
+            out_nlz[i + b] = lo[23] if w < 0.5 else hi[23]
             if full:
                 out_xs[i + b] = xs
                 out_vs[i + b] = vs
                 out_xh[i + b] = xh
                 out_vh[i + b] = vh
-                out_ce[i + b] = mv[22]
-            nxs = (mv[0] * xs + mv[1] * vs) + (mv[2] * xh + mv[3] * vh) + mv[16]
-            nvs = (mv[4] * xs + mv[5] * vs) + (mv[6] * xh + mv[7] * vh) + mv[17]
-            nxh = (mv[8] * xs + mv[9] * vs) + (mv[10] * xh + mv[11] * vh) + mv[18]
-            nvh = (mv[12] * xs + mv[13] * vs) + (mv[14] * xh + mv[15] * vh) + mv[19]
+                out_ce[i + b] = c2
+            p0, p1, p2, p3 = _apply(lo, xs, vs, xh, vh)
+            q0, q1, q2, q3 = _apply(hi, xs, vs, xh, vh)
+            nxs = p0 + w * (q0 - p0)
+            nvs = p1 + w * (q1 - p1)
+            nxh = p2 + w * (q2 - p2)
+            nvh = p3 + w * (q3 - p3)
             if forced:
                 f = fb[b, 1]
-                nxs += f * fb[b, 2]
-                nvs += f * fb[b, 3]
-                nxh += f * fb[b, 4]
-                nvh += f * fb[b, 5]
+                a, c = fm[j], fm[j + 1]
+                nxs += f * (a[0] + w * (c[0] - a[0]))
+                nvs += f * (a[1] + w * (c[1] - a[1]))
+                nxh += f * (a[2] + w * (c[2] - a[2]))
+                nvh += f * (a[3] + w * (c[3] - a[3]))
             xs, vs, xh, vh = nxs, nvs, nxh, nvh
         i += nb
     y[0], y[1], y[2], y[3] = xs, vs, xh, vh
+
+
+@njit(cache=True, fastmath=FLAGS, inline="always")
+def _apply(m, xs, vs, xh, vh):
+    """M y + g of one row of the maps (M row major in columns 0-15, g in 16-19)."""
+    return ((m[0] * xs + m[1] * vs) + (m[2] * xh + (m[3] * vh + m[16])),
+            (m[4] * xs + m[5] * vs) + (m[6] * xh + (m[7] * vh + m[17])),
+            (m[8] * xs + m[9] * vs) + (m[10] * xh + (m[11] * vh + m[18])),
+            (m[12] * xs + m[13] * vs) + (m[14] * xh + (m[15] * vh + m[19])))
 
 
 @njit(cache=True)
