@@ -20,6 +20,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -35,14 +36,19 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--rate", type=float, default=2e6)
     ap.add_argument("--seconds", type=float, default=30.0)
+    ap.add_argument("--warmup", type=float, default=2.0,
+                    help="seconds after the first block before the ages are counted")
+    ap.add_argument("--executor", default="events", help="the node's executor setting")
     a = ap.parse_args()
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     node = subprocess.Popen([sys.executable, "-m", "bearing_sim_ros.ros.node", "--ros-args",
-                             "-p", f"daq_rate:={a.rate}"], cwd=ROOT,
+                             "-p", f"daq_rate:={a.rate}", "-p", f"executor:={a.executor}"],
+                            cwd=ROOT,
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     rclpy.init()
     me = rclpy.create_node("bench_node_subscriber")
     got = {"samples": 0, "blocks": 0, "gaps": 0, "next": None, "first": None}
+    ages: list[float] = []  # per block after the warm-up: arrival - stamp of its last sample
     diag: dict[str, str] = {}
     rate = a.rate
 
@@ -53,6 +59,9 @@ def main() -> None:
         got["next"] = stamp + round(msg.width * 1e9 / rate)
         if got["first"] is None:
             got["first"] = time.monotonic()
+        elif time.monotonic() - got["first"] > a.warmup:
+            last = stamp + round((msg.width - 1) * 1e9 / rate)
+            ages.append((time.time_ns() - last) * 1e-6)
         got["samples"] += msg.width
         got["blocks"] += 1
 
@@ -74,11 +83,16 @@ def main() -> None:
     rclpy.shutdown()
     wall = wall1 - wall0
     print(f"# bench_node  {time.strftime('%Y-%m-%d %H:%M')}  {platform.machine()}  "
-          f"cores={os.cpu_count()}  rate={rate:g} Hz  {wall:.1f} s")
+          f"cores={os.cpu_count()}  rate={rate:g} Hz  {wall:.1f} s  executor={a.executor}")
     print(f"node CPU share           : {100 * (cpu1 - cpu0) / wall:.1f} % of one core")
     print(f"node real-time factor    : {diag.get('real_time_factor')} (simulated s per busy s)")
     print(f"max lag behind the clock : {float(diag.get('max_lag_s', 'nan')) * 1e3:.1f} ms, "
           f"overruns {diag.get('overruns')}")
+    if ages:
+        q = np.percentile(ages, [50, 99, 100])
+        print(f"age of a block's newest sample at the subscriber (after {a.warmup:g} s): "
+              f"median {q[0]:.1f} ms, p99 {q[1]:.1f} ms, max {q[2]:.1f} ms "
+              f"({len(ages)} blocks; one chunk is 20 ms)")
     print(f"samples delivered        : {(samples1 - samples0) / wall:,.0f} per s "
           f"({got['blocks']} blocks, {got['gaps']} gaps)")
 

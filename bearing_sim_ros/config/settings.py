@@ -27,6 +27,17 @@ def check_scenario_name(value: str) -> None:
                              "'.' (it names the default bag directory bags/<scenario>_<time>)")
 
 
+#: the rclpy executors a simulator node can spin in (ros/runner.py)
+EXECUTORS = ("events", "waitset")
+
+
+def _executor_field():
+    return _p("events", "The rclpy executor that spins the node: 'events' (rclpy's "
+              "EventsExecutor, experimental in Jazzy: about 4 points of a core less at 2 MHz, "
+              "docs/benchmarks.md) or 'waitset' (the wait-set executor of rclpy.spin_once)",
+              "", choices=EXECUTORS)
+
+
 @dataclass(frozen=True)
 class NodeSettings:
     """How the bearing_sim node runs and cuts its stream: pacing, block size, QoS, time."""
@@ -48,6 +59,7 @@ class NodeSettings:
                              "(geometry_msgs/Vector3Stamped, for Foxglove and PlotJuggler); "
                              "0: off", "Hz", 0.0, 5000.0)
     scenario: str = _p("default", "Scenario name, reported in /diagnostics and stream_info", "")
+    executor: str = _executor_field()
 
     def __post_init__(self) -> None:
         specs.validate_ranges(self)
@@ -61,7 +73,8 @@ READ_ONLY = {"dt": "the time step is fixed while running",
              "chunk_period": "fixed while running", "max_block_samples": "fixed while running",
              "time_mode": "fixed while running", "reliable": "QoS is fixed while running",
              "qos_depth": "QoS is fixed while running", "frame_id": "fixed while running",
-             "preview_rate": "fixed while running"}
+             "preview_rate": "fixed while running",
+             "executor": "the executor is chosen at start-up"}
 
 
 @dataclass(frozen=True)
@@ -100,6 +113,7 @@ class FleetSettings:
                          "config/fleets/example.yaml)", "")
     diagnostics_period: float = _p(1.0, "How often /diagnostics is published", "s", 0.05,
                                    60.0)
+    executor: str = _executor_field()
 
     def __post_init__(self) -> None:
         specs.validate_ranges(self)

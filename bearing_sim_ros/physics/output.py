@@ -52,7 +52,8 @@ class Chunk:
     housing_accel: np.ndarray  # m/s^2
     shaft_accel: np.ndarray
     n_lz: np.ndarray           # balls in the load zone (quasi-static, Eq. 22)
-    cage_angle: np.ndarray     # rad, ball 1 from the load line, unwrapped
+    cage_angle: np.ndarray | None  # rad, ball 1 from the load line, unwrapped (None:
+    #                                Simulator.cage_angle_output off)
     impacts: ImpactEvents = field(default_factory=ImpactEvents.empty)
     # recorded only with Simulator(record="all"), else None:
     housing_disp: np.ndarray | None = None  # m, from the unloaded position

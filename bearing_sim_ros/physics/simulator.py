@@ -61,6 +61,9 @@ class Simulator:
         self._full = record == "all"
         #: also return the shaft angle at every step (Chunk.shaft_angle)
         self.shaft_angle_output = False
+        #: return the cage angle at every step (Chunk.cage_angle; None when False: the
+        #: sample stream does not read it)
+        self.cage_angle_output = True
         self._tables: OrderedDict[tuple, Tables] = OrderedDict()
         self._params = params or ModelParameters()
         self._dt = self._params.dt
@@ -231,7 +234,7 @@ class Simulator:
         k = n_steps if self._full else 0
         xs, vs, xh, vh, ce = (np.empty(k) for _ in range(5))
         whole = Outputs(self._full, xs, vs, xh, vh, a_s, a_h, nlz, ce)
-        angles = np.empty(n_steps)
+        angles = np.empty(n_steps) if self.cage_angle_output else None
         shaft = np.empty(n_steps) if self.shaft_angle_output else None
         found = []
         n, end = n0, n0 + n_steps
@@ -241,7 +244,8 @@ class Simulator:
             stop = min(end, self._evolution.next_after(n))
             i, j = n - n0, stop - n0
             found.append(self._segment(n, stop, whole.between(i, j)))
-            angles[i:j] = self._schedule.angles(n, stop - n)
+            if angles is not None:
+                angles[i:j] = self._schedule.angles(n, stop - n)
             if shaft is not None:
                 shaft[i:j] = self._schedule.shaft_angles_at(np.arange(n, stop, dtype=np.float64))
             n = stop

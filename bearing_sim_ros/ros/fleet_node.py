@@ -35,6 +35,7 @@ class FleetNode(Node):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(NODE_NAME, **kwargs)
         self.settings: FleetSettings = params.declare_settings(self, FleetSettings)
+        self.executor_kind = self.settings.executor  # ros/runner.py spins the node in it
         if not self.settings.fleet_file:
             raise ConfigFileError("fleet_file is required: -p fleet_file:=FILE (the bearings; "
                                   "config/fleets/example.yaml)")

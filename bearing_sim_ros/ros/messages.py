@@ -7,6 +7,8 @@ the fields name the channels. Consumers decode with :func:`decode_table`.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Vector3Stamped
@@ -23,14 +25,21 @@ def time_to_ns(t: Time) -> int:
     return int(t.sec) * 1_000_000_000 + int(t.nanosec)
 
 
+@lru_cache(maxsize=64)
+def _fields(dtype: np.dtype) -> tuple[PointField, ...]:
+    """The PointFields of a table dtype, built once per layout (messages share them: a
+    message's fields are only read)."""
+    return tuple(PointField(name=n, offset=o, datatype=d, count=c)
+                 for n, o, d, c in point_fields(dtype))
+
+
 def table_message(stamp_ns: int, frame_id: str, rows: np.ndarray) -> PointCloud2:
     msg = PointCloud2()
     msg.header.stamp = ns_to_time(stamp_ns)
     msg.header.frame_id = frame_id
     msg.height = 1
     msg.width = int(rows.shape[0])
-    msg.fields = [PointField(name=n, offset=o, datatype=d, count=c)
-                  for n, o, d, c in point_fields(rows.dtype)]
+    msg.fields = list(_fields(rows.dtype))
     msg.is_bigendian = False
     msg.point_step = rows.dtype.itemsize
     msg.row_step = msg.point_step * msg.width

@@ -48,6 +48,7 @@ class BearingSimNode(Node):
         self.stream = self.channel.stream
         self.rate = self.channel.rate
         self.node_params = scenario.node
+        self.executor_kind = scenario.node.executor  # ros/runner.py spins the node in it
         self._paused = False
         c = contract
         self._pub_diag = self.create_publisher(DiagnosticArray, c.DIAGNOSTICS.relative,

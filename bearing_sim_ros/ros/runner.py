@@ -55,13 +55,33 @@ def run(prog: str, factory: Callable[[], Node], args: list[str] | None,
         rclpy.try_shutdown()
         return EXIT_BAD_INPUT
     code = 0
+    executor = _executor(getattr(node, "executor_kind", "waitset"), node)
     try:
         while rclpy.ok() and not stop["flag"] and not done(node):
-            rclpy.spin_once(node, timeout_sec=0.05)
+            if executor is None:
+                rclpy.spin_once(node, timeout_sec=0.05)
+            else:
+                executor.spin_once(timeout_sec=0.05)
     except KeyboardInterrupt:
         pass
     finally:
         code = close(node)
+        if executor is not None:
+            executor.remove_node(node)
         node.destroy_node()
         rclpy.try_shutdown()
     return code
+
+
+def _executor(kind: str, node: Node):
+    """The executor that spins ``node``: 'events' rclpy's EventsExecutor (experimental in
+    Jazzy, fewer Python calls per wake: the simulator nodes at 2 MHz, docs/benchmarks.md);
+    otherwise None, rclpy.spin_once's global wait-set executor (the recorder's generic
+    subscriptions need it: the EventsExecutor fails on them)."""
+    if kind != "events":
+        return None
+    from rclpy.experimental import EventsExecutor
+
+    executor = EventsExecutor()
+    executor.add_node(node)
+    return executor

@@ -61,9 +61,12 @@ def check_stream(rec, rate):
     return info
 
 
-@pytest.mark.parametrize("rate,seconds", [(51200.0, 4.0), (2e6, 4.0)])
-def test_stream_is_complete_and_aligned(tmp_path, rate, seconds):
-    node = start_node("-p", f"daq_rate:={rate}")
+@pytest.mark.parametrize("rate,seconds,executor", [(51200.0, 4.0, "events"),
+                                                   (2e6, 4.0, "events"),
+                                                   (51200.0, 4.0, "waitset")])
+def test_stream_is_complete_and_aligned(tmp_path, rate, seconds, executor):
+    # the node in either executor (node setting ``executor``, ros/runner.py)
+    node = start_node("-p", f"daq_rate:={rate}", "-p", f"executor:={executor}")
     try:
         time.sleep(1.0)
         rec = listen(tmp_path, seconds)
