@@ -7,9 +7,11 @@ wait", item 6; docs/benchmarks.md).
 Starts ``bearing_sim_node`` (real time) in its own process and sends, every 0.3-0.5 s
 (seeded), alternately ``~/speed_rpm_cmd``, ``~/radial_load_cmd`` and a SetParameters
 request with a new value. For each: the time from sending to the stream_info that carries
-the value (the change applied), and to the first /accel block whose samples reach past
-the send time (the stream at the command's instant delivered). Prints the distribution
-(min, median, max) and each command's figures.
+the value (the change applied), to the first /accel block whose samples reach past
+the send time (the stream at the command's instant delivered), and to the first block whose
+samples reach past the instant the value took effect (stream_info's parameters_since_ns:
+samples computed with the new value). Prints the distribution (min, median, max) and each
+command's figures.
 """
 
 from __future__ import annotations
@@ -51,7 +53,7 @@ def main() -> None:
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     rclpy.init()
     me = rclpy.create_node("bench_latency")
-    infos: list[tuple[float, dict]] = []
+    infos: list[tuple[float, dict, int]] = []  # (arrival, parameters, parameters_since_ns)
     blocks: list[tuple[float, int]] = []  # (arrival, stamp of the block's end)
     rate = a.rate
 
@@ -64,7 +66,8 @@ def main() -> None:
     latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
     me.create_subscription(String, "/bearing_sim/stream_info", lambda m: infos.append(
-        (time.monotonic(), json.loads(m.data)["parameters"])), latched)
+        (time.monotonic(), json.loads(m.data)["parameters"],
+         json.loads(m.data)["parameters_since_ns"])), latched)
     speed = me.create_publisher(Float64, "/bearing_sim/speed_rpm_cmd", 10)
     load = me.create_publisher(Float64, "/bearing_sim/radial_load_cmd", 10)
     setp = me.create_client(SetParameters, "/bearing_sim/set_parameters")
@@ -96,26 +99,34 @@ def main() -> None:
                 name="speed_rpm", value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE,
                                                        double_value=value))]))
 
-        def applied():
-            return any(p.get(name) == value for _, p in infos[n_info:])
+        def info():
+            return next(((t, c) for t, p, c in infos[n_info:] if p.get(name) == value), None)
 
-        def delivered():
-            return any(end >= stamp_send for _, end in blocks[n_blocks:])
+        def after(stamp):
+            return next((t for t, end in blocks[n_blocks:] if end >= stamp), None)
 
-        spin(2.0, until=lambda: applied() and delivered())
-        t_info = next((t for t, p in infos[n_info:] if p.get(name) == value), float("nan"))
-        t_data = next((t for t, end in blocks[n_blocks:] if end >= stamp_send), float("nan"))
-        rows.append((kind, value, (t_info - t_send) * 1e3, (t_data - t_send) * 1e3))
+        def done():
+            i = info()
+            return i is not None and after(stamp_send) is not None and after(i[1]) is not None
+
+        spin(2.0, until=done)
+        t_info, c_info = info() or (float("nan"), stamp_send)
+        t_data = after(stamp_send) or float("nan")
+        t_new = after(c_info) or float("nan")  # samples from the change's instant on
+        rows.append((kind, value, (t_info - t_send) * 1e3, (t_data - t_send) * 1e3,
+                     (t_new - t_send) * 1e3))
     node.send_signal(signal.SIGTERM)
     node.wait(timeout=20)
     me.destroy_node()
     rclpy.shutdown()
     print(f"# bench_latency  {time.strftime('%Y-%m-%d %H:%M')}  {platform.machine()}  "
           f"cores={os.cpu_count()}  rate={rate:g} Hz  chunk {a.chunk_period * 1e3:g} ms")
-    for kind, value, li, ld in rows:
+    for kind, value, li, ld, ln in rows:
         print(f"  {kind:16s} {value:8.1f}: applied after {li:6.1f} ms, stream at the "
-              f"command delivered after {ld:6.1f} ms")
-    for col, label in ((2, "applied (stream_info)"), (3, "stream delivered")):
+              f"command delivered after {ld:6.1f} ms, samples of the new value after "
+              f"{ln:6.1f} ms")
+    for col, label in ((2, "applied (stream_info)"), (3, "stream delivered"),
+                       (4, "new-value samples")):
         v = sorted(r[col] for r in rows)
         print(f"{label:24s}: min {v[0]:.1f} ms, median {v[len(v) // 2]:.1f} ms, "
               f"max {v[-1]:.1f} ms over {len(v)} commands")

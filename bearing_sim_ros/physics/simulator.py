@@ -23,7 +23,7 @@ from .derived import DerivedConstants, derive
 from .evolution import Evolution
 from .faults.base import merge
 from .formulations import DIRECT, EXPLICIT, LINEAR_MAP, MODULES
-from .kernels.blocks import fill_rows
+from .kernels.blocks import BlockFill, fill_rows
 from .kernels.linear_map import MAP_COLUMNS, build_map, integrate_map
 from .kernels.quasi_static import TABLE_BLOCK, build_table, coefficients, fill_window_tables
 from .kernels.rk4 import integrate_explicit
@@ -118,6 +118,8 @@ class Simulator:
     @property
     def tables(self) -> Tables | None:
         """The phase and step-map tables of the parameters in force (fast paths only)."""
+        if self._fill is not None:
+            self._fill.wait_all()
         return self._table
 
     @property
@@ -182,9 +184,18 @@ class Simulator:
             raise ParameterError("formulation", params.formulation,
                                  f"one that supports method '{self._method}'")
         self._derived = derived
-        self._table = self._tables_for(derived) if self._method != DIRECT else None
+        if self._method == DIRECT:
+            self._table, self._fill = None, None
+        else:
+            # the cage phase now: the new tables are filled from there on
+            psi = 0.0 if self._step == 0 else float(
+                self._schedule.angles_at(np.array([float(self._step)]))[0])
+            self._table, self._fill = self._tables_for(derived, psi)
 
-    def _tables_for(self, d: DerivedConstants) -> Tables:
+    def _tables_for(self, d: DerivedConstants, psi: float) -> tuple[Tables, BlockFill | None]:
+        """The tables of ``d`` (cached: the last 8). The fast path's are filled in the
+        background from the block of cage phase ``psi`` on (:meth:`_wait_tables`: a step
+        waits for the rows it reads), the explicit path's at once."""
         k = d.bearing
         # at standstill the phase never moves: the smallest grid
         period = k.spacing / d.kin.cage_speed if d.kin.cage_speed > 0.0 else 0.0
@@ -195,19 +206,48 @@ class Simulator:
         if key in self._tables:
             self._tables.move_to_end(key)
             return self._tables[key]
-        table = np.empty((n_grid + 1, 4))
-        fill_rows(build_table, n_grid + 1, TABLE_BLOCK, k, d.dynamics, n_grid, table)
+        # NaN until filled: a row read before its block is there would show as a non-finite
+        # step (Simulator._guard), never as a plausible number
+        table = np.full((n_grid + 1, 4), np.nan)
+        fill = None
         if self._method == LINEAR_MAP:
             n_map = int(min(MAX_GRID, max(MIN_GRID // 2, math.ceil(period / self._dt))))
-            tab = Tables(k.spacing, table, n_grid, np.empty((n_map + 1, MAP_COLUMNS)), n_map,
+            tab = Tables(k.spacing, table, n_grid, np.full((n_map + 1, MAP_COLUMNS), np.nan),
+                         n_map,
                          np.zeros((n_map + 1, 4)) if forced else _UNFORCED)
-            fill_rows(build_map, n_map + 1, TABLE_BLOCK, d.dynamics, tab, w_dt, self._dt)
+            fill = _fill_from(tab, k, d.dynamics, w_dt, self._dt, psi)
         else:  # the explicit loop reads the phase table only
+            fill_rows(build_table, n_grid + 1, TABLE_BLOCK, k, d.dynamics, n_grid, table)
             tab = _NO_TABLES._replace(table=table, n_grid=n_grid, spacing=k.spacing)
-        self._tables[key] = tab
+        self._tables[key] = (tab, fill)
         while len(self._tables) > 8:
             self._tables.popitem(last=False)
-        return tab
+        return tab, fill
+
+    def _wait_tables(self, n_a: int, n_b: int) -> None:
+        """Until the map rows (and the phase rows they read) of steps [n_a, n_b] are filled:
+        those of the cage phases the steps cover, from a row behind to two rows ahead; all of
+        them when the steps cover most of a spacing, or the cage slips (its phase is not
+        monotonic in the step then)."""
+        fill, tab = self._fill, self._table
+        if fill is None or fill.complete:
+            return
+        psi_a, psi_b = self._schedule.angles_at(np.array([float(n_a), float(n_b)]))
+        rows = tab.n_map / tab.spacing  # map rows per radian
+        span = (psi_b - psi_a) * rows + 2
+        if self._schedule.slipping or span + 2 * TABLE_BLOCK >= tab.n_map:
+            fill.wait_all()
+            return
+        n_map = tab.n_map
+        j_a = int(math.floor((psi_a % tab.spacing) * rows))
+        lo, hi = j_a - 1, j_a + int(math.ceil(span))  # a row of margin behind
+        ranges = [(max(lo, 0), min(hi, n_map))]
+        if lo < 0:  # the rows before the spacing's start are its end's
+            ranges.append((n_map + lo, n_map))
+        if hi > n_map:  # past its end, the phase wraps to row 0 (row n_map is phase 0)
+            ranges.append((0, hi - n_map))
+        fill.wait([("map", m) for a, b in ranges
+                   for m in range(a // TABLE_BLOCK, min(b, n_map) // TABLE_BLOCK + 1)])
 
     def _equilibrium(self, psi: float) -> np.ndarray:
         """[x_s, v_s, x_h, v_h, x_q] at rest at cage angle ``psi`` (the formulation's)."""
@@ -242,6 +282,11 @@ class Simulator:
             if self._evolution.due(n):
                 self._stair(n)
             stop = min(end, self._evolution.next_after(n))
+            if self._fill is not None and not self._fill.complete:
+                # tables still being filled: a block of steps at a time, each once its rows
+                # are there (the samples do not depend on the cut)
+                stop = min(stop, n + TABLE_BLOCK // 4)
+                self._wait_tables(n, stop)
             i, j = n - n0, stop - n0
             found.append(self._segment(n, stop, whole.between(i, j)))
             if angles is not None:
@@ -319,6 +364,49 @@ class Simulator:
         parts = [f.events(self._schedule, n_a, n_b) for f in self._derived.faults]
         events, pulses = merge([(e, p) for e, p, _ in parts])
         return events, pulses, Windows.concatenate([w for _, _, w in parts])
+
+
+def _fill_from(tab: Tables, k, dyn, w_dt: float, dt: float, psi: float) -> BlockFill:
+    """Submit the blocks of the phase table and of the step maps, the maps' from the block
+    holding cage phase ``psi`` on round the spacing, each after the phase blocks it reads
+    (a map row at phase p reads the phase table from p to p + omega_c dt)."""
+    tb, n_grid, n_map = TABLE_BLOCK, tab.n_grid, tab.n_map
+    n_phase = -(-(n_grid + 1) // tb)
+    n_maps = -(-(n_map + 1) // tb)
+    fill = BlockFill()
+    submitted: set[int] = set()
+
+    def phase_block(p: int) -> tuple:
+        if p not in submitted:
+            fill.submit(("phase", p), build_table, k, dyn, n_grid, tab.table, p * tb,
+                        min((p + 1) * tb, n_grid + 1))
+            submitted.add(p)
+        return ("phase", p)
+
+    # from the block of the row before the phase: the first rows the next steps read
+    first = (int(math.floor((psi % tab.spacing) * n_map / tab.spacing)) - 1) // tb % n_maps
+    reach = w_dt * n_grid / tab.spacing  # phase rows a step spans
+    waiting = None  # a map block goes in after the next one's phase blocks: its own are
+    for i in range(n_maps):  # then mostly filled when it starts, no thread waits long
+        m = (first + i) % n_maps
+        j0, j1 = m * tb, min((m + 1) * tb, n_map + 1)
+        lo = int(math.floor(j0 * n_grid / n_map))
+        hi = int(math.ceil((j1 - 1) * n_grid / n_map + reach)) + 1
+        rows = [(lo, min(hi, n_grid))] + ([(0, hi - n_grid)] if hi > n_grid else [])
+        deps = [phase_block(p) for a, b in rows for p in range(a // tb, b // tb + 1)]
+        if waiting is not None:
+            fill.submit(*waiting)
+        waiting = (("map", m), _map_block, fill, deps, dyn, tab, w_dt, dt, j0, j1)
+    fill.submit(*waiting)
+    for p in range(n_phase):  # the phase rows no map row reads (the explicit steps may)
+        phase_block(p)
+    return fill
+
+
+def _map_block(fill: BlockFill, deps: list, dyn, tab: Tables, w_dt: float, dt: float,
+               j0: int, j1: int) -> None:
+    fill.wait(deps)
+    build_map(dyn, tab, w_dt, dt, j0, j1)
 
 
 def _busy(pulses: Pulses, windows: Windows) -> Pulses:

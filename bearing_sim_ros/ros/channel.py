@@ -204,12 +204,17 @@ class StreamChannel:
     def bring_in(self) -> None:
         """Apply the waiting changes at the step of now: in real time the stream is first
         brought up to now with the parameters in force, so a change takes effect at the
-        sample of its arrival (plus the DAQ's look-ahead) and stream_info says so at once."""
+        sample of its arrival (plus the DAQ's look-ahead) and stream_info says so at once;
+        the samples from there to now follow as soon as the new tables have the rows they
+        read (physics/simulator.py fills them in the background from the cage phase of now)."""
         if not self.pending:
             return
-        if not self.fast and self.clock_started:
+        live = not self.fast and self.clock_started
+        if live:
             self.catch_up(apply=False)
-        self.apply_pending()
+        self.apply_pending()  # stream_info at once: the new tables fill in the background
+        if live:  # the samples from the change on, as soon as their table rows are there
+            self.catch_up()
 
     def change(self, updates: dict[str, Any]) -> bool:
         """Validate and bring in ``updates`` (a fleet member's command); a refused one is

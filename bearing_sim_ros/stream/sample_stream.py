@@ -55,6 +55,7 @@ class SampleStream:
         self.seg_step0 = self.sim.step_index
         self.seg_t_sim = self.sim.time
         self.origin_ns = origin_ns
+        self.params_since_t = self.sim.time  # the parameters in force since (simulated s)
 
     def reset(self, origin_ns: int) -> None:
         self.sim.reset()
@@ -64,6 +65,7 @@ class SampleStream:
     def update(self, model: ModelParameters) -> None:
         self.model_params = model
         self.sim.update(model)
+        self.params_since_t = self.sim.time
 
     def stamp_ns(self, k: int) -> int:
         return self.origin_ns + sample_offset_ns(k - self.seg_k0, self.rate)
@@ -128,6 +130,10 @@ class SampleStream:
             "channels": {n: {"dtype": c, "unit": u} for n, c, u in contract.BLOCK_FIELDS},
             "impact_fields": {n: {"dtype": c, "unit": u} for n, c, u in contract.IMPACT_FIELDS},
             "parameters": self.model_params.to_flat(),
+            # the stamp of the instant these parameters took effect (the segment's start
+            # or the change's step), on the samples' clock
+            "parameters_since_ns": self.origin_ns + int(round(
+                (self.params_since_t - self.seg_t_sim) * 1e9)),
             "daq": self.daq_params.to_flat(),
             **extra,
         })

@@ -447,7 +447,7 @@ def test_tables_filled_in_parallel_equal_one_run():
     from bearing_sim_ros.physics.kernels.quasi_static import TABLE_BLOCK, build_table
 
     sim = Simulator(HEALTHY.with_updates({"defect.enabled": True}))
-    d, tab = sim.derived, sim._table
+    d, tab = sim.derived, sim.tables
     n_grid = tab.n_grid
     one = np.empty((n_grid + 1, 4))
     build_table(d.bearing, d.dynamics, n_grid, one, 0, n_grid + 1)
@@ -458,3 +458,37 @@ def test_tables_filled_in_parallel_equal_one_run():
     maps = tab._replace(maps=np.empty_like(tab.maps))
     build_map(d.dynamics, maps, d.kin.cage_speed * HEALTHY.dt, HEALTHY.dt, 0, tab.n_map + 1)
     assert np.array_equal(maps.maps, tab.maps)
+
+
+@pytest.mark.parametrize("name", ["growth", "ramp", "two outer", "unbalance"])
+def test_tables_filled_in_the_background_are_read_only_where_filled(name, monkeypatch):
+    """After a change the fast path's tables are filled in background threads from the
+    cage phase of now (physics/simulator.py, kernels/blocks.BlockFill) and a step waits for
+    the rows it reads. With every block delayed 3 ms (so a block not waited for is still
+    NaN when read, and a NaN row would make the step non-finite), the stepped run has no
+    non-finite step and equals the same run with every table complete before its first
+    step, bit for bit; with speed ramps, defect growth (a new table at every stair), two
+    defects and a shaft force."""
+    import time
+
+    from bearing_sim_ros.physics.kernels import blocks
+
+    p = HEALTHY.with_updates(CASES[name])
+    with monkeypatch.context() as m:  # the reference: each table whole before it is read
+        m.setattr(Simulator, "_wait_tables",
+                  lambda self, a, b: self._fill is not None and self._fill.wait_all())
+        whole, ref = _run(p, [0.013, 0.067], update=_update(name))
+    real = blocks._executor()
+
+    class Slow:
+        def submit(self, fn, *args):
+            def late(*a):
+                time.sleep(0.003)
+                return fn(*a)
+            return real.submit(late, *args)
+
+    monkeypatch.setattr(blocks, "_executor", lambda: Slow())
+    parts, sim = _run(p, [0.013, 0.0071, 0.0299, 0.011, 0.019], update=_update(name))
+    assert sim.nonfinite_steps == 0 and ref.nonfinite_steps == 0
+    assert np.array_equal(whole.housing_accel, parts.housing_accel)
+    assert np.array_equal(whole.shaft_accel, parts.shaft_accel)

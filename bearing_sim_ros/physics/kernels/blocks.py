@@ -38,4 +38,38 @@ def fill_rows(fill: Callable[..., None], n_rows: int, block: int, *args) -> None
         f.result()
 
 
-__all__ = ["fill_rows"]
+class BlockFill:
+    """A table's blocks filled in the shared pool's threads in the order they are submitted,
+    each a future; a caller waits for the blocks it needs (Simulator: the cage phases of its
+    next steps), so the table is used while the rest of it is being filled. The contents do
+    not depend on the order: every block is a pure function of its rows (and of blocks it
+    waits for, submitted before it: the pool starts tasks in submission order)."""
+
+    def __init__(self) -> None:
+        self._futures: dict = {}
+        self._complete = False
+
+    def submit(self, key, fill: Callable[..., None], *args) -> None:
+        self._futures[key] = _executor().submit(fill, *args)
+
+    @property
+    def complete(self) -> bool:
+        """Every block filled (a failure in one is raised here)."""
+        if not self._complete and all(f.done() for f in self._futures.values()):
+            self.wait_all()
+        return self._complete
+
+    def wait(self, keys) -> None:
+        """Until the blocks ``keys`` are filled (a failure in one is raised here)."""
+        if self._complete:
+            return
+        for k in keys:
+            self._futures[k].result()
+
+    def wait_all(self) -> None:
+        if not self._complete:
+            self.wait(list(self._futures))
+            self._complete = True
+
+
+__all__ = ["BlockFill", "fill_rows"]
