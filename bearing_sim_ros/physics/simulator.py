@@ -32,8 +32,14 @@ from .output import Chunk, ImpactEvents
 from .parameters import ModelParameters
 from .schedule import CageSchedule, SlipClock
 
-#: table grid points per ball spacing: one per half time step, within these bounds
+#: phase-table grid points per ball spacing: GRID_PER_STEP per time step, within these bounds
+#: (two per step, before issue 15, were not closer to Eq. 22 solved at every stage and took
+#: twice as long to fill: docs/validation.md "The phase table's grid")
 MIN_GRID, MAX_GRID = 4096, 1 << 20
+GRID_PER_STEP = 1
+#: rows of the step maps filled in one task after a change (a step waits for the tasks of
+#: the rows it reads: small tasks let the first steps after a change start early)
+MAP_TASK = 512
 #: integration paths (Simulator(method=...)): the fast path first
 METHODS = (LINEAR_MAP, EXPLICIT, DIRECT)
 _UNFORCED = np.zeros((2, 4))
@@ -199,21 +205,18 @@ class Simulator:
         k = d.bearing
         # at standstill the phase never moves: the smallest grid
         period = k.spacing / d.kin.cage_speed if d.kin.cage_speed > 0.0 else 0.0
-        n_grid = int(min(MAX_GRID, max(MIN_GRID, math.ceil(period / (self._dt / 2.0)))))
+        n_grid = int(min(MAX_GRID, max(MIN_GRID, math.ceil(period * GRID_PER_STEP / self._dt))))
         w_dt = d.kin.cage_speed * self._dt
         key = (k, n_grid, w_dt, d.dynamics, self._method)
         forced = d.dynamics.forced != 0
         if key in self._tables:
             self._tables.move_to_end(key)
             return self._tables[key]
-        # NaN until filled: a row read before its block is there would show as a non-finite
-        # step (Simulator._guard), never as a plausible number
-        table = np.full((n_grid + 1, 4), np.nan)
+        table = _rows((n_grid + 1, 4))
         fill = None
         if self._method == LINEAR_MAP:
             n_map = int(min(MAX_GRID, max(MIN_GRID // 2, math.ceil(period / self._dt))))
-            tab = Tables(k.spacing, table, n_grid, np.full((n_map + 1, MAP_COLUMNS), np.nan),
-                         n_map,
+            tab = Tables(k.spacing, table, n_grid, _rows((n_map + 1, MAP_COLUMNS)), n_map,
                          np.zeros((n_map + 1, 4)) if forced else _UNFORCED)
             fill = _fill_from(tab, k, d.dynamics, w_dt, self._dt, psi)
         else:  # the explicit loop reads the phase table only
@@ -247,7 +250,7 @@ class Simulator:
         if hi > n_map:  # past its end, the phase wraps to row 0 (row n_map is phase 0)
             ranges.append((0, hi - n_map))
         fill.wait([("map", m) for a, b in ranges
-                   for m in range(a // TABLE_BLOCK, min(b, n_map) // TABLE_BLOCK + 1)])
+                   for m in range(a // MAP_TASK, min(b, n_map) // MAP_TASK + 1)])
 
     def _equilibrium(self, psi: float) -> np.ndarray:
         """[x_s, v_s, x_h, v_h, x_q] at rest at cage angle ``psi`` (the formulation's)."""
@@ -285,7 +288,7 @@ class Simulator:
             if self._fill is not None and not self._fill.complete:
                 # tables still being filled: a block of steps at a time, each once its rows
                 # are there (the samples do not depend on the cut)
-                stop = min(stop, n + TABLE_BLOCK // 4)
+                stop = min(stop, n + MAP_TASK)
                 self._wait_tables(n, stop)
             i, j = n - n0, stop - n0
             found.append(self._segment(n, stop, whole.between(i, j)))
@@ -366,13 +369,22 @@ class Simulator:
         return events, pulses, Windows.concatenate([w for _, _, w in parts])
 
 
+def _rows(shape: tuple[int, int]) -> np.ndarray:
+    """A table's rows before they are filled: np.empty, so the caller does not touch (page
+    in) the memory, the fill threads do; the test of the background fill makes it NaN, so
+    that a row read before its block is there shows as a non-finite step."""
+    return np.empty(shape)
+
+
 def _fill_from(tab: Tables, k, dyn, w_dt: float, dt: float, psi: float) -> BlockFill:
-    """Submit the blocks of the phase table and of the step maps, the maps' from the block
-    holding cage phase ``psi`` on round the spacing, each after the phase blocks it reads
-    (a map row at phase p reads the phase table from p to p + omega_c dt)."""
+    """Submit the blocks of the phase table and of the step maps, the maps' from the rows of
+    cage phase ``psi`` on round the spacing, each right after the phase blocks it reads (a
+    map row at phase p reads the phase table from p to p + omega_c dt). The maps go in
+    tasks of MAP_TASK rows (their rows are independent), the phase table in TABLE_BLOCK rows
+    (each block one warm-started Newton run, the same whatever the order)."""
     tb, n_grid, n_map = TABLE_BLOCK, tab.n_grid, tab.n_map
     n_phase = -(-(n_grid + 1) // tb)
-    n_maps = -(-(n_map + 1) // tb)
+    n_tasks = -(-(n_map + 1) // MAP_TASK)
     fill = BlockFill()
     submitted: set[int] = set()
 
@@ -383,21 +395,17 @@ def _fill_from(tab: Tables, k, dyn, w_dt: float, dt: float, psi: float) -> Block
             submitted.add(p)
         return ("phase", p)
 
-    # from the block of the row before the phase: the first rows the next steps read
-    first = (int(math.floor((psi % tab.spacing) * n_map / tab.spacing)) - 1) // tb % n_maps
+    # from the task of the row before the phase: the first rows the next steps read
+    first = (int(math.floor((psi % tab.spacing) * n_map / tab.spacing)) - 1) // MAP_TASK
     reach = w_dt * n_grid / tab.spacing  # phase rows a step spans
-    waiting = None  # a map block goes in after the next one's phase blocks: its own are
-    for i in range(n_maps):  # then mostly filled when it starts, no thread waits long
-        m = (first + i) % n_maps
-        j0, j1 = m * tb, min((m + 1) * tb, n_map + 1)
+    for i in range(n_tasks):
+        m = (first + i) % n_tasks
+        j0, j1 = m * MAP_TASK, min((m + 1) * MAP_TASK, n_map + 1)
         lo = int(math.floor(j0 * n_grid / n_map))
         hi = int(math.ceil((j1 - 1) * n_grid / n_map + reach)) + 1
         rows = [(lo, min(hi, n_grid))] + ([(0, hi - n_grid)] if hi > n_grid else [])
         deps = [phase_block(p) for a, b in rows for p in range(a // tb, b // tb + 1)]
-        if waiting is not None:
-            fill.submit(*waiting)
-        waiting = (("map", m), _map_block, fill, deps, dyn, tab, w_dt, dt, j0, j1)
-    fill.submit(*waiting)
+        fill.submit(("map", m), _map_block, fill, deps, dyn, tab, w_dt, dt, j0, j1)
     for p in range(n_phase):  # the phase rows no map row reads (the explicit steps may)
         phase_block(p)
     return fill

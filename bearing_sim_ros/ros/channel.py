@@ -123,10 +123,10 @@ class StreamChannel:
         self._pub_info.publish(String(data=self.stream.info(self.node_params.frame_id, extra)))
 
     # -- the loop -------------------------------------------------------------
-    def catch_up(self, apply: bool = True) -> None:
+    def catch_up(self, apply: bool = True, most: int | None = None) -> None:
         """Simulate and publish up to now; ``apply``: changes waiting are applied at the
         start of each chunk (False: the parameters in force run on, to apply a change at
-        the step of now)."""
+        the step of now); ``most``: at most that many steps (the rest at the next tick)."""
         t0 = time.perf_counter()
         st = self.stream
         if not self.clock_started:
@@ -144,6 +144,8 @@ class StreamChannel:
         todo = due - st.sim.step_index
         if todo > 2 * self.chunk_steps:
             self.stats["overruns"] += 1
+        if most is not None:
+            todo = min(todo, most)
         while todo > 0:
             n = min(todo, self.chunk_steps)
             self.run_chunk(n, apply)
@@ -205,16 +207,19 @@ class StreamChannel:
         """Apply the waiting changes at the step of now: in real time the stream is first
         brought up to now with the parameters in force, so a change takes effect at the
         sample of its arrival (plus the DAQ's look-ahead) and stream_info says so at once;
-        the samples from there to now follow as soon as the new tables have the rows they
-        read (physics/simulator.py fills them in the background from the cage phase of now)."""
+        the first millisecond of samples with the change follows as soon as the new tables
+        have the rows it reads (physics/simulator.py fills them in the background from the
+        cage phase of now), the rest at the next ticks."""
         if not self.pending:
             return
         live = not self.fast and self.clock_started
         if live:
             self.catch_up(apply=False)
         self.apply_pending()  # stream_info at once: the new tables fill in the background
-        if live:  # the samples from the change on, as soon as their table rows are there
-            self.catch_up()
+        if live:  # the first samples of the change (a millisecond of them past the DAQ's
+            # look-ahead) as soon as their table rows are there; the rest at the next tick
+            self.catch_up(most=self.stream.lookahead_steps
+                          + int(round(1e-3 / self.model_params.dt)))
 
     def change(self, updates: dict[str, Any]) -> bool:
         """Validate and bring in ``updates`` (a fleet member's command); a refused one is

@@ -464,13 +464,14 @@ def test_tables_filled_in_parallel_equal_one_run():
 def test_tables_filled_in_the_background_are_read_only_where_filled(name, monkeypatch):
     """After a change the fast path's tables are filled in background threads from the
     cage phase of now (physics/simulator.py, kernels/blocks.BlockFill) and a step waits for
-    the rows it reads. With every block delayed 3 ms (so a block not waited for is still
-    NaN when read, and a NaN row would make the step non-finite), the stepped run has no
+    the rows it reads. With every block delayed 3 ms and the rows NaN until filled (a block
+    not waited for is still NaN when read, and makes the step non-finite), the run has no
     non-finite step and equals the same run with every table complete before its first
     step, bit for bit; with speed ramps, defect growth (a new table at every stair), two
     defects and a shaft force."""
     import time
 
+    from bearing_sim_ros.physics import simulator
     from bearing_sim_ros.physics.kernels import blocks
 
     p = HEALTHY.with_updates(CASES[name])
@@ -488,6 +489,7 @@ def test_tables_filled_in_the_background_are_read_only_where_filled(name, monkey
             return real.submit(late, *args)
 
     monkeypatch.setattr(blocks, "_executor", lambda: Slow())
+    monkeypatch.setattr(simulator, "_rows", lambda shape: np.full(shape, np.nan))
     parts, sim = _run(p, [0.013, 0.0071, 0.0299, 0.011, 0.019], update=_update(name))
     assert sim.nonfinite_steps == 0 and ref.nonfinite_steps == 0
     assert np.array_equal(whole.housing_accel, parts.housing_accel)
