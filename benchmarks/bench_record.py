@@ -22,6 +22,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from bearing_sim_ros.bag.options import BagOptions
 from bearing_sim_ros.config.scenario import scenario_from_flat
 from bearing_sim_ros.offline.record import generate
 from bearing_sim_ros.physics.simulator import Simulator
@@ -45,9 +46,10 @@ def physics(scenario, seconds: float) -> float:
     return seconds / (time.perf_counter() - t0)
 
 
-def record(scenario, seconds: float, pipeline: bool) -> float:
+def record(scenario, seconds: float, pipeline: bool, compression: str = "zstd") -> float:
     with tempfile.TemporaryDirectory() as d:
-        r = generate(Path(d) / "bag", scenario, seconds, pipeline=pipeline)
+        r = generate(Path(d) / "bag", scenario, seconds, pipeline=pipeline,
+                     options=BagOptions(compression=compression))
     return seconds / r.elapsed
 
 
@@ -75,18 +77,21 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=5.0)
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--rates", default="51200,2000000")
+    ap.add_argument("--compression", default="zstd", help="of the recorded bags (zstd, the "
+                    "default of bearing-sim record; lz4; none)")
     a = ap.parse_args()
     print(f"# bench_record  {time.strftime('%Y-%m-%d %H:%M')}  {platform.processor() or ''} "
-          f"{platform.machine()}, {a.seconds:g} s per run, best of {a.rounds}")
+          f"{platform.machine()}, {a.seconds:g} s per run, best of {a.rounds}, "
+          f"compression {a.compression}")
     for rate in (float(r) for r in a.rates.split(",")):
         sc = scenario_from_flat({"daq_rate": rate})
-        record(sc, 0.1, True)  # compile and warm
+        record(sc, 0.1, True, a.compression)  # compile and warm
         best = {"physics": 0.0, "record": 0.0, "record, no pipeline": 0.0}
         for _ in range(a.rounds):
             best["physics"] = max(best["physics"], physics(sc, a.seconds))
-            best["record"] = max(best["record"], record(sc, a.seconds, True))
+            best["record"] = max(best["record"], record(sc, a.seconds, True, a.compression))
             best["record, no pipeline"] = max(best["record, no pipeline"],
-                                              record(sc, a.seconds, False))
+                                              record(sc, a.seconds, False, a.compression))
         print(f"{rate:g} Hz: " + ", ".join(f"{k} {v:.1f}x" for k, v in best.items())
               + f"; record / physics {best['record'] / best['physics']:.2f}, without the "
               f"pipeline {best['record, no pipeline'] / best['physics']:.2f}", flush=True)
