@@ -102,17 +102,21 @@ def main() -> None:
         def info():
             return next(((t, c) for t, p, c in infos[n_info:] if p.get(name) == value), None)
 
-        def after(stamp):
-            return next((t for t, end in blocks[n_blocks:] if end >= stamp), None)
+        def after(stamp, strict=False):
+            """Arrival of the first block with a sample at or past ``stamp`` (strict: past
+            the block whose end, one sample period after its last sample, is ``stamp``)."""
+            return next((t for t, end in blocks[n_blocks:]
+                         if end > stamp or (end == stamp and not strict)), None)
 
         def done():
             i = info()
-            return i is not None and after(stamp_send) is not None and after(i[1]) is not None
+            return (i is not None and after(stamp_send) is not None
+                    and after(i[1], strict=True) is not None)
 
         spin(2.0, until=done)
         t_info, c_info = info() or (float("nan"), stamp_send)
         t_data = after(stamp_send) or float("nan")
-        t_new = after(c_info) or float("nan")  # samples from the change's instant on
+        t_new = after(c_info, strict=True) or float("nan")  # a sample from the change on
         rows.append((kind, value, (t_info - t_send) * 1e3, (t_data - t_send) * 1e3,
                      (t_new - t_send) * 1e3))
     node.send_signal(signal.SIGTERM)

@@ -210,7 +210,7 @@ class StreamChannel:
         """Apply the waiting changes at the step of now: in real time the stream is first
         brought up to now with the parameters in force, so a change takes effect at the
         sample of its arrival (plus the DAQ's look-ahead) and stream_info says so at once;
-        the first millisecond of samples with the change follows as soon as the new tables
+        the first quarter millisecond of samples with the change follows as soon as the tables
         have the rows it reads (physics/simulator.py fills them in the background from the
         cage phase of now), the rest at the next ticks."""
         if not self.pending:
@@ -219,10 +219,11 @@ class StreamChannel:
         if live:
             self.catch_up(apply=False)
         self.apply_pending()  # stream_info at once: the new tables fill in the background
-        if live:  # the first samples of the change (a millisecond of them past the DAQ's
-            # look-ahead) as soon as their table rows are there; the rest at the next tick
+        if live:  # the first samples of the change (a quarter of a millisecond of them past
+            # the DAQ's look-ahead) as soon as their table rows are there; the rest at the
+            # next tick
             self.catch_up(most=self.stream.lookahead_steps
-                          + int(round(1e-3 / self.model_params.dt)))
+                          + int(round(2.5e-4 / self.model_params.dt)))
 
     def change(self, updates: dict[str, Any]) -> bool:
         """Validate and bring in ``updates`` (a fleet member's command); a refused one is
