@@ -202,8 +202,6 @@ def generate(out: Path, scenario: Scenario, duration: float, *,
             done = min(target, done + chunk_steps)
             if progress:
                 progress(done / target)
-        if isinstance(writer, _WriterThread):
-            writer.finish()
     finally:
         try:
             if isinstance(writer, _WriterThread):

@@ -184,7 +184,8 @@ class Simulator:
         self._schedule = self._schedule.rebased(n, w_c, w_s, a_c, a_s, slip=p.slip.std,
                                                 clock=self._slip_clock(p))
 
-    def _set_model(self, params: ModelParameters) -> None:
+    def _set_model(self, params: ModelParameters, n: int | None = None) -> None:
+        """The constants of ``params`` in force from step ``n`` (default: the next step)."""
         derived = derive(params)
         if self._method not in derived.formulation.supports:
             raise ParameterError("formulation", params.formulation,
@@ -193,9 +194,9 @@ class Simulator:
         if self._method == DIRECT:
             self._table, self._fill = None, None
         else:
-            # the cage phase now: the new tables are filled from there on
-            psi = 0.0 if self._step == 0 else float(
-                self._schedule.angles_at(np.array([float(self._step)]))[0])
+            # the cage phase at step n: the new tables are filled from there on
+            n = self._step if n is None else n
+            psi = 0.0 if n == 0 else float(self._schedule.angles_at(np.array([float(n)]))[0])
             self._table, self._fill = self._tables_for(derived, psi)
 
     def _tables_for(self, d: DerivedConstants, psi: float) -> tuple[Tables, BlockFill | None]:
@@ -233,24 +234,16 @@ class Simulator:
         them when the steps cover most of a spacing, or the cage slips (its phase is not
         monotonic in the step then)."""
         fill, tab = self._fill, self._table
-        if fill is None or fill.complete:
-            return
         psi_a, psi_b = self._schedule.angles_at(np.array([float(n_a), float(n_b)]))
         rows = tab.n_map / tab.spacing  # map rows per radian
         span = (psi_b - psi_a) * rows + 2
         if self._schedule.slipping or span + 2 * TABLE_BLOCK >= tab.n_map:
             fill.wait_all()
             return
-        n_map = tab.n_map
         j_a = int(math.floor((psi_a % tab.spacing) * rows))
-        lo, hi = j_a - 1, j_a + int(math.ceil(span))  # a row of margin behind
-        ranges = [(max(lo, 0), min(hi, n_map))]
-        if lo < 0:  # the rows before the spacing's start are its end's
-            ranges.append((n_map + lo, n_map))
-        if hi > n_map:  # past its end, the phase wraps to row 0 (row n_map is phase 0)
-            ranges.append((0, hi - n_map))
-        fill.wait([("map", m) for a, b in ranges
-                   for m in range(a // MAP_TASK, min(b, n_map) // MAP_TASK + 1)])
+        # a row of margin behind
+        fill.wait([("map", m) for m in _blocks(j_a - 1, j_a + int(math.ceil(span)),
+                                                tab.n_map, MAP_TASK)])
 
     def _equilibrium(self, psi: float) -> np.ndarray:
         """[x_s, v_s, x_h, v_h, x_q] at rest at cage angle ``psi`` (the formulation's)."""
@@ -313,7 +306,7 @@ class Simulator:
     def _stair(self, n: int) -> None:
         """At a step boundary of a ramp or of defect growth: the constants in force from
         step n on (the mechanical state and the phases continue)."""
-        self._set_model(self._evolution.in_force(n))
+        self._set_model(self._evolution.in_force(n), n)
         self._rebase(n)
 
     def _segment(self, n_a: int, n_b: int, out: Outputs) -> ImpactEvents:
@@ -369,6 +362,18 @@ class Simulator:
         return events, pulses, Windows.concatenate([w for _, _, w in parts])
 
 
+def _blocks(lo: int, hi: int, n: int, size: int) -> list[int]:
+    """The blocks of ``size`` rows holding rows lo .. hi of a table whose rows 0 .. n cover
+    one ball spacing (row n has phase 0 again): rows before 0 are the spacing's end, rows
+    past n its start."""
+    ranges = [(max(lo, 0), min(hi, n))]
+    if lo < 0:
+        ranges.append((n + lo, n))
+    if hi > n:
+        ranges.append((0, hi - n))
+    return list(dict.fromkeys(b for a, z in ranges for b in range(a // size, z // size + 1)))
+
+
 def _rows(shape: tuple[int, int]) -> np.ndarray:
     """A table's rows before they are filled: np.empty, so the caller does not touch (page
     in) the memory, the fill threads do; the test of the background fill makes it NaN, so
@@ -403,8 +408,7 @@ def _fill_from(tab: Tables, k, dyn, w_dt: float, dt: float, psi: float) -> Block
         j0, j1 = m * MAP_TASK, min((m + 1) * MAP_TASK, n_map + 1)
         lo = int(math.floor(j0 * n_grid / n_map))
         hi = int(math.ceil((j1 - 1) * n_grid / n_map + reach)) + 1
-        rows = [(lo, min(hi, n_grid))] + ([(0, hi - n_grid)] if hi > n_grid else [])
-        deps = [phase_block(p) for a, b in rows for p in range(a // tb, b // tb + 1)]
+        deps = [phase_block(p) for p in _blocks(lo, hi, n_grid, tb)]
         fill.submit(("map", m), _map_block, fill, deps, dyn, tab, w_dt, dt, j0, j1)
     for p in range(n_phase):  # the phase rows no map row reads (the explicit steps may)
         phase_block(p)

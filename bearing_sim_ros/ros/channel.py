@@ -56,8 +56,8 @@ class StreamChannel:
         self.clock_started = self.fast or self._now_ns() > 0
         self.chunk_steps = max(1, int(round(np_.chunk_period / self.model_params.dt)))
         self.pending: dict[str, Any] = {}
-        #: (parameters, pending, the parameters with pending) as propose validated them
-        self._checked: tuple = (None, None, None)
+        #: the parameters with the pending changes, as propose validated them
+        self._pending_params = self.model_params
         self.stats = {"samples": 0, "blocks": 0, "impacts": 0, "overruns": 0,
                       "max_lag": 0.0, "lag": 0.0, "busy": 0.0, "simulated": 0.0}
 
@@ -202,8 +202,7 @@ class StreamChannel:
             checked = self.model_params.with_updates(merged)  # validate the whole change
         except BearingSimError as e:
             return str(e)
-        self.pending = merged
-        self._checked = (self.model_params, merged, checked)  # apply_pending reuses it
+        self.pending, self._pending_params = merged, checked
         return None
 
     def bring_in(self) -> None:
@@ -239,12 +238,7 @@ class StreamChannel:
         if not self.pending:
             return
         updates, self.pending = self.pending, {}
-        base, merged, checked = self._checked
-        if base is self.model_params and merged is updates:  # validated by propose, as is
-            self.model_params = checked
-        else:
-            self.model_params = self.model_params.with_updates(updates)
-        self._checked = (None, None, None)
+        self.model_params = self._pending_params  # built by propose's validation
         self.stream.update(self.model_params)
         self.node.get_logger().info(
             f"{self.label}: applied " + ", ".join(f"{k}={v}" for k, v in updates.items()))
