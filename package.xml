@@ -21,6 +21,7 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
   <exec_depend>python3-numba</exec_depend>
+  <exec_depend>python3-llvmlite</exec_depend>
   <!-- rosdep's pip key; it pulls the mcap reader/writer the bags need -->
   <exec_depend>mcap-ros2-support</exec_depend>
   <!-- optional: figures and plots; export to WAV and HDF5 (Parquet's pyarrow has no rosdep

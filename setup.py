@@ -18,7 +18,7 @@ setup(
     ],
     python_requires=">=3.10",
     # Versions are pinned in requirements.txt (the one place); these are the names.
-    install_requires=["numpy", "scipy", "numba", "pyyaml", "tqdm"],
+    install_requires=["numpy", "scipy", "numba", "llvmlite", "pyyaml", "tqdm"],
     extras_require={"recorder": ["mcap"], "figures": ["matplotlib"],
                     "export": ["pyarrow", "soundfile", "h5py"],
                     "dataset": ["dask", "distributed", "pyarrow"], "test": ["pytest"]},

@@ -54,7 +54,7 @@ def kernel_ns_per_step(params: ModelParameters, steps: int = 1_000_000,
     users wait" (benchmarks/reference_kernel.py, on the same table) and of the explicit RK4
     loop on the same table: kernels only (no Python, no allocation), interleaved ``rounds``
     times; the best of each."""
-    from reference_kernel import reference_map_run
+    from reference_kernel import reference_map_run, row_major
 
     from bearing_sim_ros.physics.kernels.linear_map import integrate_map
     from bearing_sim_ros.physics.kernels.rk4 import integrate_explicit
@@ -62,6 +62,7 @@ def kernel_ns_per_step(params: ModelParameters, steps: int = 1_000_000,
 
     sim = Simulator(params, record="accel")
     d, tab = sim.derived, sim.tables
+    ref_tab = tab._replace(maps=row_major(tab.maps))
     z = np.zeros(0)
     out = Outputs(False, z, z, z, z, np.empty(steps), np.empty(steps),
                   np.empty(steps, dtype=np.int8), z)
@@ -76,7 +77,7 @@ def kernel_ns_per_step(params: ModelParameters, steps: int = 1_000_000,
             if name == "map":
                 integrate_map(state, 0, steps, ph, d.dynamics, tab, d.bearing, pulses, out)
             elif name == "reference":
-                reference_map_run(state, 0, steps, 0, ph, d.dynamics, tab, out)
+                reference_map_run(state, 0, steps, 0, ph, d.dynamics, ref_tab, out)
             else:
                 integrate_explicit(state, 0, steps, ph, d.dynamics, d.bearing, tab, pulses, out,
                                    False)

@@ -2,7 +2,8 @@
 as the reference that benchmarks/bench_physics.py measures today's kernel against, side by
 side in one run: each step's map row interpolated into a block buffer, then applied. It runs
 on a table of n_map rows to the ball spacing (Simulator's grid with ALIGNED_MAPS = False),
-as it did. Not used by the package.
+as it did, with M row major in columns 0-15 (:func:`row_major` converts today's table,
+whose rows hold M by its diagonals). Not used by the package.
 """
 
 from __future__ import annotations
@@ -13,15 +14,18 @@ import numpy as np
 from numba import njit
 
 from bearing_sim_ros.physics.kernels import equations
-from bearing_sim_ros.physics.kernels.linear_map import (
-    MAP_COLUMNS,
-    _rotations,
-    block_angles,
-    block_forces,
-)
+from bearing_sim_ros.physics.kernels.linear_map import _rotations, block_angles, block_forces
+from bearing_sim_ros.physics.kernels.simd import MAP_COLUMNS, MATRIX_COLUMNS
 
 #: steps whose maps were interpolated together before they were applied
 MAP_BLOCK = 1024
+
+
+def row_major(maps: np.ndarray) -> np.ndarray:
+    """Today's map table with M row major in columns 0-15, the layout this kernel reads."""
+    out = maps.copy()
+    out[:, :16] = maps[:, MATRIX_COLUMNS.ravel()]
+    return out
 
 
 @njit(cache=True, fastmath=True)

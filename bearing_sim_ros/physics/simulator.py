@@ -24,9 +24,10 @@ from .evolution import Evolution
 from .faults.base import merge
 from .formulations import DIRECT, EXPLICIT, LINEAR_MAP, MODULES
 from .kernels.blocks import BlockFill, fill_rows
-from .kernels.linear_map import MAP_COLUMNS, build_map, integrate_map
+from .kernels.linear_map import build_map, integrate_map
 from .kernels.quasi_static import TABLE_BLOCK, build_table, coefficients, fill_window_tables
 from .kernels.rk4 import integrate_explicit
+from .kernels.simd import MAP_COLUMNS
 from .kernels.types import Events, Outputs, Pulses, Tables, Windows
 from .output import Chunk, ImpactEvents
 from .parameters import ModelParameters

@@ -3,6 +3,7 @@ runtime changes and impact timing (Fig. 16)."""
 
 import numpy as np
 import pytest
+from numba import njit
 
 from bearing_sim_ros.errors import ParameterError
 from bearing_sim_ros.physics.kinematics import kinematics
@@ -192,33 +193,40 @@ def test_a_longer_step_at_a_low_daq_rate_stays_within_the_convergence_figures(up
     assert err <= tol, err
 
 
-def test_map_kernel_applies_the_interpolated_map():
-    """kernels/linear_map.map_run moves the state by (1 - w)(M_j y + g_j) + w (M_j+1 y + g_j+1)
-    instead of interpolating the row first: the same map. Against the row interpolated
-    and applied in numpy, step by step over 3000 steps of the default defective case
-    (the outer race in the table): the states agree to 1e-10 (rounding of a different
-    order of operations, carried over the steps), and the
-    accelerations (the formulation's equations, kernels/equations.accel_free) to 1e-9
-    of their range (a_h is a difference of large ball forces)."""
+@pytest.mark.parametrize("forcing", [0.0, 1e-3])
+def test_map_kernel_applies_the_interpolated_map(forcing):
+    """kernels/linear_map.map_run (the vector block of kernels/simd.py: M by its diagonals,
+    each product a sum of lane-rotated states) applies the interpolated map. Against the
+    row interpolated and applied in numpy (M read back from the diagonal layout), step by
+    step over 3000 steps of the default defective case (the outer race in the table), and
+    with an unbalance (the forced block: the unit response times the force at the step's
+    middle, the force at the step start in a_s): the states agree to 1e-10 (rounding of a
+    different order of operations, carried over the steps), the accelerations (against
+    equations.rows and accel) to 1e-9 of their range (a_h is a difference of large ball
+    forces), N_LZ and C_e (the full outputs) exactly."""
     from bearing_sim_ros.physics.kernels import equations
     from bearing_sim_ros.physics.kernels.linear_map import map_run
+    from bearing_sim_ros.physics.kernels.quasi_static import shaft_force
+    from bearing_sim_ros.physics.kernels.simd import MATRIX_COLUMNS
     from bearing_sim_ros.physics.kernels.types import Outputs
 
-    sim = Simulator(ModelParameters(), record="all")
+    sim = Simulator(ModelParameters().with_updates({"forcing.unbalance": forcing}),
+                    record="all")
     sim.advance(0.002)
     d, tab = sim.derived, sim.tables
+    dyn = d.dynamics
+    assert (dyn.forced != 0) == (forcing > 0)
     n0, n = sim.step_index, 3000
     ph = sim.schedule.phase(n0, n)
     out = Outputs(True, *(np.empty(n) for _ in range(6)), np.empty(n, dtype=np.int8),
                   np.empty(n))
     y0 = np.concatenate([sim.state, [0.0]])
     y = y0.copy()
-    map_run(y, 0, n, n0, ph, d.dynamics, tab, out)
+    map_run(y, 0, n, n0, ph, dyn, tab, out)
     # the reference: the row interpolated, then applied
     state = y0[:4].copy()
     scale = tab.n_map / tab.spacing
-    a_h = np.empty(n)
-    dyn = d.dynamics
+    a_s, a_h = np.empty(n), np.empty(n)
     for k in range(n):
         np.testing.assert_allclose([out.xs[k], out.vs[k], out.xh[k], out.vh[k]], state,
                                    rtol=1e-10, atol=1e-11 * np.abs(state).max())
@@ -227,27 +235,81 @@ def test_map_kernel_applies_the_interpolated_map():
         j = min(int(u), tab.n_map - 1)
         w = u - j
         row = tab.maps[j] + w * (tab.maps[j + 1] - tab.maps[j])
-        r = equations.rows(dyn, row[20], row[21], row[22], 0.0, 0.0)
-        a_h[k] = equations.accel(r, *state)[1]
-        state = row[:16].reshape(4, 4) @ state + row[16:20]
+        assert out.n_lz[k] == tab.maps[j if w < 0.5 else j + 1, 23]
+        assert out.ce[k] == pytest.approx(row[22], rel=1e-15)
+        r = equations.rows(dyn, row[20], row[21], row[22], 0.0,
+                           shaft_force(ph, dyn, float(n0 + k)))
+        a_s[k], a_h[k] = equations.accel(r, *state)
+        state = row[MATRIX_COLUMNS] @ state + row[16:20]
+        if forcing:
+            unit = tab.forced[j] + w * (tab.forced[j + 1] - tab.forced[j])
+            state = state + shaft_force(ph, dyn, n0 + k + 0.5) * unit
+    np.testing.assert_allclose(y[:4], state, rtol=1e-10, atol=1e-11 * np.abs(state).max())
     np.testing.assert_allclose(out.a_h, a_h, rtol=0, atol=1e-9 * np.ptp(a_h))
+    np.testing.assert_allclose(out.a_s, a_s, rtol=0, atol=1e-9 * np.ptp(a_s))
 
 
+@pytest.mark.parametrize("forced", [False, True])
 @pytest.mark.parametrize("formulation", ["rig", "grounded", "paper"])
-def test_free_accelerations_equal_the_equations_rows(formulation):
-    """equations.accel_free (the map kernel's outputs, no impact force) equals rows + accel
-    with fimp = 0, for every formulation, with and without a shaft force: 1e-12 of the
-    largest term (random states of 10 um and 1 mm/s, coefficients of the tables' size)."""
+def test_vector_block_equals_the_equations(formulation, forced):
+    """kernels/simd.advance_block on a random table (states of 10 um and 1 mm/s, M of 0.1,
+    coefficients of the tables' size, random rows and weights; with a shaft force of 50 N
+    and a random unit response): each step's state is M y + g (+ f_mid u) of the rows
+    interpolated, within 1e-15 of its size (fused multiply-adds in another order); its C_e
+    column 22 interpolated; a_s, a_h equal equations.rows + accel with fimp = 0 (c0, c1, c2
+    interpolated) for every formulation to 1e-12 of the largest term; N_LZ the nearer
+    row's."""
     from bearing_sim_ros.physics.kernels import equations
+    from bearing_sim_ros.physics.kernels.simd import (
+        MAP_COLUMNS,
+        MATRIX_COLUMNS,
+        advance_block,
+        advance_block_forced,
+    )
+    from bearing_sim_ros.physics.kernels.types import Outputs
 
     dyn = Simulator(ModelParameters().with_updates({"formulation": formulation})).derived.dynamics
     rng = np.random.default_rng(3)
-    for _ in range(200):
-        xs, xh = rng.normal(0, 1e-5, 2)
-        vs, vh = rng.normal(0, 1e-3, 2)
-        c0, c1, c2 = rng.uniform(0, 2e-5), rng.uniform(1e7, 1e8), rng.uniform(0, 1e3)
-        fsh = rng.choice([0.0, rng.normal(0, 50)])
-        ref = equations.accel(equations.rows(dyn, c0, c1, c2, 0.0, fsh), xs, vs, xh, vh)
-        got = equations.accel_free(dyn, c0, c1, c2, fsh, xs, vs, xh, vh)
-        scale = c1 * 1e-4 * max(dyn.inv_ms, dyn.inv_mh) + abs(dyn.static_s) * dyn.inv_ms
-        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * scale)
+    n_rows, nb = 9, 200
+    maps = np.empty((n_rows + 1, MAP_COLUMNS))
+    maps[:, :16] = rng.normal(0, 0.1, (n_rows + 1, 16))
+    maps[:, 16:20] = rng.normal(0, 1, (n_rows + 1, 4)) * [1e-5, 1e-3, 1e-5, 1e-3]
+    maps[:, 20] = rng.uniform(0, 2e-5, n_rows + 1)
+    maps[:, 21] = rng.uniform(1e7, 1e8, n_rows + 1)
+    maps[:, 22] = rng.uniform(0, 1e3, n_rows + 1)
+    maps[:, 23] = rng.integers(0, 9, n_rows + 1)
+    rows = rng.integers(0, n_rows, nb)
+    weights = rng.uniform(0, 1, nb)
+    unit = rng.normal(0, 1e-9, (n_rows + 1, 4))
+    fb = rng.normal(0, 50, (nb, 2)) if forced else np.zeros((nb, 2))
+    y = np.array([1e-5, -1e-3, 2e-5, 5e-4])
+    y0 = y.copy()
+    kc = np.array((dyn.static_s, dyn.static_h, dyn.ks, dyn.cs, dyn.kh, dyn.ch, dyn.inv_ms,
+                   dyn.inv_mh))
+    out = Outputs(True, *(np.full(nb + 3, -1.0) for _ in range(6)),
+                  np.zeros(nb + 3, dtype=np.int8), np.full(nb + 3, -1.0))
+    block = advance_block_forced if forced else advance_block
+
+    @njit
+    def run(*args):  # an intrinsic is called from compiled code
+        block(*args)
+
+    run(maps, rows, weights, nb, y, kc, out, 3, unit, fb)
+    state = y0
+    scale = 1e8 * 1e-4 * max(dyn.inv_ms, dyn.inv_mh) + abs(dyn.static_s) * dyn.inv_ms
+    for b in range(nb):
+        j, w, k = rows[b], weights[b], 3 + b
+        row = maps[j] + w * (maps[j + 1] - maps[j])
+        got = np.array([out.xs[k], out.vs[k], out.xh[k], out.vh[k]])
+        np.testing.assert_allclose(got, state, rtol=0, atol=1e-15 * np.abs(state).max())
+        assert out.ce[k] == pytest.approx(row[22], rel=1e-15)
+        ref = equations.accel(equations.rows(dyn, row[20], row[21], row[22], 0.0, fb[b, 0]),
+                              *got)
+        np.testing.assert_allclose((out.a_s[k], out.a_h[k]), ref, rtol=0, atol=1e-12 * scale)
+        assert out.n_lz[k] == maps[j if w < 0.5 else j + 1, 23]
+        state = row[MATRIX_COLUMNS] @ got + row[16:20]
+        if forced:
+            state = state + fb[b, 1] * (unit[j] + w * (unit[j + 1] - unit[j]))
+    np.testing.assert_allclose(y, state, rtol=0, atol=1e-15 * np.abs(state).max())
+    # nothing before the offset is touched
+    assert np.all(out.n_lz[:3] == 0) and np.all(out.a_h[:3] == -1.0) and np.all(out.xs[:3] == -1)

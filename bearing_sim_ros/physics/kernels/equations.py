@@ -62,15 +62,3 @@ def accel(r, xs, vs, xh, vh):
     a_s = (r[1] * xs + r[2] * vs) + (r[3] * xh + r[4] * vh) + r[0]
     a_h = (r[6] * xs + r[7] * vs) + (r[8] * xh + r[9] * vh) + r[5]
     return a_s, a_h
-
-
-@njit(cache=True, inline="always")
-def accel_free(dyn, c0, c1, c2, fsh, xs, vs, xh, vh):
-    """(a_s, a_h) without impact force, from the ball springs' force on the load line
-    e = c1 (x_s - x_h - c0) + c2 (v_s - v_h), which acts on the two masses with opposite
-    signs: the equations of :func:`rows` with fimp = 0, in fewer operations, and the small
-    deflection x_s - x_h - c0 formed before it is multiplied."""
-    e = c1 * ((xs - xh) - c0) + c2 * (vs - vh)
-    a_s = ((dyn.static_s + fsh) - (dyn.ks * xs + dyn.cs * vs) - e) * dyn.inv_ms
-    a_h = (dyn.static_h + e - (dyn.kh * xh + dyn.ch * vh)) * dyn.inv_mh
-    return a_s, a_h

@@ -25,14 +25,11 @@ from .quasi_static import (
     window_table_coefficients,
 )
 from .rk4 import pulse, step_linear
+from .simd import advance_block, advance_block_forced
 
-#: columns of a map-table row: M (4x4, row major), g (4), c0, c1, c2, N_LZ at the step start
-MAP_COLUMNS = 24
-#: the hot loop's fast-math: contraction to fused multiply-adds but no reassociation, so
-#: each product of a state with a map row keeps the shallow tree it is written as (the
-#: recurrence's latency)
+#: fast-math of the loops around the vector block (simd.py): no reassociation
 FLAGS = {"nnan", "ninf", "nsz", "arcp", "contract", "afn"}
-#: steps whose maps are interpolated together before they are applied
+#: steps whose rows and weights are found together before the vector block applies them
 MAP_BLOCK = 256
 
 
@@ -50,9 +47,10 @@ def _unit_shaft_force(dyn, u):
 def build_map(dyn, tab, w_dt, dt, j0, j1):
     """Fill rows j0 .. j1 - 1 of ``tab.maps`` (n_map + 1, MAP_COLUMNS): for a step starting
     at cage phase j phi_s / n_map, the RK4 step as a linear map y_next = M y + g (M, g are
-    the RK4 step applied to the unit vectors and to zero), and c0, c1, c2, N_LZ at the step
-    start; with a shaft force, ``tab.forced`` the step's response to a unit force on the
-    shaft held over the step. Without impact force: steps with a pulse are integrated explicitly."""
+    the RK4 step applied to the unit vectors and to zero; M by its diagonals, the layout of
+    simd.py), and c0, c1, c2, N_LZ at the step start; with a shaft force, ``tab.forced`` the
+    step's response to a unit force on the shaft held over the step. Without impact force:
+    steps with a pulse are integrated explicitly."""
     out, n_map = tab.maps, tab.n_map
     for j in range(j0, j1):  # rows j0 .. j1 - 1, each its own
         psi = j * tab.spacing / n_map
@@ -72,8 +70,8 @@ def build_map(dyn, tab, w_dt, dt, j0, j1):
         for i in range(4):
             e = step_linear(1.0 if i == 0 else 0.0, 1.0 if i == 1 else 0.0,
                             1.0 if i == 2 else 0.0, 1.0 if i == 3 else 0.0, u1, um, ue, dt)
-            for r in range(4):
-                out[j, 4 * r + i] = e[r]
+            for r in range(4):  # M[r, i] on diagonal (i - r) % 4
+                out[j, 4 * ((i - r) % 4) + r] = e[r]
         for r in range(4):
             out[j, 16 + r] = g[r]
         out[j, 20] = c1[0]
@@ -150,27 +148,26 @@ def block_forces(ph, dyn, n_first, nb, rot, fb):
 def map_run(y, i0, i1, n0, ph, dyn, tab, out):
     """Steps n0 + i0 .. n0 + i1 - 1 (absolute) without impact force, each as its
     interpolated linear map: the hot loop of the fast path. Per block, a first pass finds
-    every step's row j and weight w (independent, vectorizable); the second moves the
-    state to (1 - w)(M_j y + g_j) + w (M_j+1 y + g_j+1): the interpolated map applied to y,
-    as two products with the table's rows (no interpolated row written and read back).
-    A shaft force (forcing.*) enters as its value at the step's middle times the tabulated
-    unit response (the RK4 stages would differ by O((omega_s dt)^2), 1e-9 of it at 2 MHz)."""
-    xs, vs, xh, vh = y[0], y[1], y[2], y[3]
+    every step's row j and weight w (independent, vectorizable); the vector block
+    (simd.advance_block) then moves the state to M y + g, M and g interpolated between rows
+    j and j + 1, and writes the outputs. A shaft force (forcing.*) enters as its value at the
+    step's middle times the tabulated unit response (the RK4 stages would differ by
+    O((omega_s dt)^2), 1e-9 of it at 2 MHz)."""
     mp, n_map = tab.maps, tab.n_map
     scale = n_map / tab.spacing
     inv = 1.0 / n_map
-    full = out.full
     forced = dyn.forced != 0
-    fm = tab.forced
     plain = ph.w_acc == 0.0 and ph.slip == 0.0
     psi_ref, w_dt, n_ref = ph.psi_ref, ph.w_dt, ph.n_ref
-    out_xs, out_vs, out_xh, out_vh = out.xs, out.vs, out.xh, out.vh
-    out_as, out_ah, out_nlz, out_ce = out.a_s, out.a_h, out.n_lz, out.ce
     rows = np.empty(MAP_BLOCK, dtype=np.int64)
     weights = np.empty(MAP_BLOCK)
     angs = np.empty(MAP_BLOCK)
     fb = np.zeros((MAP_BLOCK, 2))  # the shaft force at the step start and at its middle
+    kc = np.array((dyn.static_s, dyn.static_h, dyn.ks, dyn.cs, dyn.kh, dyn.ch, dyn.inv_ms,
+                   dyn.inv_mh))
     rot = _rotations(ph.ws_dt) if forced else np.zeros((1, 2))
+    state = np.empty(4)
+    state[:] = y[:4]
     i = i0
     while i < i1:
         nb = min(MAP_BLOCK, i1 - i)
@@ -187,51 +184,11 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out):
             weights[b] = u - j
         if forced:
             block_forces(ph, dyn, n0 + i, nb, rot, fb)
-        for b in range(nb):
-            j = rows[b]
-            w = weights[b]
-            lo = mp[j]
-            hi = mp[j + 1]
-            c0 = lo[20] + w * (hi[20] - lo[20])
-            c1 = lo[21] + w * (hi[21] - lo[21])
-            c2 = lo[22] + w * (hi[22] - lo[22])
-            # the outputs: the formulation's equations at the step start (no pulse here)
-            a_s, a_h = equations.accel_free(dyn, c0, c1, c2, fb[b, 0] if forced else 0.0,
-                                            xs, vs, xh, vh)
-            out_as[i + b] = a_s
-            out_ah[i + b] = a_h
-            out_nlz[i + b] = lo[23] if w < 0.5 else hi[23]
-            if full:
-                out_xs[i + b] = xs
-                out_vs[i + b] = vs
-                out_xh[i + b] = xh
-                out_vh[i + b] = vh
-                out_ce[i + b] = c2
-            p0, p1, p2, p3 = _apply(lo, xs, vs, xh, vh)
-            q0, q1, q2, q3 = _apply(hi, xs, vs, xh, vh)
-            nxs = p0 + w * (q0 - p0)
-            nvs = p1 + w * (q1 - p1)
-            nxh = p2 + w * (q2 - p2)
-            nvh = p3 + w * (q3 - p3)
-            if forced:
-                f = fb[b, 1]
-                a, c = fm[j], fm[j + 1]
-                nxs += f * (a[0] + w * (c[0] - a[0]))
-                nvs += f * (a[1] + w * (c[1] - a[1]))
-                nxh += f * (a[2] + w * (c[2] - a[2]))
-                nvh += f * (a[3] + w * (c[3] - a[3]))
-            xs, vs, xh, vh = nxs, nvs, nxh, nvh
+            advance_block_forced(mp, rows, weights, nb, state, kc, out, i, tab.forced, fb)
+        else:
+            advance_block(mp, rows, weights, nb, state, kc, out, i, tab.forced, fb)
         i += nb
-    y[0], y[1], y[2], y[3] = xs, vs, xh, vh
-
-
-@njit(cache=True, fastmath=FLAGS, inline="always")
-def _apply(m, xs, vs, xh, vh):
-    """M y + g of one row of the maps (M row major in columns 0-15, g in 16-19)."""
-    return ((m[0] * xs + m[1] * vs) + (m[2] * xh + (m[3] * vh + m[16])),
-            (m[4] * xs + m[5] * vs) + (m[6] * xh + (m[7] * vh + m[17])),
-            (m[8] * xs + m[9] * vs) + (m[10] * xh + (m[11] * vh + m[18])),
-            (m[12] * xs + m[13] * vs) + (m[14] * xh + (m[15] * vh + m[19])))
+    y[:4] = state
 
 
 @njit(cache=True)
