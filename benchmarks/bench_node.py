@@ -74,8 +74,11 @@ def main() -> None:
         if node.poll() is not None:
             raise SystemExit("node exited: " + node.stderr.read())
     cpu0, wall0, samples0 = cpu_seconds(node.pid), time.monotonic(), got["samples"]
+    warm = None  # the diagnostics' overruns once the warm-up is over (they come at 1 Hz)
     while time.monotonic() - wall0 < a.seconds:
         rclpy.spin_once(me, timeout_sec=0.05)
+        if warm is None and time.monotonic() - wall0 > a.warmup + 1.0 and "overruns" in diag:
+            warm = int(diag["overruns"])
     cpu1, wall1, samples1 = cpu_seconds(node.pid), time.monotonic(), got["samples"]
     node.send_signal(signal.SIGTERM)
     node.wait(timeout=20)
@@ -86,8 +89,9 @@ def main() -> None:
           f"cores={os.cpu_count()}  rate={rate:g} Hz  {wall:.1f} s  executor={a.executor}")
     print(f"node CPU share           : {100 * (cpu1 - cpu0) / wall:.1f} % of one core")
     print(f"node real-time factor    : {diag.get('real_time_factor')} (simulated s per busy s)")
+    after = int(diag["overruns"]) - warm if warm is not None and "overruns" in diag else None
     print(f"max lag behind the clock : {float(diag.get('max_lag_s', 'nan')) * 1e3:.1f} ms, "
-          f"overruns {diag.get('overruns')}")
+          f"overruns {diag.get('overruns')} (since the start; after the warm-up: {after})")
     if ages:
         q = np.percentile(ages, [50, 99, 100])
         print(f"age of a block's newest sample at the subscriber (after {a.warmup:g} s): "

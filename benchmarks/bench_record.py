@@ -5,7 +5,8 @@ item 2; docs/benchmarks.md).
                                                 [--rates 51200,2000000]
 
 For each DAQ rate, alternating rounds of: the physics alone (Simulator.step in the node's
-20 ms chunks, the default scenario), ``bearing-sim record``'s generator with its pipeline
+20 ms chunks, the default scenario; with every output, and accelerations only as the stream
+runs it), ``bearing-sim record``'s generator with its pipeline
 (the stream in its own thread) and without it. Prints the best of the rounds in x real
 time and the ratio of record to physics, then where a sequential record spends its time
 (cProfile, cumulative: physics, DAQ, block tables, CDR, bag writing with compression).
@@ -37,8 +38,10 @@ PARTS = (("physics (Simulator.step)", "physics/simulator.py", "step"),
          ("  of it zstd", "zstandard/__init__.py", "compress"))
 
 
-def physics(scenario, seconds: float) -> float:
-    sim = Simulator(scenario.model)
+def physics(scenario, seconds: float, record: str = "all") -> float:
+    """Simulator.step alone in the node's chunks: with every output (the figure the issue
+    was measured against) or accelerations only (``record='accel'``, what the stream runs)."""
+    sim = Simulator(scenario.model, record=record)
     steps = int(round(scenario.node.chunk_period / scenario.model.dt))
     t0 = time.perf_counter()
     for _ in range(int(round(seconds / scenario.node.chunk_period))):
@@ -86,15 +89,20 @@ def main() -> None:
     for rate in (float(r) for r in a.rates.split(",")):
         sc = scenario_from_flat({"daq_rate": rate})
         record(sc, 0.1, True, a.compression)  # compile and warm
-        best = {"physics": 0.0, "record": 0.0, "record, no pipeline": 0.0}
+        best = {"physics": 0.0, "physics, accelerations only": 0.0, "record": 0.0,
+                "record, no pipeline": 0.0}
         for _ in range(a.rounds):
             best["physics"] = max(best["physics"], physics(sc, a.seconds))
+            best["physics, accelerations only"] = max(best["physics, accelerations only"],
+                                                      physics(sc, a.seconds, "accel"))
             best["record"] = max(best["record"], record(sc, a.seconds, True, a.compression))
             best["record, no pipeline"] = max(best["record, no pipeline"],
                                               record(sc, a.seconds, False, a.compression))
         print(f"{rate:g} Hz: " + ", ".join(f"{k} {v:.1f}x" for k, v in best.items())
-              + f"; record / physics {best['record'] / best['physics']:.2f}, without the "
-              f"pipeline {best['record, no pipeline'] / best['physics']:.2f}", flush=True)
+              + f"; record / physics {best['record'] / best['physics']:.2f} (against the "
+              f"accelerations only {best['record'] / best['physics, accelerations only']:.2f}),"
+              f" without the pipeline {best['record, no pipeline'] / best['physics']:.2f}",
+              flush=True)
         profile(sc, a.seconds)
 
 
