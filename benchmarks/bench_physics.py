@@ -95,10 +95,10 @@ def print_kernels(params: ModelParameters) -> None:
 
 
 _CHILD = """
-import sys, time
+import json, sys, time
 from bearing_sim_ros.physics.parameters import ModelParameters
 from bearing_sim_ros.physics.simulator import Simulator
-sim = Simulator(ModelParameters(), record="accel")
+sim = Simulator(ModelParameters().with_updates(json.loads(sys.argv[2])), record="accel")
 sim.advance(0.05)
 n = int(sys.argv[1])
 t0 = time.perf_counter()
@@ -108,9 +108,12 @@ print(n * 0.05 / (time.perf_counter() - t0))
 """
 
 
-def against_reference(ref: str, seconds: float, rounds: int = 3) -> tuple[list, list]:
-    """Real-time factors (default path, 50 ms chunks, accelerations only) of this tree and
-    of git revision ``ref``, alternating in child processes within this one run."""
+def against_reference(ref: str, seconds: float, rounds: int = 3,
+                      case: str = "outer race") -> tuple[list, list]:
+    """Real-time factors (default path, 50 ms chunks, accelerations only; the fault case
+    ``case`` of FAULT_CASES) of this tree and of git revision ``ref``, alternating in child
+    processes within this one run."""
+    import json
     import subprocess
     import tempfile
     from pathlib import Path
@@ -123,12 +126,14 @@ def against_reference(ref: str, seconds: float, rounds: int = 3) -> tuple[list, 
                        check=True, capture_output=True)
         try:
             n = str(max(1, int(round(seconds / 0.05))))
+            upd = json.dumps(FAULT_CASES[case])
             for tree in (root, wt):  # compile both numba caches first
-                subprocess.run([sys.executable, "-c", _CHILD, "1"], cwd=tree, check=True,
+                subprocess.run([sys.executable, "-c", _CHILD, "1", upd], cwd=tree, check=True,
                                capture_output=True, env={**os.environ, "PYTHONPATH": str(tree)})
             for _ in range(rounds):
                 for tree, got in ((wt, there), (root, here)):
-                    r = subprocess.run([sys.executable, "-c", _CHILD, n], cwd=tree, check=True,
+                    r = subprocess.run([sys.executable, "-c", _CHILD, n, upd], cwd=tree,
+                                       check=True,
                                        capture_output=True, text=True,
                                        env={**os.environ, "PYTHONPATH": str(tree)})
                     got.append(float(r.stdout.strip()))
@@ -208,6 +213,10 @@ def main() -> None:
     ap.add_argument("--reference", metavar="GITREF",
                     help="also run the default path of this git revision, alternating with "
                          "this tree in the same run (e.g. 9432593, before the restructuring)")
+    ap.add_argument("--case", default="outer race", choices=sorted(FAULT_CASES),
+                    help="the fault case of the --reference comparison")
+    ap.add_argument("--reference-only", action="store_true",
+                    help="with --reference: only the comparison")
     ap.add_argument("--kernels", action="store_true",
                     help="only the kernels alone: today's map loop, the one before issue 15 "
                          "and the explicit RK4 loop, side by side")
@@ -218,6 +227,9 @@ def main() -> None:
           f"  cores={os.cpu_count()}  python {platform.python_version()}")
     if a.kernels:
         print_kernels(params)
+        return
+    if a.reference and a.reference_only:
+        print_reference(a)
         return
     t0 = time.perf_counter()
     Simulator(params)
@@ -253,12 +265,16 @@ def main() -> None:
     print(f"ratio table/baseline: {rtf_accel / rtf_ivp:,.0f}x   direct/baseline: "
           f"{rtf_direct / rtf_ivp:,.0f}x")
     if a.reference:
-        here, there = against_reference(a.reference, a.seconds, a.rounds)
-        print(f"this tree vs {a.reference}, alternating, default path (x real time): this "
-              + ", ".join(f"{v:.2f}" for v in here) + f"; {a.reference} "
-              + ", ".join(f"{v:.2f}" for v in there)
-              + f"; best/best {max(here) / max(there):.3f}, "
-              f"median/median {np.median(here) / np.median(there):.3f}")
+        print_reference(a)
+
+
+def print_reference(a) -> None:
+    here, there = against_reference(a.reference, a.seconds, a.rounds, a.case)
+    print(f"this tree vs {a.reference}, alternating, {a.case} (x real time): this "
+          + ", ".join(f"{v:.2f}" for v in here) + f"; {a.reference} "
+          + ", ".join(f"{v:.2f}" for v in there)
+          + f"; best/best {max(here) / max(there):.3f}, "
+          f"median/median {np.median(here) / np.median(there):.3f}")
 
 
 if __name__ == "__main__":

@@ -16,15 +16,8 @@ from numba import njit
 
 from ..schedule import cage_angle, shaft_angle
 from . import equations
-from .quasi_static import (
-    force_at,
-    interpolate,
-    shaft_force,
-    table_coefficients,
-    window_active,
-    window_table_coefficients,
-)
-from .rk4 import pulse, step_linear
+from .quasi_static import force_at, interpolate, shaft_force, window_at, window_row
+from .rk4 import pulse_at, step_linear
 from .simd import advance_block, advance_block_forced
 
 #: fast-math of the loops around the vector block (simd.py): no reassociation
@@ -51,12 +44,13 @@ def build_map(dyn, tab, w_dt, dt, j0, j1):
     simd.py), and c0, c1, c2, N_LZ at the step start; with a shaft force, ``tab.forced`` the
     step's response to a unit force on the shaft held over the step. Without impact force:
     steps with a pulse are integrated explicitly."""
-    out, n_map = tab.maps, tab.n_map
+    out, n_map, forced = tab.maps, tab.n_map, tab.forced
+    table, n_grid, spacing = tab.table, tab.n_grid, tab.spacing
     for j in range(j0, j1):  # rows j0 .. j1 - 1, each its own
-        psi = j * tab.spacing / n_map
-        c1 = table_coefficients(psi, tab)
-        cm = table_coefficients(psi + 0.5 * w_dt, tab)
-        ce = table_coefficients(psi + w_dt, tab)
+        psi = j * spacing / n_map
+        c1 = interpolate(table, n_grid, spacing, psi, 0)
+        cm = interpolate(table, n_grid, spacing, psi + 0.5 * w_dt, 0)
+        ce = interpolate(table, n_grid, spacing, psi + w_dt, 0)
         r1 = equations.rows(dyn, c1[0], c1[1], c1[2], 0.0, 0.0)
         rm = equations.rows(dyn, cm[0], cm[1], cm[2], 0.0, 0.0)
         re = equations.rows(dyn, ce[0], ce[1], ce[2], 0.0, 0.0)
@@ -66,7 +60,7 @@ def build_map(dyn, tab, w_dt, dt, j0, j1):
             bf = step_linear(0.0, 0.0, 0.0, 0.0, _unit_shaft_force(dyn, u1),
                              _unit_shaft_force(dyn, um), _unit_shaft_force(dyn, ue), dt)
             for r in range(4):
-                tab.forced[j, r] = bf[r]
+                forced[j, r] = bf[r]
         for i in range(4):
             e = step_linear(1.0 if i == 0 else 0.0, 1.0 if i == 1 else 0.0,
                             1.0 if i == 2 else 0.0, 1.0 if i == 3 else 0.0, u1, um, ue, dt)
@@ -191,15 +185,15 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out):
     y[:4] = state
 
 
-@njit(cache=True)
-def stage_coefficients(psi, t, tab, win, w0):
+@njit(cache=True, inline="always")
+def stage_coefficients(psi, t, table, n_grid, spacing, w_t0, w_t1, w_tab, w0):
     """c0, c1, c2, N_LZ at a stage of an explicit step: from the phase table, or from the
     window's table when a moving defect holds a ball at time t; and the window pointer."""
-    w, w0 = window_active(t, win, w0)
+    w, w0 = window_at(t, w_t0, w_t1, w0)
     if w >= 0:
-        c0, c1, c2, nlz = window_table_coefficients(t, win, w)
+        c0, c1, c2, nlz = window_row(t, w_t0, w_t1, w_tab, w)
         return c0, c1, c2, nlz, w0
-    c0, c1, c2, nlz = table_coefficients(psi, tab)
+    c0, c1, c2, nlz = interpolate(table, n_grid, spacing, psi, 0)
     return c0, c1, c2, nlz, w0
 
 
@@ -211,10 +205,17 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
     from the window's table inside a window; the pulse and shaft force at the stage times).
     ``brg`` is unused here (the windows' tables are filled before).
     Same state and outputs as :func:`.rk4.integrate_explicit`. Whether a step is explicit
-    depends on its absolute time only, so any chunking gives the same samples."""
+    depends on its absolute time only, so any chunking gives the same samples.
+    The tuples' arrays are taken out once: numba counts a reference at every read of a
+    tuple's array field, which made each explicit step cost ten times its arithmetic."""
     dt = ph.dt
     half = 0.5 * dt
-    pulses, win = ev.pulses, ev.windows
+    i_t0, i_dur, i_peak = ev.pulses.t0, ev.pulses.duration, ev.pulses.peak
+    w_t0, w_t1, w_tab = ev.windows.t0, ev.windows.t1, ev.windows.table
+    table, n_grid, maps, n_map, spacing = tab.table, tab.n_grid, tab.maps, tab.n_map, tab.spacing
+    o_as, o_ah, o_nlz, full = out.a_s, out.a_h, out.n_lz, out.full
+    o_xs, o_vs, o_xh, o_vh, o_ce = out.xs, out.vs, out.xh, out.vh, out.ce
+    w_dt = ph.w_dt
     p_t0, p_dur = ev.busy.t0, ev.busy.duration
     n_p = p_t0.shape[0]
     w0 = 0
@@ -242,27 +243,29 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
         t = (n0 + i) * dt
         t_next = (n0 + i + 1) * dt
         psi = cage_angle(ph, n0 + i)
-        f1, pf = pulse(t, pf, pulses)
-        w, w0 = window_active(t, win, w0)
+        f1, pf = pulse_at(t, pf, i_t0, i_dur, i_peak)
+        w, w0 = window_at(t, w_t0, w_t1, w0)
         if w >= 0:
-            a0, a1, a2, nlz1 = window_table_coefficients(t, win, w)
+            a0, a1, a2, nlz1 = window_row(t, w_t0, w_t1, w_tab, w)
         else:  # the step start's coefficients are columns 20-23 of the map table
-            a0, a1, a2, nlz1 = interpolate(tab.maps, tab.n_map, tab.spacing, psi, 20)
+            a0, a1, a2, nlz1 = interpolate(maps, n_map, spacing, psi, 20)
         r1 = equations.rows(dyn, a0, a1, a2, f1, shaft_force(ph, dyn, float(n0 + i)))
         a1s, a1h = equations.accel(r1, xs, vs, xh, vh)
-        out.a_s[i] = a1s
-        out.a_h[i] = a1h
-        out.n_lz[i] = nlz1
-        if out.full:
-            out.xs[i] = xs
-            out.vs[i] = vs
-            out.xh[i] = xh
-            out.vh[i] = vh
-            out.ce[i] = a2
-        cm0, cm1, cm2, _, w0 = stage_coefficients(psi + 0.5 * ph.w_dt, t + half, tab, win, w0)
-        ce0, ce1, ce2, _, w0 = stage_coefficients(psi + ph.w_dt, t_next, tab, win, w0)
-        fm, pf = pulse(t + half, pf, pulses)
-        fe, pf = pulse(t_next, pf, pulses)
+        o_as[i] = a1s
+        o_ah[i] = a1h
+        o_nlz[i] = nlz1
+        if full:
+            o_xs[i] = xs
+            o_vs[i] = vs
+            o_xh[i] = xh
+            o_vh[i] = vh
+            o_ce[i] = a2
+        cm0, cm1, cm2, _, w0 = stage_coefficients(psi + 0.5 * w_dt, t + half, table, n_grid,
+                                                  spacing, w_t0, w_t1, w_tab, w0)
+        ce0, ce1, ce2, _, w0 = stage_coefficients(psi + w_dt, t_next, table, n_grid, spacing,
+                                                  w_t0, w_t1, w_tab, w0)
+        fm, pf = pulse_at(t + half, pf, i_t0, i_dur, i_peak)
+        fe, pf = pulse_at(t_next, pf, i_t0, i_dur, i_peak)
         xs, vs, xh, vh = step_linear(
             xs, vs, xh, vh, r1,
             equations.rows(dyn, cm0, cm1, cm2, fm, shaft_force(ph, dyn, n0 + i + 0.5)),

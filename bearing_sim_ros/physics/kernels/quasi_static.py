@@ -164,26 +164,46 @@ def quasi_static(psi, k, x_guess, cosv, offv, knv):
 
 
 @njit(cache=True, inline="always")
-def window_active(t, win, w0):
-    """(index of a window holding a ball at time t or -1, the first window not yet over)."""
-    n = win.t0.shape[0]
-    while w0 < n and win.t1[w0] <= t:
+def window_at(t, t0s, t1s, w0):
+    """(index of a window holding a ball at time t or -1, the first window not yet over),
+    for windows starting at t0s and ending at t1s (the arrays of a Windows: a loop that
+    takes them out of the tuple once does not pay numba's reference counting of a tuple's
+    field at every step)."""
+    n = t0s.shape[0]
+    while w0 < n and t1s[w0] <= t:
         w0 += 1
     for w in range(w0, n):
-        if win.t0[w] > t:
+        if t0s[w] > t:
             break
-        if t < win.t1[w]:
+        if t < t1s[w]:
             return w, w0
     return -1, w0
 
 
 @njit(cache=True, inline="always")
-def window_table_coefficients(t, win, w):
+def cell(n_grid, u):
+    """(row j, weight u - j) of fractional row u in [0, n_grid] on a grid of n_grid
+    intervals (u rounded up to n_grid: the last interval)."""
+    j = int(u)
+    if j >= n_grid:
+        j = n_grid - 1
+    elif j < 0:
+        j = 0
+    return j, u - j
+
+
+@njit(cache=True, inline="always")
+def window_row(t, t0s, t1s, tables, w):
     """c0, c1, c2 (linear interpolation) and N_LZ (nearest) at time t from the table of
-    window w (its first window if several overlap: its table holds them all)."""
-    tab = win.table[w]
-    g = tab.shape[0] - 1
-    return row_at(tab, g, (t - win.t0[w]) / (win.t1[w] - win.t0[w]) * g, 0)
+    window w (its first window if several overlap: its table holds them all); ``tables``
+    the Windows' (n, WINDOW_GRID + 1, 4) array, read element by element."""
+    g = tables.shape[1] - 1
+    j, x = cell(g, (t - t0s[w]) / (t1s[w] - t0s[w]) * g)
+    xq = tables[w, j, 0] + x * (tables[w, j + 1, 0] - tables[w, j, 0])
+    kb = tables[w, j, 1] + x * (tables[w, j + 1, 1] - tables[w, j, 1])
+    ce = tables[w, j, 2] + x * (tables[w, j + 1, 2] - tables[w, j, 2])
+    nlz = tables[w, j, 3] if x < 0.5 else tables[w, j + 1, 3]
+    return xq, kb, ce, np.int64(nlz)
 
 
 @njit(cache=True, nogil=True)
@@ -310,23 +330,10 @@ def interpolate(table, n_grid, spacing, psi, col):
 def row_at(table, n_grid, u, col):
     """Columns col .. col + 2 of ``table`` interpolated at fractional row u in [0, n_grid]
     and column col + 3 at the nearest row."""
-    j = int(u)
-    if j >= n_grid:  # u rounded up to n_grid
-        j = n_grid - 1
-    elif j < 0:
-        j = 0
-    w = u - j
-    a = table[j]
-    b = table[j + 1]
-    xq = a[col] + w * (b[col] - a[col])
-    kb = a[col + 1] + w * (b[col + 1] - a[col + 1])
-    ce = a[col + 2] + w * (b[col + 2] - a[col + 2])
-    nlz = a[col + 3] if w < 0.5 else b[col + 3]
+    j, w = cell(n_grid, u)
+    # element reads, not row views (a view counts a reference at every call)
+    xq = table[j, col] + w * (table[j + 1, col] - table[j, col])
+    kb = table[j, col + 1] + w * (table[j + 1, col + 1] - table[j, col + 1])
+    ce = table[j, col + 2] + w * (table[j + 1, col + 2] - table[j, col + 2])
+    nlz = table[j, col + 3] if w < 0.5 else table[j + 1, col + 3]
     return xq, kb, ce, np.int64(nlz)
-
-
-@njit(cache=True, inline="always")
-def table_coefficients(psi, tab):
-    """The formulation's c0, c1, c2 (linear interpolation) and N_LZ (nearest) at cage angle
-    ``psi`` from the phase table of ``tab`` (a Tables)."""
-    return interpolate(tab.table, tab.n_grid, tab.spacing, psi, 0)

@@ -18,21 +18,22 @@ from ..schedule import half_step_angle
 from . import equations
 from .quasi_static import (
     coefficients,
+    interpolate,
     shaft_force,
-    table_coefficients,
-    window_active,
+    window_at,
     window_coefficients,
-    window_table_coefficients,
+    window_row,
 )
 
 #: steps per block: the coefficients of a block are filled before it is integrated
 BLOCK = 2048
 
 
-@njit(cache=True)
-def pulse(t, p, pulses):
-    """Half-sine impact force (N) at time t; p is the first pulse not yet over."""
-    p_t0, p_dur, p_peak = pulses.t0, pulses.duration, pulses.peak
+@njit(cache=True, inline="always")
+def pulse_at(t, p, p_t0, p_dur, p_peak):
+    """Half-sine impact force (N) at time t of the pulses starting at p_t0 (duration p_dur,
+    peak p_peak: a Pulses' arrays, out of the tuple once per loop); p is the first pulse not
+    yet over."""
     n = p_t0.shape[0]
     if p >= n or t < p_t0[p]:
         return 0.0, p
@@ -43,7 +44,7 @@ def pulse(t, p, pulses):
     return 0.0, p
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def step_linear(xs, vs, xh, vh, r1, rm, re, dt):
     """One classical RK4 step of the linear equations with rows r1 (t), rm (t + dt/2), re
     (t + dt); returns the next (x_s, v_s, x_h, v_h)."""
@@ -85,9 +86,14 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, ev, out, direct):
     solved with its sink (direct) or read from the window's table; ``ev.pulses`` are the
     impact forces and the shaft force (forcing.*) enters at the stage times.
     """
-    pulses, win = ev.pulses, ev.windows
+    win = ev.windows
+    i_t0, i_dur, i_peak = ev.pulses.t0, ev.pulses.duration, ev.pulses.peak  # out once
+    w_t0, w_t1, w_tab = win.t0, win.t1, win.table  # (kernels/linear_map.integrate_map)
+    table, n_grid, spacing = tab.table, tab.n_grid, tab.spacing
+    o_as, o_ah, o_nlz, full = out.a_s, out.a_h, out.n_lz, out.full
+    o_xs, o_vs, o_xh, o_vh, o_ce = out.xs, out.vs, out.xh, out.vh, out.ce
     w0 = 0
-    has_windows = win.t0.shape[0] > 0
+    has_windows = w_t0.shape[0] > 0
     forced = dyn.forced != 0
     plain = ph.w_acc == 0.0 and ph.slip == 0.0
     psi_ref, half_w, n_ref = ph.psi_ref, 0.5 * ph.w_dt, ph.n_ref
@@ -113,41 +119,41 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, ev, out, direct):
                 psi = half_step_angle(ph, 2 * (n0 + done) + j)
             w = -1
             if has_windows:
-                w, w0 = window_active((2 * (n0 + done) + j) * half, win, w0)
+                w, w0 = window_at((2 * (n0 + done) + j) * half, w_t0, w_t1, w0)
             if w >= 0 and direct:
                 c0, c1, c2, nlz, xg = window_coefficients(
                     psi, (2 * (n0 + done) + j) * half, brg, dyn, xg, cosv, offv, knv, win, w0)
             elif w >= 0:
-                c0, c1, c2, nlz = window_table_coefficients((2 * (n0 + done) + j) * half, win, w)
+                c0, c1, c2, nlz = window_row((2 * (n0 + done) + j) * half, w_t0, w_t1, w_tab, w)
             elif direct:
                 c0, c1, c2, nlz, xg = coefficients(psi, brg, dyn, xg, cosv, offv, knv)
             else:
-                c0, c1, c2, nlz = table_coefficients(psi, tab)
+                c0, c1, c2, nlz = interpolate(table, n_grid, spacing, psi, 0)
             cx[j] = c0
             ckb[j] = c1
             cce[j] = c2
             cnlz[j] = nlz
         t_blk = (n0 + done) * dt
-        f1, p = pulse(t_blk, p, pulses)
+        f1, p = pulse_at(t_blk, p, i_t0, i_dur, i_peak)
         r1 = equations.rows(dyn, cx[0], ckb[0], cce[0], f1,
                             shaft_force(ph, dyn, float(n0 + done)) if forced else 0.0)
         for b in range(nb):
             i = done + b
             t = (n0 + i) * dt
             a1s, a1h = equations.accel(r1, xs, vs, xh, vh)
-            out.a_s[i] = a1s
-            out.a_h[i] = a1h
-            out.n_lz[i] = cnlz[2 * b]
-            if out.full:
-                out.xs[i] = xs
-                out.vs[i] = vs
-                out.xh[i] = xh
-                out.vh[i] = vh
-                out.ce[i] = cce[2 * b]
-            fm, p = pulse(t + half, p, pulses)
+            o_as[i] = a1s
+            o_ah[i] = a1h
+            o_nlz[i] = cnlz[2 * b]
+            if full:
+                o_xs[i] = xs
+                o_vs[i] = vs
+                o_xh[i] = xh
+                o_vh[i] = vh
+                o_ce[i] = cce[2 * b]
+            fm, p = pulse_at(t + half, p, i_t0, i_dur, i_peak)
             rm = equations.rows(dyn, cx[2 * b + 1], ckb[2 * b + 1], cce[2 * b + 1], fm,
                                 shaft_force(ph, dyn, n0 + i + 0.5) if forced else 0.0)
-            fe, p = pulse((n0 + i + 1) * dt, p, pulses)  # = next step's t
+            fe, p = pulse_at((n0 + i + 1) * dt, p, i_t0, i_dur, i_peak)  # = next step's t
             re = equations.rows(dyn, cx[2 * b + 2], ckb[2 * b + 2], cce[2 * b + 2], fe,
                                 shaft_force(ph, dyn, float(n0 + i + 1)) if forced else 0.0)
             xs, vs, xh, vh = step_linear(xs, vs, xh, vh, r1, rm, re, dt)
