@@ -32,7 +32,7 @@ def _balance(x, cosv, offv, knv, n, fr):
     return g, dg
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def solve_approach(cosv, offv, knv, n, fr, x_guess):
     """Solve Eq. 22 for the relative approach x (m) of the rings.
 
@@ -99,7 +99,7 @@ def solve_approach(cosv, offv, knv, n, fr, x_guess):
     return x
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def place_balls(psi, k, cosv, offv, knv):
     """Every ball's cos psi_i, offset (Eq. 21, with the sink of a stationary defect) and
     K_n at cage angle ``psi``; returns (index of the ball in a defect or -1, its sink)."""
@@ -122,7 +122,7 @@ def place_balls(psi, k, cosv, offv, knv):
     return in_defect, hs
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def solve_loads(k, x_guess, cosv, offv, knv, in_defect, hs):
     """Eq. 22 for the balls placed by :func:`place_balls` (and the moving defects'
     windows); the 8 values of :func:`quasi_static`."""
@@ -148,7 +148,7 @@ def solve_loads(k, x_guess, cosv, offv, knv, in_defect, hs):
     return x, kb, ce, nlz, hs, f_def, in_defect, s_cos
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def quasi_static(psi, k, x_guess, cosv, offv, knv):
     """Quasi-static state at cage angle ``psi`` (rad, ball 1 from the load line).
 
@@ -280,7 +280,7 @@ def ball_loads(psi, k, cosv, offv, knv, out_force):
     return x
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def coefficients(psi, k, dyn, x_guess, cosv, offv, knv):
     """The formulation's coefficients (c0, c1, c2 = C_e) and N_LZ at cage angle ``psi``,
     from Eq. 22 solved there (kernels/equations.py picks them from the solution)."""
