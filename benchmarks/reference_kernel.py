@@ -43,8 +43,6 @@ def reference_map_run(y, i0, i1, n0, ph, dyn, tab, out):
     full = out.full
     forced = dyn.forced != 0
     fm = tab.forced
-    plain = ph.w_acc == 0.0 and ph.slip == 0.0
-    psi_ref, w_dt, n_ref = ph.psi_ref, ph.w_dt, ph.n_ref
     out_xs, out_vs, out_xh, out_vh = out.xs, out.vs, out.xh, out.vh
     out_as, out_ah, out_nlz, out_ce = out.a_s, out.a_h, out.n_lz, out.ce
     buf = np.empty((MAP_BLOCK, MAP_COLUMNS))
@@ -55,11 +53,7 @@ def reference_map_run(y, i0, i1, n0, ph, dyn, tab, out):
     i = i0
     while i < i1:
         nb = min(MAP_BLOCK, i1 - i)
-        if plain:  # the linear phase of cage_angle, without its branches
-            for b in range(nb):
-                angs[b] = psi_ref + w_dt * (n0 + i + b - n_ref)
-        else:
-            block_angles(ph, n0 + i, nb, angs)
+        block_angles(ph, n0 + i, nb, angs)
         if forced:
             block_forces(ph, dyn, n0 + i, nb, rot, fb)
         for b in range(nb):

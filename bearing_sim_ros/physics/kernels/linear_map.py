@@ -77,23 +77,30 @@ def build_map(dyn, tab, w_dt, dt, j0, j1):
 @njit(cache=True, nogil=True)
 def block_angles(ph, n_first, nb, angs):
     """cage_angle(ph, n) for n = n_first .. n_first + nb - 1 into angs, the same operations,
-    with the slip clock's knot followed step by step instead of divided for."""
-    k_steps = ph.knot_steps
+    with the slip clock's knot followed step by step instead of divided for; at steady
+    speed without slip the linear phase alone, without the branches. The phase's fields are
+    read once (a tuple's array field counts a reference at every read)."""
+    psi_ref, w_dt, n_ref, w_acc, slip = ph.psi_ref, ph.w_dt, ph.n_ref, ph.w_acc, ph.slip
+    if w_acc == 0.0 and slip == 0.0:
+        for b in range(nb):
+            angs[b] = psi_ref + w_dt * (n_first + b - n_ref)
+        return
+    cum, xi, k_steps, knot0, u_ref = ph.cum, ph.xi, ph.knot_steps, ph.knot0, ph.u_ref
     k = n_first // k_steps
     nxt = (k + 1) * k_steps
     for b in range(nb):
         n = n_first + b
-        psi = ph.psi_ref + ph.w_dt * (n - ph.n_ref)
-        if ph.w_acc != 0.0:
-            m = n - ph.n_ref
-            psi += 0.5 * ph.w_acc * m * m
-        if ph.slip != 0.0:
+        psi = psi_ref + w_dt * (n - n_ref)
+        if w_acc != 0.0:
+            m = n - n_ref
+            psi += 0.5 * w_acc * m * m
+        if slip != 0.0:
             while n >= nxt:
                 k += 1
                 nxt += k_steps
-            ii = k - ph.knot0
-            u = ph.cum[ii] + ph.xi[ii] * (float(n) - k * k_steps)
-            psi += ph.w_dt * ph.slip * (u - ph.u_ref)
+            ii = k - knot0
+            u = cum[ii] + xi[ii] * (float(n) - k * k_steps)
+            psi += w_dt * slip * (u - u_ref)
         angs[b] = psi
 
 
@@ -151,8 +158,6 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out):
     scale = n_map / tab.spacing
     inv = 1.0 / n_map
     forced = dyn.forced != 0
-    plain = ph.w_acc == 0.0 and ph.slip == 0.0
-    psi_ref, w_dt, n_ref = ph.psi_ref, ph.w_dt, ph.n_ref
     rows = np.empty(MAP_BLOCK, dtype=np.int64)
     weights = np.empty(MAP_BLOCK)
     angs = np.empty(MAP_BLOCK)
@@ -160,16 +165,10 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out):
     kc = np.array((dyn.static_s, dyn.static_h, dyn.ks, dyn.cs, dyn.kh, dyn.ch, dyn.inv_ms,
                    dyn.inv_mh))
     rot = _rotations(ph.ws_dt) if forced else np.zeros((1, 2))
-    state = np.empty(4)
-    state[:] = y[:4]
     i = i0
     while i < i1:
         nb = min(MAP_BLOCK, i1 - i)
-        if plain:  # the linear phase of cage_angle, without its branches
-            for b in range(nb):
-                angs[b] = psi_ref + w_dt * (n0 + i + b - n_ref)
-        else:
-            block_angles(ph, n0 + i, nb, angs)
+        block_angles(ph, n0 + i, nb, angs)
         for b in range(nb):
             u = angs[b] * scale
             u -= n_map * math.floor(u * inv)
@@ -178,11 +177,10 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out):
             weights[b] = u - j
         if forced:
             block_forces(ph, dyn, n0 + i, nb, rot, fb)
-            advance_block_forced(mp, rows, weights, nb, state, kc, out, i, tab.forced, fb)
+            advance_block_forced(mp, rows, weights, nb, y, kc, out, i, tab.forced, fb)
         else:
-            advance_block(mp, rows, weights, nb, state, kc, out, i, tab.forced, fb)
+            advance_block(mp, rows, weights, nb, y, kc, out, i, tab.forced, fb)
         i += nb
-    y[:4] = state
 
 
 @njit(cache=True, inline="always")
