@@ -7,6 +7,7 @@ or rclpy: sensor_msgs/PointCloud2 (sample blocks and impacts) and std_msgs/Strin
 
 from __future__ import annotations
 
+import functools
 import struct
 
 HEADER = b"\x00\x01\x00\x00"  # CDR_LE, no options
@@ -44,7 +45,7 @@ class _Buffer:
         self.raw(b)
 
     def bytes(self) -> bytes:
-        return HEADER + b"".join(self.parts)
+        return b"".join([HEADER, *self.parts])  # one copy of every part
 
 
 def _header(buf: _Buffer, sec: int, nanosec: int, frame_id: str) -> None:
@@ -53,14 +54,25 @@ def _header(buf: _Buffer, sec: int, nanosec: int, frame_id: str) -> None:
     buf.string(frame_id)
 
 
-def encode_pointcloud2(sec: int, nanosec: int, frame_id: str, height: int, width: int,
-                       fields: list[tuple[str, int, int, int]], is_bigendian: bool,
-                       point_step: int, row_step: int, data: bytes, is_dense: bool) -> bytes:
-    """sensor_msgs/msg/PointCloud2; ``fields`` as (name, offset, datatype, count)."""
+@functools.lru_cache(maxsize=64)
+def _pointcloud2_head(frame_id: str, fields: tuple[tuple[str, int, int, int], ...],
+                      is_bigendian: bool) -> tuple[bytes, tuple[int, ...]]:
+    """A PointCloud2's CDR up to its data with zeros where a message's numbers go, and the
+    byte offsets of those numbers (sec, nanosec, height, width, point_step, row_step, data
+    size): the layout depends on the frame id and the fields only."""
     b = _Buffer()
-    _header(b, sec, nanosec, frame_id)
-    b.u32(height)
-    b.u32(width)
+    at = []
+
+    def number(fn) -> None:
+        b.align(4)
+        at.append(len(HEADER) + b.size)
+        fn(0)
+
+    number(b.i32)
+    number(b.u32)
+    b.string(frame_id)
+    number(b.u32)
+    number(b.u32)
     b.u32(len(fields))
     for name, offset, datatype, count in fields:
         b.string(name)
@@ -68,12 +80,23 @@ def encode_pointcloud2(sec: int, nanosec: int, frame_id: str, height: int, width
         b.u8(datatype)
         b.u32(count)
     b.u8(1 if is_bigendian else 0)
-    b.u32(point_step)
-    b.u32(row_step)
-    b.u32(len(data))
-    b.raw(bytes(data))
-    b.u8(1 if is_dense else 0)
-    return b.bytes()
+    for _ in range(3):
+        number(b.u32)
+    return b.bytes(), tuple(at)
+
+
+def encode_pointcloud2(sec: int, nanosec: int, frame_id: str, height: int, width: int,
+                       fields: list[tuple[str, int, int, int]], is_bigendian: bool,
+                       point_step: int, row_step: int, data, is_dense: bool) -> bytes:
+    """sensor_msgs/msg/PointCloud2; ``fields`` as (name, offset, datatype, count); ``data``
+    any C-contiguous buffer (a numpy array is copied once, into the message)."""
+    data = memoryview(data).cast("B")
+    template, at = _pointcloud2_head(frame_id, tuple(map(tuple, fields)), bool(is_bigendian))
+    head = bytearray(template)
+    for offset, fmt, value in zip(at, "iIIIIII", (sec, nanosec, height, width, point_step,
+                                                  row_step, len(data))):
+        struct.pack_into("<" + fmt, head, offset, value)
+    return b"".join([head, data, b"\x01" if is_dense else b"\x00"])
 
 
 def encode_vector3_stamped(sec: int, nanosec: int, frame_id: str, x: float, y: float,

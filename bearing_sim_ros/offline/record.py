@@ -18,6 +18,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
+import numpy as np
+
 from ..bag import cdr
 from ..bag.msgdefs import type_hash
 from ..bag.options import BagOptions
@@ -38,7 +40,8 @@ def encode_table(table: Table, frame_id: str) -> bytes:
     sec, nsec = divmod(table.stamp_ns, 1_000_000_000)
     return cdr.encode_pointcloud2(int(sec), int(nsec), frame_id, 1, int(rows.shape[0]),
                                   point_fields(rows.dtype), False, rows.dtype.itemsize,
-                                  rows.dtype.itemsize * rows.shape[0], rows.tobytes(), True)
+                                  rows.dtype.itemsize * rows.shape[0], np.ascontiguousarray(rows),
+                                  True)
 
 
 def encode_vector3(table: Table, frame_id: str) -> bytes:

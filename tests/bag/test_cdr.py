@@ -24,3 +24,39 @@ def test_pointcloud2_round_trip():
 def test_string_round_trip():
     for text in ("", "{\"a\": 1}", "ümlaut ok"):
         assert cdr.decode_string(cdr.encode_string(text)) == text
+
+
+def _field_by_field(sec, nsec, frame, height, width, fields, big, step, row_step, data, dense):
+    """PointCloud2 CDR written number by number (the encoder's own helpers, no template)."""
+    b = cdr._Buffer()
+    b.i32(sec)
+    b.u32(nsec)
+    b.string(frame)
+    b.u32(height)
+    b.u32(width)
+    b.u32(len(fields))
+    for name, offset, datatype, count in fields:
+        b.string(name)
+        b.u32(offset)
+        b.u8(datatype)
+        b.u32(count)
+    b.u8(int(big))
+    b.u32(step)
+    b.u32(row_step)
+    b.u32(len(data))
+    b.raw(data)
+    b.u8(int(dense))
+    return b.bytes()
+
+
+def test_pointcloud2_template_gives_the_field_by_field_bytes():
+    """The encoder fills a cached head per frame id and fields: the same bytes as writing
+    every number, for frame ids of every length mod 4 (the alignment after them) and both
+    tables, one after the other (the cache must not carry one message's numbers over)."""
+    for frame in ("", "a", "ab", "abc", "bearing_housing"):
+        for dtype, n, sec in ((BLOCK_DTYPE, 9, 5), (IMPACT_DTYPE, 2, -3), (BLOCK_DTYPE, 0, 7)):
+            rows = np.arange(n * dtype.itemsize, dtype=np.uint8).view(dtype)
+            args = (sec, 999_999_999 - n, frame, 1, n, point_fields(dtype), False,
+                    dtype.itemsize, dtype.itemsize * n)
+            assert cdr.encode_pointcloud2(*args, rows, n % 2 == 0) == _field_by_field(
+                *args, rows.tobytes(), n % 2 == 0)
