@@ -24,6 +24,9 @@
   <exec_depend>python3-llvmlite</exec_depend>
   <!-- rosdep's pip key; it pulls the mcap reader/writer the bags need -->
   <exec_depend>mcap-ros2-support</exec_depend>
+  <!-- the chunk compressions bag/mcap_file.py applies itself -->
+  <exec_depend>python3-zstandard</exec_depend>
+  <exec_depend>python3-lz4</exec_depend>
   <!-- optional: figures and plots; export to WAV and HDF5 (Parquet's pyarrow has no rosdep
        key: pip install pyarrow) -->
   <exec_depend>python3-matplotlib</exec_depend>

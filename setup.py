@@ -19,7 +19,7 @@ setup(
     python_requires=">=3.10",
     # Versions are pinned in requirements.txt (the one place); these are the names.
     install_requires=["numpy", "scipy", "numba", "llvmlite", "pyyaml", "tqdm"],
-    extras_require={"recorder": ["mcap"], "figures": ["matplotlib"],
+    extras_require={"recorder": ["mcap", "zstandard", "lz4"], "figures": ["matplotlib"],
                     "export": ["pyarrow", "soundfile", "h5py"],
                     "dataset": ["dask", "distributed", "pyarrow"], "test": ["pytest"]},
     zip_safe=True,

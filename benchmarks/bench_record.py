@@ -35,7 +35,9 @@ PARTS = (("physics (Simulator.step)", "physics/simulator.py", "step"),
           "deliver"),
          ("CDR (encode_table)", "offline/record.py", "encode_table"),
          ("bag write (BagWriter.write)", "bag/writer.py", "write"),
-         ("  of it zstd", "zstandard/__init__.py", "compress"))
+         ("  of it zstd", "~", "<method 'compress' of 'zstandard.backend_c.ZstdCompressor' "
+          "objects>"),
+         ("  of it CRC-32 (all of the record)", "~", "<built-in method zlib.crc32>"))
 
 
 def physics(scenario, seconds: float, record: str = "all") -> float:
@@ -49,19 +51,20 @@ def physics(scenario, seconds: float, record: str = "all") -> float:
     return seconds / (time.perf_counter() - t0)
 
 
-def record(scenario, seconds: float, pipeline: bool, compression: str = "zstd") -> float:
+def record(scenario, seconds: float, pipeline: bool, compression: str = "zstd",
+           level: int = BagOptions.compression_level) -> float:
     with tempfile.TemporaryDirectory() as d:
         r = generate(Path(d) / "bag", scenario, seconds, pipeline=pipeline,
-                     options=BagOptions(compression=compression))
+                     options=BagOptions(compression=compression, compression_level=level))
     return seconds / r.elapsed
 
 
-def profile(scenario, seconds: float) -> None:
+def profile(scenario, seconds: float, options: BagOptions) -> None:
     with tempfile.TemporaryDirectory() as d:
         pr = cProfile.Profile()
         t0 = time.perf_counter()
         pr.enable()
-        generate(Path(d) / "bag", scenario, seconds, pipeline=False)
+        generate(Path(d) / "bag", scenario, seconds, pipeline=False, options=options)
         pr.disable()
         total = time.perf_counter() - t0
     stats = pstats.Stats(pr).stats
@@ -82,28 +85,32 @@ def main() -> None:
     ap.add_argument("--rates", default="51200,2000000")
     ap.add_argument("--compression", default="zstd", help="of the recorded bags (zstd, the "
                     "default of bearing-sim record; lz4; none)")
+    ap.add_argument("--compression-level", type=int, default=BagOptions.compression_level)
     a = ap.parse_args()
     print(f"# bench_record  {time.strftime('%Y-%m-%d %H:%M')}  {platform.processor() or ''} "
           f"{platform.machine()}, {a.seconds:g} s per run, best of {a.rounds}, "
-          f"compression {a.compression}")
+          f"compression {a.compression} (level {a.compression_level})")
     for rate in (float(r) for r in a.rates.split(",")):
         sc = scenario_from_flat({"daq_rate": rate})
-        record(sc, 0.1, True, a.compression)  # compile and warm
+        record(sc, 0.1, True, a.compression, a.compression_level)  # compile and warm
         best = {"physics": 0.0, "physics, accelerations only": 0.0, "record": 0.0,
                 "record, no pipeline": 0.0}
         for _ in range(a.rounds):
             best["physics"] = max(best["physics"], physics(sc, a.seconds))
             best["physics, accelerations only"] = max(best["physics, accelerations only"],
                                                       physics(sc, a.seconds, "accel"))
-            best["record"] = max(best["record"], record(sc, a.seconds, True, a.compression))
+            best["record"] = max(best["record"], record(sc, a.seconds, True, a.compression,
+                                                    a.compression_level))
             best["record, no pipeline"] = max(best["record, no pipeline"],
-                                              record(sc, a.seconds, False, a.compression))
+                                              record(sc, a.seconds, False, a.compression,
+                                                                 a.compression_level))
         print(f"{rate:g} Hz: " + ", ".join(f"{k} {v:.1f}x" for k, v in best.items())
               + f"; record / physics {best['record'] / best['physics']:.2f} (against the "
               f"accelerations only {best['record'] / best['physics, accelerations only']:.2f}),"
               f" without the pipeline {best['record, no pipeline'] / best['physics']:.2f}",
               flush=True)
-        profile(sc, a.seconds)
+        profile(sc, a.seconds, BagOptions(compression=a.compression,
+                                          compression_level=a.compression_level))
 
 
 if __name__ == "__main__":

@@ -18,9 +18,10 @@ from mcap.exceptions import McapError
 from mcap.reader import make_reader
 from mcap.records import Channel, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader
-from mcap.writer import Writer
 
 from ..errors import BagError, WriteError
+from .mcap_file import McapFile
+from .options import BagOptions
 from .qos import from_dicts
 from .writer import EARLY_METADATA, TopicInfo, build_metadata, write_metadata
 
@@ -87,7 +88,7 @@ def _repair(path: Path, fixed: Path) -> int:
         except Exception:  # noqa: BLE001 - the truncated tail ends the readable part
             pass
     with open(fixed, "wb") as out:
-        w = Writer(out)
+        w = McapFile(out, BagOptions().chunk_size)
         w.start(profile="ros2", library="bearing_sim_ros (repaired)")
         schema_ids = {sid: w.register_schema(s.name, s.encoding, s.data)
                       for sid, s in schemas.items()}

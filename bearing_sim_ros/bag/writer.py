@@ -13,20 +13,19 @@ from __future__ import annotations
 
 import errno
 import os
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import yaml
-from mcap.writer import CompressionType, Writer
 
 from ..errors import BagError, WriteError
+from .mcap_file import McapFile
 from .msgdefs import full_definition
 from .options import BagOptions
 from .qos import Qos, profiles_list, profiles_text
 
-_COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4,
-                "none": CompressionType.NONE}
 METADATA_VERSION = 9
 #: name of the Metadata record written first in every file (custom_data)
 EARLY_METADATA = "bearing_sim_ros"
@@ -54,6 +53,58 @@ class _TopicStats:
     count: int = 0
 
 
+class _Syncer:
+    """fsync in a thread of its own, so that writing goes on while the disk catches up (at
+    2 MHz a second of chunks takes 20-90 ms to sync here: benchmarks/bench_record.py). A
+    request made while one is running waits for it and then covers both; an error is kept
+    for the writer to raise at its next write."""
+
+    def __init__(self) -> None:
+        self._cv = threading.Condition()
+        self._fd: int | None = None   # requested, not started
+        self._busy = False
+        self._stop = False
+        self.error: OSError | None = None
+        self._thread = threading.Thread(target=self._run, name="bag-fsync", daemon=True)
+        self._thread.start()
+
+    def request(self, fd: int) -> None:
+        with self._cv:
+            self._fd = fd
+            self._cv.notify_all()
+
+    def wait(self) -> None:
+        """Until every request is synced (before its file is closed)."""
+        with self._cv:
+            while self._fd is not None or self._busy:
+                self._cv.wait()
+
+    def stop(self) -> None:
+        self.wait()
+        with self._cv:
+            self._stop = True
+            self._cv.notify_all()
+        self._thread.join()
+
+    def _run(self) -> None:
+        while True:
+            with self._cv:
+                while self._fd is None and not self._stop:
+                    self._cv.wait()
+                if self._fd is None:
+                    return
+                fd, self._fd, self._busy = self._fd, None, True
+            try:
+                os.fsync(fd)
+                error = None
+            except OSError as e:
+                error = e
+            with self._cv:
+                self._busy = False
+                self.error = self.error or error
+                self._cv.notify_all()
+
+
 class BagWriter:
     """Write messages (serialized CDR bytes) into a new bag directory."""
 
@@ -69,7 +120,7 @@ class BagWriter:
         self.name = self.path.name
         self._topics: dict[str, _TopicStats] = {}
         self._files: list[_FileStats] = []
-        self._writer: Writer | None = None
+        self._writer: McapFile | None = None
         self._fh = None
         self._schemas: dict[str, int] = {}
         self._channels: dict[str, int] = {}
@@ -78,7 +129,9 @@ class BagWriter:
         self._latched: dict[str, tuple[bytes, int, int, int]] = {}
         self._flushed_at: int | None = None   # log time (ns) of the last flush
         self._safe_until: int | None = None   # log time up to which messages are on disk
+        self._syncer: _Syncer | None = None
         self._open_file()
+        self._syncer = _Syncer() if self.options.fsync else None
 
     # -- files ----------------------------------------------------------------
     def _open_file(self) -> None:
@@ -87,8 +140,8 @@ class BagWriter:
             self._fh = open(self.path / name, "wb")
         except OSError as e:
             raise BagError(f"cannot create {self.path / name}: {e.strerror}") from None
-        self._writer = Writer(self._fh, chunk_size=self.options.chunk_size,
-                              compression=_COMPRESSION[self.options.compression])
+        self._writer = McapFile(self._fh, self.options.chunk_size, self.options.compression,
+                                self.options.compression_level)
         self._guard(lambda: self._writer.start(profile="ros2", library="bearing_sim_ros"))
         # the bag's custom data at the start of every file too: a file cut short by a crash
         # or a full disk (no closing rosbag2 record) still says what it holds (reindex)
@@ -110,6 +163,8 @@ class BagWriter:
             return
         writer, fh = self._writer, self._fh
         self._writer = self._fh = None
+        if self._syncer is not None:
+            self._syncer.wait()  # no fsync of a closed file
         try:
             writer.add_metadata("rosbag2", {"serialized_metadata": yaml.safe_dump(
                 self._metadata()["rosbag2_bagfile_information"], sort_keys=False)})
@@ -132,6 +187,8 @@ class BagWriter:
     def _guard(self, fn):
         if self._failed is not None:
             raise self._failed
+        if self._syncer is not None and self._syncer.error is not None:
+            raise self._write_error(self._syncer.error)
         try:
             return fn()
         except OSError as e:
@@ -151,15 +208,16 @@ class BagWriter:
 
     def _maybe_flush(self, log_time: int) -> None:
         """Finish the chunk once ``flush_interval`` of log time has passed since the last
-        flush (and fsync it when asked), so that a kill or a power cut loses at most that
-        much of the stream, whatever the rate and the chunk size."""
+        flush (and fsync it when asked, in the background), so that a kill loses at most
+        that much of the stream and a power cut that and one fsync's time, whatever the
+        rate and the chunk size."""
         o = self.options
         if self._flushed_at is None:
             self._flushed_at = log_time
         if o.flush_interval and log_time - self._flushed_at >= o.flush_interval * 1e9:
             self._guard(self._writer.flush)
-            if o.fsync:
-                self._guard(lambda: os.fsync(self._fh.fileno()))
+            if self._syncer is not None:
+                self._syncer.request(self._fh.fileno())
             self._flushed_at = self._safe_until = log_time
 
     # -- public ---------------------------------------------------------------
@@ -210,10 +268,17 @@ class BagWriter:
         if self._closed:
             return
         self._closed = True
+        late = None  # a background fsync that failed after the last write
+        if self._syncer is not None:
+            self._syncer.stop()
+            if self._failed is None and self._syncer.error is not None:
+                late = self._write_error(self._syncer.error)
         if self._failed is not None:
             if self._fh is not None:
                 _close_quietly(self._fh)
             self._writer = self._fh = None
+            if late is not None:
+                raise late
             return
         self._finish_file()
         write_metadata(self.path, self._metadata())

@@ -7,7 +7,7 @@ import math
 import os
 from pathlib import Path
 
-from ..bag.options import COMPRESSIONS, BagOptions
+from ..bag.options import COMPRESSIONS, LEVELS, BagOptions
 from ..config.scenario import Scenario, load_scenario
 from ..errors import BearingSimError
 
@@ -75,6 +75,10 @@ def writable_dir(path: str | Path, option: str = "--out") -> Path:
 def add_bag_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--compression", choices=COMPRESSIONS, default=_BAG.compression,
                    help=f"MCAP chunk compression (default {_BAG.compression})")
+    p.add_argument("--compression-level", type=int, default=_BAG.compression_level,
+                   metavar="N", help=f"zstd level {LEVELS['zstd'][0]}..{LEVELS['zstd'][1]} "
+                   f"or lz4 level {LEVELS['lz4'][0]}..{LEVELS['lz4'][1]} (default "
+                   f"{_BAG.compression_level}, as rosbag2's MCAP writer; ignored with none)")
     p.add_argument("--chunk-size", type=float, default=_BAG.chunk_size / 1024, metavar="KIB",
                    help=f"MCAP chunk size in KiB (default {_BAG.chunk_size // 1024})")
     p.add_argument("--split-size", type=float, default=0, metavar="MIB",
@@ -88,6 +92,8 @@ def bag_options(args: argparse.Namespace, custom: dict[str, str]) -> BagOptions:
     _finite(args.split_size, "--split-size", 0.0, "a number of MiB >= 1, or 0 (no split)")
     _finite(args.split_duration, "--split-duration", 0.0,
             "a number of seconds > 0, or 0 (no split)")
-    return BagOptions(compression=args.compression, chunk_size=int(args.chunk_size * 1024),
+    return BagOptions(compression=args.compression,
+                      compression_level=args.compression_level,
+                      chunk_size=int(args.chunk_size * 1024),
                       split_size=int(args.split_size * 1024 * 1024),
                       split_duration=args.split_duration, custom_data=custom)

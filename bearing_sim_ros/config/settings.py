@@ -89,6 +89,9 @@ class RecorderSettings:
     regex: str = _p("", "Record every topic whose name matches this regular expression "
                     "(full match) instead of source_node's", "")
     compression: str = _p(_BAG.compression, "MCAP chunk compression", "", choices=COMPRESSIONS)
+    compression_level: int = _p(_BAG.compression_level, "zstd (-5..22) or lz4 (0..16) level "
+                                "of the chunks; 1: as rosbag2's MCAP writer; ignored with "
+                                "none", "", -5, 22)
     chunk_size_kib: int = _p(_BAG.chunk_size // 1024, "MCAP chunk size", "KiB", 1, 1048576)
     split_size_mib: float = _p(_BAG.split_size / 2 ** 20, "Start a new file after this many "
                                "MiB; 0: no split", "MiB", 0.0, 1e7)

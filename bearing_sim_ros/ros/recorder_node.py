@@ -61,7 +61,9 @@ class RecorderNode(Node):
         except re.error as e:
             raise ParameterError("regex", p.regex, "a regular expression", str(e)) from None
         self._topics = [t for t in p.topics if t]
-        options = BagOptions(compression=p.compression, chunk_size=p.chunk_size_kib * 1024,
+        options = BagOptions(compression=p.compression,
+                             compression_level=p.compression_level,
+                             chunk_size=p.chunk_size_kib * 1024,
                              split_size=int(p.split_size_mib * 1024 * 1024),
                              split_duration=p.split_duration,
                              flush_interval=p.flush_interval,

@@ -180,6 +180,8 @@ def test_unwritable_path(tmp_path):
     ({"chunk_size": 10}, "chunk size"),
     ({"split_size": 1000}, "split size"),
     ({"split_duration": -1.0}, ">= 0"),
+    ({"compression_level": 23}, r"compression level 23 is outside -5\.\.22 for zstd"),
+    ({"compression": "lz4", "compression_level": -1}, r"level -1 is outside 0\.\.16 for lz4"),
 ])
 def test_bad_options(kw, match):
     with pytest.raises(BagError, match=match):
@@ -290,3 +292,35 @@ def test_an_error_in_the_stream_thread_reaches_the_caller_and_keeps_the_bag(tmp_
     monkeypatch.undo()
     meta = reindex(out, log=lambda *_: None)["rosbag2_bagfile_information"]
     assert meta["message_count"] >= 19  # the chunks before the failure are in the bag
+
+
+def test_failed_background_fsync_is_a_write_error(tmp_path, monkeypatch):
+    """fsync runs in its own thread (bag/writer.py _Syncer); when it fails, the next write
+    raises the writer's error naming the bag and the repair, and the bag keeps what was
+    flushed before; an fsync failing after the last write is raised by close."""
+    calls = []
+
+    def failing_fsync(fd):
+        calls.append(fd)
+        raise OSError(5, "Input/output error")
+
+    monkeypatch.setattr(bag_module.os, "fsync", failing_fsync)
+    info = TopicInfo("/t", "std_msgs/msg/String")
+    w = BagWriter(tmp_path / "b", BagOptions(flush_interval=0.1))
+    w.add_topic(info)
+    for i in range(3):
+        w.write("/t", cdr.encode_string("x"), i * 60_000_000, 0)  # the third flushes
+    w._syncer.wait()
+    assert calls
+    with pytest.raises(BagError, match="Input/output error.*bag reindex"):
+        w.write("/t", cdr.encode_string("y"), 200_000_000, 0)
+    w.close()
+    assert reindex(tmp_path / "b", log=lambda *_: None)["rosbag2_bagfile_information"][
+        "message_count"] >= 3
+
+    w = BagWriter(tmp_path / "c", BagOptions(flush_interval=0.1))
+    w.add_topic(info)
+    for i in range(3):
+        w.write("/t", cdr.encode_string("x"), i * 60_000_000, 0)
+    with pytest.raises(BagError, match="Input/output error"):
+        w.close()
