@@ -10,6 +10,7 @@ ROS node can declare every parameter from one source of truth.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import Any, Mapping
@@ -59,6 +60,13 @@ _TYPES = {"float": float, "int": int, "bool": bool, "str": str, "tuple[str, ...]
 
 def parameter_specs(cls: type, prefix: str = "") -> list[ParameterEntry]:
     """Every leaf parameter of ``cls``, depth first, with dotted names."""
+    return list(_specs(cls, prefix))
+
+
+@functools.lru_cache(maxsize=None)
+def _specs(cls: type, prefix: str) -> tuple[ParameterEntry, ...]:
+    """parameter_specs, once per class (a change is validated on the way to the stream:
+    this walk was a third of it)."""
     out: list[ParameterEntry] = []
     for f in dataclasses.fields(cls):
         if "spec" in f.metadata:
@@ -66,8 +74,8 @@ def parameter_specs(cls: type, prefix: str = "") -> list[ParameterEntry]:
             out.append(ParameterEntry(prefix + f.name, f.default, typ, f.metadata["spec"]))
         else:
             sub = f.default_factory  # type: ignore[misc]
-            out.extend(parameter_specs(sub, prefix + f.name + "."))
-    return out
+            out.extend(_specs(sub, prefix + f.name + "."))
+    return tuple(out)
 
 
 def get_flat(obj: Any, name: str) -> Any:

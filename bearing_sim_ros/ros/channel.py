@@ -240,9 +240,9 @@ class StreamChannel:
         updates, self.pending = self.pending, {}
         self.model_params = self._pending_params  # built by propose's validation
         self.stream.update(self.model_params)
+        self.publish_info()  # first: the log line is not on the way to the stream
         self.node.get_logger().info(
             f"{self.label}: applied " + ", ".join(f"{k}={v}" for k, v in updates.items()))
-        self.publish_info()
 
     # -- diagnostics ----------------------------------------------------------
     def status(self, name: str, paused: bool = False) -> DiagnosticStatus:
