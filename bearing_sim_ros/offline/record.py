@@ -77,6 +77,8 @@ PIPELINE_DEPTH = 4
 #: and writes take as long as the physics; at 51.2 kHz a third thread only contends for the
 #: GIL (benchmarks/bench_record.py: 0.87x against 0.65x of the physics there)
 WRITER_THREAD_RATE = 250_000
+#: messages the writer thread may have waiting
+WRITER_QUEUE = 32
 
 
 def _chunks(stream: SampleStream, duration: float, chunk_steps: int, pipeline: bool):
@@ -133,7 +135,9 @@ class _WriterThread:
     def __init__(self, writer: BagWriter) -> None:
         self.writer = writer
         self.error: BaseException | None = None
-        self._q: queue.Queue = queue.Queue(maxsize=256)
+        # short: what a kill -9 loses is what the queue holds besides the chunk in progress
+        # (256 messages held 1.7 s of a 2 MHz stream; 32 about 0.2 s, no slower)
+        self._q: queue.Queue = queue.Queue(maxsize=WRITER_QUEUE)
         self._thread = threading.Thread(target=self._run, name="bearing-sim-writer",
                                         daemon=True)
         self._thread.start()
