@@ -10,8 +10,9 @@ request with a new value. For each: the time from sending to the stream_info tha
 the value (the change applied), to the first /accel block whose samples reach past
 the send time (the stream at the command's instant delivered), and to the first block whose
 samples reach past the instant the value took effect (stream_info's parameters_since_ns:
-samples computed with the new value). Prints the distribution (min, median, max) and each
-command's figures.
+samples computed with the new value); and on the samples' clock, how long after the send
+the change is in effect (parameters_since_ns minus the send's stamp: the sample it starts
+at). Prints the distribution (min, median, max) and each command's figures.
 """
 
 from __future__ import annotations
@@ -118,19 +119,19 @@ def main() -> None:
         t_data = after(stamp_send) or float("nan")
         t_new = after(c_info, strict=True) or float("nan")  # a sample from the change on
         rows.append((kind, value, (t_info - t_send) * 1e3, (t_data - t_send) * 1e3,
-                     (t_new - t_send) * 1e3))
+                     (t_new - t_send) * 1e3, (c_info - stamp_send) * 1e-6))
     node.send_signal(signal.SIGTERM)
     node.wait(timeout=20)
     me.destroy_node()
     rclpy.shutdown()
     print(f"# bench_latency  {time.strftime('%Y-%m-%d %H:%M')}  {platform.machine()}  "
           f"cores={os.cpu_count()}  rate={rate:g} Hz  chunk {a.chunk_period * 1e3:g} ms")
-    for kind, value, li, ld, ln in rows:
-        print(f"  {kind:16s} {value:8.1f}: applied after {li:6.1f} ms, stream at the "
-              f"command delivered after {ld:6.1f} ms, samples of the new value after "
-              f"{ln:6.1f} ms")
-    for col, label in ((2, "applied (stream_info)"), (3, "stream delivered"),
-                       (4, "new-value samples")):
+    for kind, value, li, ld, ln, le in rows:
+        print(f"  {kind:16s} {value:8.1f}: in effect in the samples {le:5.1f} ms after it was "
+              f"sent, applied after {li:6.1f} ms, stream at the command delivered after "
+              f"{ld:6.1f} ms, samples of the new value after {ln:6.1f} ms")
+    for col, label in ((5, "in effect (sample time)"), (2, "applied (stream_info)"),
+                       (3, "stream delivered"), (4, "new-value samples")):
         v = sorted(r[col] for r in rows)
         print(f"{label:24s}: min {v[0]:.1f} ms, median {v[len(v) // 2]:.1f} ms, "
               f"max {v[-1]:.1f} ms over {len(v)} commands")
