@@ -217,12 +217,14 @@ class StreamChannel:
         live = not self.fast and self.clock_started
         if live:
             self.catch_up(apply=False)
-        self.apply_pending()  # stream_info at once: the new tables fill in the background
+        # stream_info at once: the new tables fill in the background
+        updates = self.apply_pending(log=False)
         if live:  # the first samples of the change (a quarter of a millisecond of them past
             # the DAQ's look-ahead) as soon as their table rows are there; the rest at the
             # next tick
             self.catch_up(most=self.stream.lookahead_steps
                           + int(round(2.5e-4 / self.model_params.dt)))
+        self.log_applied(updates)  # after: not on the way to the stream
 
     def change(self, updates: dict[str, Any]) -> bool:
         """Validate and bring in ``updates`` (a fleet member's command); a refused one is
@@ -234,15 +236,23 @@ class StreamChannel:
         self.bring_in()
         return True
 
-    def apply_pending(self) -> None:
+    def apply_pending(self, log: bool = True) -> dict[str, Any]:
+        """Apply the waiting changes (and publish stream_info); returns them. ``log``
+        False: the caller logs them (:meth:`log_applied`) once the stream has them."""
         if not self.pending:
-            return
+            return {}
         updates, self.pending = self.pending, {}
         self.model_params = self._pending_params  # built by propose's validation
         self.stream.update(self.model_params)
-        self.publish_info()  # first: the log line is not on the way to the stream
-        self.node.get_logger().info(
-            f"{self.label}: applied " + ", ".join(f"{k}={v}" for k, v in updates.items()))
+        self.publish_info()
+        if log:
+            self.log_applied(updates)
+        return updates
+
+    def log_applied(self, updates: dict[str, Any]) -> None:
+        if updates:  # (rclpy's logger also publishes /rosout: about a millisecond)
+            self.node.get_logger().info(
+                f"{self.label}: applied " + ", ".join(f"{k}={v}" for k, v in updates.items()))
 
     # -- diagnostics ----------------------------------------------------------
     def status(self, name: str, paused: bool = False) -> DiagnosticStatus:
