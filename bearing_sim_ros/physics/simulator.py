@@ -213,7 +213,10 @@ class Simulator:
         forced = d.dynamics.forced != 0
         if key in self._tables:
             self._tables.move_to_end(key)
-            return self._tables[key]
+            tab, fill = self._tables[key]
+            if fill is not None:
+                fill.start()  # its blocks not filled yet go before any other table's
+            return tab, fill
         table = _rows((n_grid + 1, 4))
         fill = None
         if self._method == LINEAR_MAP:
@@ -413,6 +416,7 @@ def _fill_from(tab: Tables, k, dyn, w_dt: float, dt: float, psi: float) -> Block
         fill.submit(("map", m), _map_block, fill, deps, dyn, tab, w_dt, dt, j0, j1)
     for p in range(n_phase):  # the phase rows no map row reads (the explicit steps may)
         phase_block(p)
+    fill.start()
     return fill
 
 

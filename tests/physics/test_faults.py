@@ -479,16 +479,13 @@ def test_tables_filled_in_the_background_are_read_only_where_filled(name, monkey
         m.setattr(Simulator, "_wait_tables",
                   lambda self, a, b: self._fill is not None and self._fill.wait_all())
         whole, ref = _run(p, [0.013, 0.067], update=_update(name))
-    real = blocks._executor()
+    real = blocks._run
 
-    class Slow:
-        def submit(self, fn, *args):
-            def late(*a):
-                time.sleep(0.003)
-                return fn(*a)
-            return real.submit(late, *args)
+    def late(fn, args):
+        time.sleep(0.003)
+        real(fn, args)
 
-    monkeypatch.setattr(blocks, "_executor", lambda: Slow())
+    monkeypatch.setattr(blocks, "_run", late)
     monkeypatch.setattr(simulator, "_rows", lambda shape: np.full(shape, np.nan))
     parts, sim = _run(p, [0.013, 0.0071, 0.0299, 0.011, 0.019], update=_update(name))
     assert sim.nonfinite_steps == 0 and ref.nonfinite_steps == 0

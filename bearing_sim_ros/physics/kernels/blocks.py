@@ -38,24 +38,97 @@ def fill_rows(fill: Callable[..., None], n_rows: int, block: int, *args) -> None
         f.result()
 
 
-class BlockFill:
-    """A table's blocks filled in the shared pool's threads in the order they are submitted,
-    each a future; a caller waits for the blocks it needs (Simulator: the cage phases of its
-    next steps), so the table is used while the rest of it is being filled. The contents do
-    not depend on the order: every block is a pure function of its rows (and of blocks it
-    waits for, submitted before it: the pool starts tasks in submission order)."""
+def _run(fn: Callable[..., None], args: tuple) -> None:
+    """One block (the test of the background fill wraps it to delay every block)."""
+    fn(*args)
+
+
+class _Runners:
+    """Threads (one per core) that fill the blocks of every table being filled: the newest
+    table's first, each table's in the order they were submitted. One condition guards
+    the queue and the blocks done; a caller waiting for blocks waits on it too."""
 
     def __init__(self) -> None:
-        self._futures: dict = {}
+        self.cv = threading.Condition()
+        self.fills: list[BlockFill] = []  # with blocks not started yet; the newest last
+        for i in range(os.cpu_count() or 1):
+            threading.Thread(target=self._loop, name=f"bearing-sim-fill-{i}",
+                             daemon=True).start()
+
+    def add(self, fill: "BlockFill") -> None:
+        """Queue ``fill`` (again: it moves to the front)."""
+        with self.cv:
+            if fill in self.fills:
+                self.fills.remove(fill)
+            if fill._next < len(fill._jobs):
+                self.fills.append(fill)
+                self.cv.notify_all()
+
+    def _take(self):
+        while self.fills:
+            fill = self.fills[-1]
+            if fill._next < len(fill._jobs):
+                fill._next += 1
+                return fill, fill._jobs[fill._next - 1]
+            self.fills.pop()
+        return None
+
+    def _loop(self) -> None:
+        while True:
+            with self.cv:
+                while (job := self._take()) is None:
+                    self.cv.wait()
+            fill, (key, fn, args) = job
+            try:
+                _run(fn, args)
+                error = None
+            except BaseException as e:  # noqa: BLE001 - raised to the waiter
+                error = e
+            with self.cv:
+                fill._done[key] = error
+                self.cv.notify_all()
+
+
+_runners: _Runners | None = None
+
+
+def _runners_started() -> _Runners:
+    global _runners
+    with _lock:
+        if _runners is None:
+            _runners = _Runners()
+        return _runners
+
+
+class BlockFill:
+    """A table's blocks, filled by the runner threads in the order they are submitted (the
+    newest table's before an older one's); a caller waits for the blocks it needs
+    (Simulator: the cage phases of its next steps), so the table is used while the rest of
+    it is being filled. The contents do not depend on the order: every block is a pure
+    function of its rows (and of blocks it waits for, submitted before it: those have been
+    started already). Submitting a block is a list entry; the runners take them from
+    :meth:`start` on (a pool's futures for all the blocks held the GIL for a millisecond
+    before the first could start)."""
+
+    def __init__(self) -> None:
+        self._jobs: list[tuple] = []
+        self._next = 0         # the next block to start (guarded by the runners' condition)
+        self._done: dict = {}  # key -> None, or the exception its block raised
         self._complete = False
 
     def submit(self, key, fill: Callable[..., None], *args) -> None:
-        self._futures[key] = _executor().submit(fill, *args)
+        self._jobs.append((key, fill, args))
+
+    def start(self) -> None:
+        """Hand the blocks to the runners (again, when the simulator returns to this table:
+        its blocks not started yet go first)."""
+        if not self._complete:
+            _runners_started().add(self)
 
     @property
     def complete(self) -> bool:
         """Every block filled (a failure in one is raised here)."""
-        if not self._complete and all(f.done() for f in self._futures.values()):
+        if not self._complete and len(self._done) == len(self._jobs):
             self.wait_all()
         return self._complete
 
@@ -63,12 +136,19 @@ class BlockFill:
         """Until the blocks ``keys`` are filled (a failure in one is raised here)."""
         if self._complete:
             return
+        done = self._done
+        cv = _runners_started().cv
+        with cv:
+            for k in keys:
+                while k not in done:
+                    cv.wait()
         for k in keys:
-            self._futures[k].result()
+            if done[k] is not None:
+                raise done[k]
 
     def wait_all(self) -> None:
         if not self._complete:
-            self.wait(list(self._futures))
+            self.wait([key for key, _, _ in self._jobs])
             self._complete = True
 
 
