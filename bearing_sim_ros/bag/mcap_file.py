@@ -80,7 +80,6 @@ class McapFile:
         self._chunk_indexes: list[bytes] = []
         self._metadata_indexes: list[bytes] = []
         self._counts: dict[int, int] = {}   # messages per channel, in order of the first
-        self._messages = 0
         self._start = self._end = 0
         self._metadata = 0
         self._chunks = 0
@@ -93,21 +92,22 @@ class McapFile:
         self._chunk_start = self._chunk_end = 0
         self._index: dict[int, list[int]] = {}  # channel -> [log time, offset, ...]
 
-    def _write(self, data) -> None:
-        self._fh.write(data)
-
     def _finish_chunk(self) -> None:
         if self._chunk_messages == 0:
             return
+        # the file's span from its chunks' (every message is in one)
+        first = self._chunks == 0
         self._chunks += 1
+        self._start = self._chunk_start if first else min(self._start, self._chunk_start)
+        self._end = max(self._end, self._chunk_end)
         data = self._chunk
         crc = zlib.crc32(data)
         packed = data if self._compress is None else self._compress(data)
         head = (struct.pack("<QQQI", self._chunk_start, self._chunk_end, len(data), crc)
                 + _string(self._compression) + struct.pack("<Q", len(packed)))
         offset = self._fh.tell()
-        self._write(struct.pack("<BQ", CHUNK, len(head) + len(packed)) + head)
-        self._write(packed)
+        self._fh.write(struct.pack("<BQ", CHUNK, len(head) + len(packed)) + head)
+        self._fh.write(packed)
         indexes = bytearray()
         at = self._fh.tell()
         offsets = []
@@ -116,7 +116,7 @@ class McapFile:
             body = struct.pack("<HI", channel, 8 * len(entries)) + struct.pack(
                 f"<{len(entries)}Q", *entries)
             indexes += _record(MESSAGE_INDEX, body)
-        self._write(indexes)
+        self._fh.write(indexes)
         self._chunk_indexes.append(_record(CHUNK_INDEX, (
             struct.pack("<QQQQ", self._chunk_start, self._chunk_end, offset,
                         9 + len(head) + len(packed))
@@ -132,7 +132,7 @@ class McapFile:
 
     # -- records --------------------------------------------------------------------------
     def start(self, profile: str, library: str) -> None:
-        self._write(MAGIC + _record(HEADER, _string(profile) + _string(library)))
+        self._fh.write(MAGIC + _record(HEADER, _string(profile) + _string(library)))
 
     def register_schema(self, name: str, encoding: str, data: bytes) -> int:
         sid = len(self._schemas) + 1
@@ -153,13 +153,6 @@ class McapFile:
 
     def add_message(self, channel_id: int, log_time: int, data, publish_time: int,
                     sequence: int = 0) -> None:
-        if self._messages == 0:
-            self._start = log_time
-        elif log_time < self._start:
-            self._start = log_time
-        if log_time > self._end:
-            self._end = log_time
-        self._messages += 1
         self._counts[channel_id] = self._counts.get(channel_id, 0) + 1
         if self._chunk_messages == 0:
             self._chunk_start = log_time
@@ -171,15 +164,13 @@ class McapFile:
         self._chunk_messages += 1
         self._chunk += _MESSAGE_HEAD.pack(MESSAGE, 22 + len(data), channel_id, sequence,
                                           log_time, publish_time)
-        self._chunk += data
-        if len(self._chunk) > self._chunk_size:
-            self._finish_chunk()
+        self._into_chunk(data)
 
     def add_metadata(self, name: str, metadata: dict[str, str]) -> None:
         """A Metadata record, written at once (between chunks, as the library does)."""
         rec = _record(METADATA, _string(name) + _string_map(metadata))
         offset = self._fh.tell()
-        self._write(rec)
+        self._fh.write(rec)
         self._metadata += 1
         self._metadata_indexes.append(_record(METADATA_INDEX, struct.pack(
             "<QQ", offset, len(rec)) + _string(name)))
@@ -190,12 +181,12 @@ class McapFile:
 
     def finish(self) -> None:
         self._finish_chunk()
-        self._write(_record(DATA_END, struct.pack("<I", 0)))
+        self._fh.write(_record(DATA_END, struct.pack("<I", 0)))
         start = self._fh.tell()
         summary = bytearray()
         offsets = []
         stats = _record(STATISTICS, struct.pack(
-            "<QHIIIIQQ", self._messages, len(self._schemas), len(self._channels), 0,
+            "<QHIIIIQQ", sum(self._counts.values()), len(self._schemas), len(self._channels), 0,
             self._metadata, self._chunks, self._start, self._end)
             + struct.pack("<I", 10 * len(self._counts))
             + b"".join(struct.pack("<HQ", c, n) for c, n in self._counts.items()))
@@ -212,5 +203,5 @@ class McapFile:
             summary += rec
         footer_head = struct.pack("<BQQQ", FOOTER, 20, start, offset_start)
         crc = zlib.crc32(footer_head, zlib.crc32(summary))
-        self._write(summary)
-        self._write(footer_head + struct.pack("<I", crc) + MAGIC)
+        self._fh.write(summary)
+        self._fh.write(footer_head + struct.pack("<I", crc) + MAGIC)

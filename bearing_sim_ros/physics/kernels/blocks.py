@@ -7,25 +7,15 @@ from __future__ import annotations
 
 import os
 import threading
-from concurrent.futures import ThreadPoolExecutor
 from typing import Callable
 
 _lock = threading.Lock()
-_pool: ThreadPoolExecutor | None = None
-
-
-def _executor() -> ThreadPoolExecutor:
-    global _pool
-    with _lock:
-        if _pool is None:
-            _pool = ThreadPoolExecutor(max_workers=os.cpu_count() or 1,
-                                       thread_name_prefix="bearing-sim-table")
-        return _pool
 
 
 def fill_rows(fill: Callable[..., None], n_rows: int, block: int, *args) -> None:
     """``fill(*args, j0, j1)`` over rows 0 .. n_rows - 1, in as many contiguous ranges (whole
-    blocks of ``block`` rows) as there are cores, in parallel when there are several."""
+    blocks of ``block`` rows) as there are cores, in parallel when there are several (a
+    BlockFill the caller waits for whole: ahead of any background table)."""
     workers = os.cpu_count() or 1
     n_blocks = -(-n_rows // block)
     parts = min(workers, n_blocks)
@@ -33,9 +23,11 @@ def fill_rows(fill: Callable[..., None], n_rows: int, block: int, *args) -> None
         fill(*args, 0, n_rows)
         return
     per = -(-n_blocks // parts) * block
-    ranges = [(a, min(a + per, n_rows)) for a in range(0, n_rows, per)]
-    for f in [_executor().submit(fill, *args, a, b) for a, b in ranges]:
-        f.result()
+    ranges = BlockFill()
+    for a in range(0, n_rows, per):
+        ranges.submit(a, fill, *args, a, min(a + per, n_rows))
+    ranges.start()
+    ranges.wait_all()
 
 
 def _run(fn: Callable[..., None], args: tuple) -> None:
