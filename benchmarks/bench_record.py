@@ -10,7 +10,10 @@ runs it), ``bearing-sim record``'s generator with its pipeline
 (the stream in its own thread) and without it. Prints the best of the rounds in x real
 time and the ratio of record to physics, then where a sequential record spends its time
 (cProfile, cumulative: physics, DAQ, block tables, CDR, bag writing with compression).
-Run it on an otherwise idle machine: the pipeline needs the second core.
+Run it on an otherwise idle machine: the pipeline needs the second core. Whether the machine
+gave it is measured in the same rounds: the physics alone again while another process keeps
+a core busy ("beside a busy core"); on a machine with two free cores it runs as fast as
+alone, and where it does not the record's stages lose the same share.
 """
 
 from __future__ import annotations
@@ -19,6 +22,8 @@ import argparse
 import cProfile
 import platform
 import pstats
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -49,6 +54,19 @@ def physics(scenario, seconds: float, record: str = "all") -> float:
     for _ in range(int(round(seconds / scenario.node.chunk_period))):
         sim.step(steps)
     return seconds / (time.perf_counter() - t0)
+
+
+def physics_beside_busy_core(scenario, seconds: float) -> float:
+    """:func:`physics` while a second process spins (a pure-Python loop, no I/O): the
+    machine's second core, as the record's pipeline needs it."""
+    spin = subprocess.Popen([sys.executable, "-c",
+                             "import time\nt = time.time()\nwhile time.time() - t < 600: pass"])
+    try:
+        time.sleep(0.2)  # the spinner running
+        return physics(scenario, seconds)
+    finally:
+        spin.kill()
+        spin.wait()
 
 
 def record(scenario, seconds: float, pipeline: bool, compression: str = "zstd",
@@ -93,22 +111,26 @@ def main() -> None:
     for rate in (float(r) for r in a.rates.split(",")):
         sc = scenario_from_flat({"daq_rate": rate})
         record(sc, 0.1, True, a.compression, a.compression_level)  # compile and warm
-        best = {"physics": 0.0, "physics, accelerations only": 0.0, "record": 0.0,
-                "record, no pipeline": 0.0}
+        runs = {"physics": lambda: physics(sc, a.seconds),
+                "physics, accelerations only": lambda: physics(sc, a.seconds, "accel"),
+                "record": lambda: record(sc, a.seconds, True, a.compression,
+                                         a.compression_level),
+                "record, no pipeline": lambda: record(sc, a.seconds, False, a.compression,
+                                                      a.compression_level),
+                "physics beside a busy core": lambda: physics_beside_busy_core(sc, a.seconds)}
+        rounds = {k: [] for k in runs}
         for _ in range(a.rounds):
-            best["physics"] = max(best["physics"], physics(sc, a.seconds))
-            best["physics, accelerations only"] = max(best["physics, accelerations only"],
-                                                      physics(sc, a.seconds, "accel"))
-            best["record"] = max(best["record"], record(sc, a.seconds, True, a.compression,
-                                                    a.compression_level))
-            best["record, no pipeline"] = max(best["record, no pipeline"],
-                                              record(sc, a.seconds, False, a.compression,
-                                                                 a.compression_level))
+            for k, run in runs.items():
+                rounds[k].append(run())
+        best = {k: max(v) for k, v in rounds.items()}
         print(f"{rate:g} Hz: " + ", ".join(f"{k} {v:.1f}x" for k, v in best.items())
               + f"; record / physics {best['record'] / best['physics']:.2f} (against the "
               f"accelerations only {best['record'] / best['physics, accelerations only']:.2f}),"
-              f" without the pipeline {best['record, no pipeline'] / best['physics']:.2f}",
-              flush=True)
+              f" without the pipeline {best['record, no pipeline'] / best['physics']:.2f};"
+              f" the second core: physics beside a busy core / alone "
+              f"{best['physics beside a busy core'] / best['physics']:.2f}", flush=True)
+        print("  each round: " + "; ".join(
+            f"{k} " + " ".join(f"{x:.1f}" for x in v) for k, v in rounds.items()))
         profile(sc, a.seconds, BagOptions(compression=a.compression,
                                           compression_level=a.compression_level))
 
