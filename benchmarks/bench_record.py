@@ -110,7 +110,11 @@ def main() -> None:
           f"compression {a.compression} (level {a.compression_level})")
     for rate in (float(r) for r in a.rates.split(",")):
         sc = scenario_from_flat({"daq_rate": rate})
-        record(sc, 0.1, True, a.compression, a.compression_level)  # compile and warm
+        # compile and warm every path (the first physics with every output loads its
+        # kernels: 0.4 s, which made the first round's physics slow)
+        record(sc, 0.1, True, a.compression, a.compression_level)
+        physics(sc, 0.1)
+        physics(sc, 0.1, "accel")
         runs = {"physics": lambda: physics(sc, a.seconds),
                 "physics, accelerations only": lambda: physics(sc, a.seconds, "accel"),
                 "record": lambda: record(sc, a.seconds, True, a.compression,
