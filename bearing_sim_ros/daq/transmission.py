@@ -135,6 +135,16 @@ class TransmissionPath:
             out += band
         return out
 
+    def warm(self) -> None:
+        """Load the compiled biquads (numba: at their first call) with no sample: nothing
+        changes."""
+        e = np.empty(0)
+        if self.enabled:
+            _cascade(e, self.direct, self._gains, self._b, self._a, self._state, np.empty(0))
+        if self.band_rms > 0.0:
+            _cascade(e, 0.0, np.ones(1), self._band_b, self._band_a, self._band_state,
+                     np.empty(0))
+
     def response(self, f_hz: np.ndarray) -> np.ndarray:
         """|a_sensor / a| at f_hz (the continuous-time transmissibility)."""
         s = 2j * np.pi * np.asarray(f_hz, dtype=np.float64)

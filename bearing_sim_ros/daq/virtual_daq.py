@@ -87,6 +87,13 @@ class VirtualDaq:
         self.n_out += n
         return DaqBlock(k0, self.rate, h, s, nlz, clipped)
 
+    def warm(self) -> None:
+        """Load the compiled filters (numba: at their first call, a few ms each) by
+        processing no sample: nothing changes."""
+        e = np.empty(0)
+        self._path.warm()
+        self.process(e, e, np.empty(0, dtype=np.int8), e if self.needs_shaft_angle else None)
+
     def _nlz_at_samples(self, k0: int, n: int, n_lz: np.ndarray) -> np.ndarray:
         """N_LZ at the step nearest to each of samples k0 .. k0 + n - 1 (every step is a
         sample at 1/dt)."""

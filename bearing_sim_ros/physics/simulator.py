@@ -324,19 +324,41 @@ class Simulator:
         pulses = Pulses.concatenate([self._pending, new])
         windows = Windows.concatenate([self._pending_windows, windows])
         ev = Events(pulses, windows, _busy(pulses, windows))
-        ph = self._schedule.phase(n_a, n_b + 1)
-        n_steps = n_b - n_a
-        if n_steps and self._method == LINEAR_MAP:
-            integrate_map(self._state, n_a, n_steps, ph, d.dynamics, self._table, d.bearing,
-                          ev, out)
-        elif n_steps:
-            integrate_explicit(self._state, n_a, n_steps, ph, d.dynamics, d.bearing,
-                               self._table or _NO_TABLES, ev, out, self._method == DIRECT)
+        if n_b > n_a:
+            self._integrate(n_a, n_b - n_a, ev, out)
         t_end = n_b * dt
         keep = pulses.t0 + pulses.duration > t_end
         self._pending = Pulses(*(a[keep] for a in pulses))
         self._pending_windows = windows.select(windows.t1 > t_end)
         return events
+
+    def _integrate(self, n_a: int, n_steps: int, ev: Events, out: Outputs) -> None:
+        """The step kernel of the method over steps [n_a, n_a + n_steps)."""
+        d = self._derived
+        ph = self._schedule.phase(n_a, n_a + n_steps + 1)
+        if self._method == LINEAR_MAP:
+            integrate_map(self._state, n_a, n_steps, ph, d.dynamics, self._table, d.bearing,
+                          ev, out)
+        else:
+            integrate_explicit(self._state, n_a, n_steps, ph, d.dynamics, d.bearing,
+                               self._table or _NO_TABLES, ev, out, self._method == DIRECT)
+
+    def warm(self) -> None:
+        """Load the step kernel now: numba reads it from its cache (or compiles it) at its
+        first call, 10-40 ms, which a stream on a clock would otherwise spend in its first
+        chunk; and the faults' (their events, the moving defects' windows). Calls with the
+        arguments of real ones for no step and no window: nothing changes."""
+        n, d = self._step, self._derived
+        out = Outputs(self._full, *(np.empty(0) for _ in range(6)),
+                      np.empty(0, dtype=np.int8), np.empty(0))
+        ev = Events(self._pending, self._pending_windows,
+                    _busy(self._pending, self._pending_windows))
+        self._integrate(n, 0, ev, out)
+        for fault in d.faults:
+            fault.warm()
+        if any(f.holds_balls for f in d.faults):
+            fill_window_tables(Windows.empty(), 0, self._schedule.phase(n, n + 1), d.bearing,
+                               d.dynamics)
 
     def _guard(self, out: Outputs) -> int:
         """No non-finite sample leaves the simulator: should the integration ever diverge,

@@ -50,6 +50,7 @@ class StreamChannel:
                                    max_block_samples=np_.max_block_samples,
                                    origin_ns=0 if self.fast else self._now_ns(),
                                    preview_rate=np_.preview_rate)
+        self.stream.warm()  # the kernels loaded before the clock runs (start_now)
         self.rate: Fraction = self.stream.rate
         # on an external /clock (use_sim_time) the time is 0 until the first message: the
         # stream starts at the first time the clock gives

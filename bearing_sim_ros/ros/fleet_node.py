@@ -41,9 +41,6 @@ class FleetNode(Node):
                                   "config/fleets/example.yaml)")
         self.members = load_fleet(self.settings.fleet_file)
         self.channels = [StreamChannel(self, m.scenario, m.fqn) for m in self.members]
-        for ch in self.channels:
-            ch.start_now()
-            ch.publish_info()
         c = contract
         self._pub_diag = self.create_publisher(DiagnosticArray, c.DIAGNOSTICS.relative,
                                                c.DIAGNOSTICS.qos.depth)
@@ -55,6 +52,11 @@ class FleetNode(Node):
             f"bearing_fleet: {len(self.channels)} bearings ("
             + ", ".join(f"{m.name} {float(ch.rate):g} Hz" for m, ch in
                         zip(self.members, self.channels)) + f"), timer {period * 1e3:g} ms")
+        # every stream starts now, when all are built and logged (rclpy's first log line,
+        # its /rosout publisher, alone took tens of ms)
+        for ch in self.channels:
+            ch.start_now()
+            ch.publish_info()
 
     def _tick(self) -> None:
         for ch in self.channels:

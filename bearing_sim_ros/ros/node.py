@@ -58,7 +58,6 @@ class BearingSimNode(Node):
         self.add_on_set_parameters_callback(self._on_parameters)
         self.add_post_set_parameters_callback(self._after_parameters)
 
-        self.channel.publish_info()
         np_ = self.node_params
         period = 0.001 if self.channel.fast else np_.chunk_period
         self._timer = self.create_timer(period, self._tick)
@@ -69,6 +68,10 @@ class BearingSimNode(Node):
             f" N, faults: {describe_faults(m)}, DAQ "
             f"{float(self.rate):g} Hz, chunks of {np_.chunk_period * 1e3:g} ms, "
             f"{'fast (simulated time, /clock)' if self.channel.fast else 'real time'}")
+        # the stream starts now, not when its simulator was built: that, the kernels' loading
+        # and rclpy's first log line (its /rosout publisher) took 0.1-0.5 s
+        self.channel.start_now()
+        self.channel.publish_info()
 
     @property
     def model_params(self):

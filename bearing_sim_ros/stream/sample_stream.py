@@ -67,6 +67,13 @@ class SampleStream:
         self.sim.update(model)
         self.params_since_t = self.sim.time
 
+    def warm(self) -> None:
+        """Load the compiled kernels of the simulator and the DAQ (numba reads them from its
+        cache at their first call: 20-40 ms in all), so that the first chunk on a clock does
+        not spend that time; nothing changes."""
+        self.sim.warm()
+        self.virtual_daq.warm()
+
     def stamp_ns(self, k: int) -> int:
         return self.origin_ns + sample_offset_ns(k - self.seg_k0, self.rate)
 

@@ -572,3 +572,32 @@ def test_a_load_command_takes_effect_at_the_sample_of_its_arrival():
         assert np.all(window[-3:] == new) and new not in seen, (i, window)
         assert not np.any(forces[stamps < t] == new), i  # nothing before the command
         seen.add(new)
+
+
+def test_the_stream_starts_when_the_node_is_built(monkeypatch):
+    # the first sample is stamped when the node is ready to run: building the simulator,
+    # loading its kernels and rclpy's first log line (its /rosout publisher) took 0.1-0.5 s
+    # before it, which the first chunk had to catch up ("behind the clock" at every start)
+    import rclpy
+
+    from bearing_sim_ros.ros import channel
+    from bearing_sim_ros.ros.node import BearingSimNode
+
+    built = {}
+    init = channel.StreamChannel.__init__
+
+    def record(self, *args, **kwargs):
+        init(self, *args, **kwargs)
+        built["ns"] = self._now_ns()
+
+    monkeypatch.setattr(channel.StreamChannel, "__init__", record)
+    rclpy.init()
+    try:
+        node = BearingSimNode()
+        try:
+            assert node.channel.stats["samples"] == 0
+            assert node.stream.origin_ns >= built["ns"]  # after the channel, kernels loaded
+        finally:
+            node.destroy_node()
+    finally:
+        rclpy.shutdown()

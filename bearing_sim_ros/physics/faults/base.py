@@ -40,6 +40,15 @@ class Fault(ABC):
         """The load-line part of a unit impact along ``angle`` (rad from the load line)."""
         return math.cos(angle) if self.strike is None else self.strike.project(angle)
 
+    #: whether it gives windows (a moving defect holding a ball: the kernels solve Eq. 22
+    #: there, kernels/quasi_static.fill_window_tables)
+    holds_balls: bool = False
+
+    def warm(self) -> None:
+        """Load the compiled functions its events call (numba: at their first call), so
+        that a stream on a clock does not wait for them in its first chunk; no state
+        changes. Nothing by default."""
+
     @abstractmethod
     def events(self, schedule: CageSchedule, n_a: int, n_b: int
                ) -> tuple[ImpactEvents, Pulses, Windows]:

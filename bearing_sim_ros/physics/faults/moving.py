@@ -44,11 +44,16 @@ class Track:
 class MovingDefect(Fault):
     """Windows and impacts of defects that move with a rotating part."""
 
+    holds_balls = True
+
     def __init__(self, n_balls: int, ball_force: BallForce, tracks: list[Track]) -> None:
         self.n_balls = n_balls
         self.spacing = 2.0 * math.pi / n_balls
         self.ball_force = ball_force
         self.tracks = tracks
+
+    def warm(self) -> None:
+        self.ball_force(0.0, 0)  # Eq. 22's solvers, what each meeting's load calls
 
     @abstractmethod
     def ball_of(self, j: np.ndarray) -> np.ndarray:
