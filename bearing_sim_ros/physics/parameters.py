@@ -169,6 +169,24 @@ class BallDefect:
     length: float = _length("along the rolling direction")
     depth: float = _depth("a race into it")
     edge_radius: float = _edge_radius()
+    axis_sweep: float = _p(
+        0.0, "Time in which the ball's wandering spin axis carries the defect once across "
+        "the ball (its latitude a random walk, seeded): the defect meets the races only while "
+        "it lies on the rolling track (its half-length of the track's equator); 0: a fixed "
+        "axis, the defect on the track at every turn", "s", 0.0, 100.0,
+        "0: a fixed axis, as the models of a ball defect assume; a ball's spin axis is not "
+        "fixed, so its defect need not meet the races at every turn (Smith & Randall, MSSP "
+        "64-65 (2015) 100-131, on the CWRU ball records); no source for the time "
+        "(docs/model.md, ball)")
+    roughness: float = _p(
+        0.0, "Rough rolling of the damaged ball: white noise in the housing's acceleration "
+        "while the ball is loaded, of this density at its most loaded position and as the "
+        "cube root of its quasi-static load elsewhere (the contact's Hertzian stiffness)",
+        "(m/s^2)/sqrt(Hz)", 0.0, 10.0,
+        "off; no model gives one: identified from the CWRU ball record (docs/validation.md, "
+        "A real machine)")
+    seed: int = _p(0, "Seed of the spin axis' wander and of the rough rolling", "", 0,
+                   2 ** 31 - 1)
 
 
 @dataclass(frozen=True)

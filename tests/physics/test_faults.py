@@ -36,6 +36,8 @@ CASES = {"inner": INNER, "ball": BALL,
                   "ramp.interval": 0.004},
          "growth": {**BALL, "defect.enabled": True, "growth.law": "linear",
                     "growth.rate": 5e-3, "growth.interval": 0.01},
+         "rough ball": {**BALL, "ball_defect.axis_sweep": 0.004, "ball_defect.roughness": 0.05,
+                        "ball_defect.seed": 3},
          "real machine": {"defect.enabled": True, **INNER, **BALL,
                           "bearing.clearance": -10e-6, "structure.cross_axis": 0.5,
                           "forcing.unbalance": 2e-3, "forcing.bearing_share": 0.5,
@@ -491,3 +493,62 @@ def test_tables_filled_in_the_background_are_read_only_where_filled(name, monkey
     assert sim.nonfinite_steps == 0 and ref.nonfinite_steps == 0
     assert np.array_equal(whole.housing_accel, parts.housing_accel)
     assert np.array_equal(whole.shaft_accel, parts.shaft_accel)
+
+
+def test_a_wandering_spin_axis_strikes_only_while_the_defect_is_on_the_track():
+    """ball_defect.axis_sweep: the sine of the defect's latitude sweeps [-1, 1] at a rate
+    that changes from sweep to sweep, uniform over time (a point at random on the sphere),
+    0 at t = 0 (the defect on the track, where angle_deg places it); a meeting strikes only
+    while it is within the defect's half-length on the ball's radius of the equator, so the
+    impacts are those of the fixed axis at the times the defect is on the track."""
+    rough = CWRU.with_updates({**BALL, "ball_defect.axis_sweep": 0.02,
+                               "ball_defect.length": 0.5e-3})
+    fixed, _ = _run(CWRU.with_updates({**BALL, "ball_defect.length": 0.5e-3}), [0.6])
+    wander, sim = _run(rough, [0.6])
+    fault = sim.derived.faults[0]
+    assert fault.track_half == pytest.approx(0.25e-3 / (7.94e-3 / 2))
+    t = np.linspace(0.0, 400.0, 400001)  # 20,000 sweeps
+    u = np.array([fault.latitude(x) for x in t])
+    assert u[0] == 0.0 and np.all(np.abs(u) <= 1.0)
+    counts, _ = np.histogram(u, bins=10, range=(-1.0, 1.0))
+    assert np.all(np.abs(counts / counts.mean() - 1.0) < 0.05)  # uniform (5 %, 40,000 each)
+    on = np.mean(np.abs(u) <= fault.track_half)
+    assert on == pytest.approx(fault.track_half, rel=0.05)
+    # the strikes: the fixed axis's meetings at the times the defect is on the track
+    struck = np.array([abs(fault.latitude(x)) <= fault.track_half for x in fixed.impacts.t])
+    assert 0 < struck.sum() < 0.3 * struck.size
+    np.testing.assert_array_equal(wander.impacts.t, fixed.impacts.t[struck])
+
+
+def test_rough_rolling_is_white_noise_following_the_cube_root_of_the_ball_load():
+    """ball_defect.roughness sigma: the housing's acceleration gains white noise of density
+    sigma ((m/s^2)/sqrt(Hz): rms sigma sqrt(1 / (2 dt))) where the ball is most loaded, as
+    (Q / Q_max)^(1/3) elsewhere (a roughness through the Hertzian contact stiffness), none
+    where the ball is unloaded; it does not act back on the dynamics (the difference of
+    the runs is the noise alone)."""
+    sigma = 0.02
+    base = HEALTHY.with_updates({**BALL, "ball_defect.length": 0.1e-3})
+    plain, _ = _run(base, [0.25])
+    rough, sim = _run(base.with_updates({"ball_defect.roughness": sigma}), [0.25])
+    noise = rough.housing_accel - plain.housing_accel
+    np.testing.assert_array_equal(rough.shaft_accel, plain.shaft_accel)
+    fault = sim.derived.faults[0]
+    ang = np.remainder(rough.cage_angle + fault.ball * fault.spacing + np.pi,
+                       2 * np.pi) - np.pi
+    grid = np.linspace(-np.pi, np.pi, 721)
+    q = np.array([fault.ball_force(float(a), fault.ball) for a in grid])
+    load = np.interp(ang, grid, q) / q.max()
+    assert np.all(noise[load == 0.0] == 0.0) and np.mean(load == 0.0) > 0.1
+    full = sigma * np.sqrt(0.5 / base.dt)
+    top = load > 0.97
+    assert np.std(noise[top] / full) == pytest.approx(1.0, rel=0.03)
+    for lo, hi in ((0.2, 0.3), (0.5, 0.6)):
+        sel = (load > lo) & (load < hi)
+        ratio = np.std(noise[sel]) / np.std(noise[top])
+        expected = np.sqrt(np.mean(np.cbrt(load[sel]) ** 2)) / np.sqrt(
+            np.mean(np.cbrt(load[top]) ** 2))
+        assert ratio == pytest.approx(expected, rel=0.05), (lo, hi)
+        assert ratio > 1.2 * np.sqrt(np.mean(load[sel] ** 2))  # not in proportion to Q
+    # white: neighbouring samples uncorrelated
+    z = noise[top]
+    assert abs(np.corrcoef(z[:-1], z[1:])[0, 1]) < 0.02

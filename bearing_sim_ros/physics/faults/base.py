@@ -49,6 +49,12 @@ class Fault(ABC):
         that a stream on a clock does not wait for them in its first chunk; no state
         changes. Nothing by default."""
 
+    def housing_noise(self, schedule: CageSchedule, n0: int, n: int) -> np.ndarray | None:
+        """What it adds to the housing's acceleration in steps [n0, n0 + n) (m/s^2, a
+        function of the absolute steps: any chunking gives the same), or None: nothing (the
+        default)."""
+        return None
+
     @abstractmethod
     def events(self, schedule: CageSchedule, n_a: int, n_b: int
                ) -> tuple[ImpactEvents, Pulses, Windows]:

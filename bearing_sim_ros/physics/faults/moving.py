@@ -55,6 +55,11 @@ class MovingDefect(Fault):
     def warm(self) -> None:
         self.ball_force(0.0, 0)  # Eq. 22's solvers, what each meeting's load calls
 
+    def meets(self, t: float) -> bool:
+        """Whether the meeting at time ``t`` (s) happens (the defect on the ball's track;
+        always, by default)."""
+        return True
+
     @abstractmethod
     def ball_of(self, j: np.ndarray) -> np.ndarray:
         """Index (0-based) of the ball at meeting j."""
@@ -92,7 +97,7 @@ class MovingDefect(Fault):
                 g = track.geometries[int(j) % len(track.geometries)]
                 r = self._rate(schedule, track, int(t / dt))
                 half = g.theta_d / 2.0 / r
-                if not (n_a * dt <= t - half < n_b * dt):
+                if not (n_a * dt <= t - half < n_b * dt) or not self.meets(t):
                     continue
                 ang = math.remainder(ps + i * self.spacing, 2.0 * math.pi)
                 f_co = self.ball_force(ang, int(i), float(self.strike.at(schedule, t))

@@ -13,6 +13,7 @@ and the relative speed the surface speed of the spin, omega_R R_b (docs/model.md
 
 from __future__ import annotations
 
+import bisect
 import math
 
 import numpy as np
@@ -23,6 +24,11 @@ from ..parameters import ball_mass
 from .base import BallForce
 from .impact import Impact, impact
 from .moving import MovingDefect, Track
+
+#: points of the ball's load around the bearing (rough rolling's modulation)
+LOAD_GRID = 180
+#: steps per block of the rough rolling's noise (each block seeded by its index)
+NOISE_BLOCK = 1 << 16
 
 
 class BallDefect(MovingDefect):
@@ -46,6 +52,69 @@ class BallDefect(MovingDefect):
         track = Track(-math.radians(d.angle_deg), math.pi, self.ratio, 0.0, self.geometries,
                       (kn, kn))
         super().__init__(b.n_balls, ball_force, [track])
+        # the spin axis' wander: the defect meets the races while the sine of its latitude
+        # from the rolling equator is within its half-length on the ball's radius
+        self.sweep, self.seed = d.axis_sweep, d.seed
+        self.track_half = min(1.0, 0.5 * d.length / (0.5 * b.ball_diameter))
+        self._sweep_ends: list[float] = []  # the sweeps' start times (s), grown on demand
+        # rough rolling: white noise of density d.roughness at the most loaded position; a
+        # roughness between ball and race makes a force through the contact's stiffness
+        # dQ/d(delta) = 1.5 K^(2/3) Q^(1/3), so its amplitude goes as the cube root of the
+        # ball's load around the bearing (tabulated once), 0 where the ball is unloaded
+        self.noise_rms = d.roughness * math.sqrt(0.5 / params.dt)
+        self._noise_block: tuple[int, np.ndarray] | None = None
+        if self.noise_rms > 0.0:
+            grid = np.linspace(-math.pi, math.pi, LOAD_GRID + 1)
+            q = np.array([ball_force(float(a), self.ball) for a in grid])
+            top = float(q.max())
+            self._load_grid = (grid, np.cbrt(q / top) if top > 0.0 else q)
+
+    def latitude(self, t: float) -> float:
+        """Sine of the defect's latitude from the rolling equator at time ``t`` (s), 0 with
+        a fixed axis: the axis carries the defect across the ball and back at a steady rate
+        that changes from one sweep to the next (sweep k lasts axis_sweep times a seeded
+        uniform 0.5-1.5), so the sine is uniform on [-1, 1] over a sweep (a point at random
+        on the sphere) and a function of the time alone."""
+        if self.sweep <= 0.0:
+            return 0.0
+        ends = self._sweep_ends
+        if not ends:  # at t = 0 halfway through sweep 0: the defect on the track's equator
+            ends.append(-0.5 * self._sweep_length(0))  # (ball_defect.angle_deg places it)
+        while ends[-1] <= t:
+            ends.append(ends[-1] + self._sweep_length(len(ends) - 1))
+        k = bisect.bisect_right(ends, t) - 1  # sweep k from ends[k] to ends[k + 1]
+        f = (t - ends[k]) / (ends[k + 1] - ends[k])
+        return 1.0 - 2.0 * f if k % 2 == 0 else 2.0 * f - 1.0
+
+    def _sweep_length(self, k: int) -> float:
+        rng = np.random.Generator(np.random.PCG64([self.seed, 17, k]))
+        return self.sweep * float(rng.uniform(0.5, 1.5))
+
+    def meets(self, t: float) -> bool:
+        return self.sweep <= 0.0 or abs(self.latitude(t)) <= self.track_half
+
+    def housing_noise(self, schedule, n0: int, n: int) -> np.ndarray | None:
+        if self.noise_rms <= 0.0 or n <= 0:
+            return None
+        ang = np.remainder(schedule.angles(n0, n) + self.ball * self.spacing + math.pi,
+                           2.0 * math.pi) - math.pi
+        grid, load = self._load_grid
+        return self.noise_rms * np.interp(ang, grid, load) * self._normals(n0, n)
+
+    def _normals(self, n0: int, n: int) -> np.ndarray:
+        """Standard normal values of steps n0 .. n0 + n - 1, drawn by blocks of absolute
+        steps (seeded by the block's index)."""
+        out = np.empty(n)
+        i = 0
+        while i < n:
+            b, r = divmod(n0 + i, NOISE_BLOCK)
+            if self._noise_block is None or self._noise_block[0] != b:
+                rng = np.random.Generator(np.random.PCG64([self.seed, 19, b]))
+                self._noise_block = (b, rng.standard_normal(NOISE_BLOCK))
+            m = min(n - i, NOISE_BLOCK - r)
+            out[i:i + m] = self._noise_block[1][r:r + m]
+            i += m
+        return out
 
     @property
     def crossing_time(self) -> float:
