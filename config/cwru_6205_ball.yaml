@@ -37,4 +37,9 @@ bearing_sim:
       enabled: true
       length: 0.0001778
       depth: 0.0002794
+      # the fault's own behaviour (docs/model.md, ball; docs/validation.md): its spin axis
+      # wanders (no source for the time: 0.3-3 s give the same figures), and the damaged
+      # ball rolls rough, the density identified from the record's rms
+      axis_sweep: 1.0
+      roughness: 0.0175
     scenario: cwru_6205_ball

@@ -26,7 +26,7 @@ ROOT = Path(__file__).resolve().parents[2]
 CWRU_DIR = ROOT.parent / "shared" / "data" / "cwru"
 CONFIG = ROOT / "config"
 #: the figures the calibration does not reach (docs/validation.md, "What does not match")
-GAPS = {"inner race": {"E50"}, "ball": {"env fault"}}
+GAPS = {"inner race": {"E50"}}
 #: each scenario's fault: the enabled fault groups
 FAULTS = {"normal": set(), "outer race @6": {"defect"}, "inner race": {"inner_defect"},
           "ball": {"ball_defect"}}
@@ -55,10 +55,11 @@ def test_each_record_within_the_calibration_tolerances(case):
     assert outside == gaps, (case.name, report)
 
 
-#: what the monitor names each simulated scenario (the ball: where the real record gives
-#: only weak evidence, docs/validation.md)
+#: what the monitor names each simulated scenario; the ball: None, no strong claim, as on
+#: its real record (tests/offline/test_recordings.py): the wandering axis strikes rarely and
+#: the rough rolling is noise (docs/validation.md)
 NAMED = {"normal": "healthy", "outer race @6": "outer race", "inner race": "inner race",
-         "ball": "rolling element"}
+         "ball": None}
 
 
 @pytest.mark.parametrize("case", CASES, ids=lambda c: c.name)
@@ -67,4 +68,11 @@ def test_the_monitor_names_each_calibrated_scenario(case):
     x = simulate(flat, 5.0)
     rec = ExternalRecording(CONFIG / case.config, x, case.rate, "sim", None)
     report, _ = analyze_recording(rec, scenario_from_flat(flat).model)
-    assert report.diagnosis.fault == NAMED[case.name]
+    d = report.diagnosis
+    if NAMED[case.name] is None:
+        assert not d.strong, d.summary()
+        lines = [ln.name for ln in d.evidence["rolling element"]]
+        assert lines == ["2 BSF", "2 BSF - FTF", "2 BSF + FTF", "FTF", "BSF"]
+    else:
+        assert d.fault == NAMED[case.name], d.summary()
+        assert d.strong or d.fault == "healthy", d.summary()
