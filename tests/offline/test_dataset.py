@@ -10,6 +10,7 @@ import threading
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from bearing_sim_ros.cli import main
@@ -52,7 +53,11 @@ def test_spec_expands_deterministically_with_labels(tmp_path):
     assert sizes == {0.5e-3, 1.0e-3}
     a, b = spec.runs[0], spec.runs[1]
     assert a.labels["repeat"] == 0 and b.labels["repeat"] == 1
-    assert a.flat["sensor.seed"] != b.flat["sensor.seed"]
+    for name in ("sensor.seed", "slip.seed", "transmission.seed", "ball_defect.seed"):
+        assert a.flat[name] != b.flat[name], name
+    # the sensor and slip seeds as before the other two were added (an old spec's runs)
+    old = np.random.SeedSequence([5, 0, 1]).generate_state(2) % 2 ** 31
+    assert (b.flat["sensor.seed"], b.flat["slip.seed"]) == tuple(int(v) for v in old)
     assert load_spec(_spec(tmp_path, name="again.yaml")).digest == spec.digest
     rnd = "duration: 0.1\nseed: 1\nsweep:\n  speed_rpm: {random: [1000.0, 2000.0], count: 3}\n"
     one = [r.flat["speed_rpm"] for r in load_spec(_spec(tmp_path, rnd, "r1.yaml")).runs]
