@@ -1,11 +1,15 @@
 """The life cycle shared by the package's nodes: create, spin until a signal, close.
 
 Exit status (errors.py): 2 for bad parameters at start-up, 1 for a failure while
-running, 0 after SIGINT/SIGTERM.
+running, 0 after SIGINT/SIGTERM. Should the middleware's own shutdown hang (Fast DDS 2.14
+can spin in its participant's deletion while a discovery callback runs, a core at 100 %:
+eProsima/Fast-DDS#6513), the process exits with 1 after SHUTDOWN_GRACE seconds, the
+Python stacks on stderr, instead of never.
 """
 
 from __future__ import annotations
 
+import faulthandler
 import signal
 import sys
 from typing import Callable
@@ -15,6 +19,9 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 from ..errors import EXIT_BAD_INPUT, BearingSimError
+
+#: seconds the node's destruction and rclpy's shutdown may take once the node is closed
+SHUTDOWN_GRACE = 5.0
 
 
 def _rcl_message(e: Exception) -> str:
@@ -66,11 +73,22 @@ def run(prog: str, factory: Callable[[], Node], args: list[str] | None,
         pass
     finally:
         code = close(node)
+        _shutdown(node, executor)
+    return code
+
+
+def _shutdown(node: Node, executor) -> None:
+    """Destroy the node and shut rclpy down, within SHUTDOWN_GRACE seconds: a watchdog of
+    faulthandler's (a thread of its own that needs no GIL: the hang is inside the
+    middleware's C++) dumps the stacks and exits with 1 if they take longer."""
+    faulthandler.dump_traceback_later(SHUTDOWN_GRACE, exit=True)
+    try:
         if executor is not None:
             executor.remove_node(node)
         node.destroy_node()
         rclpy.try_shutdown()
-    return code
+    finally:
+        faulthandler.cancel_dump_traceback_later()
 
 
 def _executor(kind: str, node: Node):
