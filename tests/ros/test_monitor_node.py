@@ -34,7 +34,13 @@ def test_monitor_publishes_diagnostics_and_indicators():
         rclpy.shutdown()
         for p in procs:
             p.send_signal(signal.SIGTERM)
-        codes = [p.wait(timeout=30) for p in procs]
+        codes = []
+        for p in procs:  # a process that does not stop is killed, not left running
+            try:
+                codes.append(p.wait(timeout=30))
+            except subprocess.TimeoutExpired:
+                p.kill()
+                codes.append(f"no exit 30 s after SIGTERM: {p.communicate()[1][-2000:]}")
     assert codes == [0, 0]
     last = statuses[-1]
     text = {kv.key: kv.value for kv in last.values}
