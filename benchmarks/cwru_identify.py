@@ -24,6 +24,7 @@ from pathlib import Path
 import yaml
 
 from bearing_sim_ros.config.files import parse_assignment, read_parameter_file
+from bearing_sim_ros.config.scenario import scenario_from_flat
 from bearing_sim_ros.offline.cwru import CASES, FAULT_GROUPS, OWN, compare, shared_parameters
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -109,8 +110,9 @@ def main() -> None:
                 "bearing.clearance": 10e-6, "structure.cross_axis": 0.0,
                 "bearing.ball_size_spread": 0.0, "forcing.unbalance": 1e-4,
                 "transmission.band_noise": 0.01}
+    given = scenario_from_flat({}).to_flat()  # a parameter's own default otherwise
     for name, *_ in space:
-        x[name] = float(x.get(name, start.get(name, defaults.get(name, 0.0))))
+        x[name] = float(x.get(name, start.get(name, defaults.get(name, given[name]))))
     steps = {name: step for name, _, _, _, step in space}
     best, fails = loss(x, a.seconds, a.config)
     used = 1
