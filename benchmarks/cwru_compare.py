@@ -62,6 +62,7 @@ def main() -> None:
     ok = print_table(results)
     print(f"{ok} of {7 * len(results)} figures within tolerance")
     if a.figures:
+        Path(a.figures).mkdir(parents=True, exist_ok=True)
         from bearing_sim_ros.plots.cwru import make_cwru
 
         for p in make_cwru(a.figures, DATA, CONFIG, overrides):

@@ -56,7 +56,9 @@ def _run(params, durations, method="linear_map", update=None):
 
 
 def _update(name):
-    return {"speed_rpm": 1900.0, "radial_load": 300.0} if name == "ramp" else None
+    # the rough ball: a change mid-run rebuilds the fault, its sweeps and noise run on
+    return ({"speed_rpm": 1900.0, "radial_load": 300.0} if name in ("ramp", "rough ball")
+            else None)
 
 
 @pytest.mark.parametrize("name", sorted(CASES))

@@ -14,7 +14,9 @@ and the relative speed the surface speed of the spin, omega_R R_b (docs/model.md
 from __future__ import annotations
 
 import bisect
+import functools
 import math
+import threading
 
 import numpy as np
 
@@ -29,6 +31,49 @@ from .moving import MovingDefect, Track
 LOAD_GRID = 180
 #: steps per block of the rough rolling's noise (each block seeded by its index)
 NOISE_BLOCK = 1 << 16
+#: sweeps of a wandering spin axis per block (each block seeded by its index)
+SWEEP_BLOCK = 1024
+
+
+class SweepClock:
+    """The sweeps of a wandering spin axis: sweep k lasts ``sweep`` times a uniform 0.5-1.5
+    (seeded), drawn in blocks of SWEEP_BLOCK sweeps from their own seeds; t = 0 is halfway
+    through sweep 0 (the defect on the track's equator, where ball_defect.angle_deg places
+    it). Only each block's start is kept (grown on demand), so a long run costs a float per
+    block, and one clock serves every parameter set of a run (:func:`sweep_clock`)."""
+
+    def __init__(self, sweep: float, seed: int) -> None:
+        self.sweep, self.seed = sweep, seed
+        self._starts: list[float] = []  # the blocks' start times (s)
+        self._block: tuple[int, np.ndarray] | None = None  # a block's sweep edges (s)
+        self._lock = threading.Lock()
+
+    def _lengths(self, b: int) -> np.ndarray:
+        rng = np.random.Generator(np.random.PCG64([self.seed, 17, b]))
+        return self.sweep * rng.uniform(0.5, 1.5, SWEEP_BLOCK)
+
+    def at(self, t: float) -> tuple[int, float]:
+        """(sweep index k, fraction of sweep k done) at time ``t`` (s, >= 0)."""
+        with self._lock:  # shared by the runs of a process (a dataset's threads)
+            starts = self._starts
+            if not starts:
+                starts.append(-0.5 * float(self._lengths(0)[0]))
+            while starts[-1] <= t:
+                starts.append(starts[-1] + float(self._lengths(len(starts) - 1).sum()))
+            b = max(0, bisect.bisect_right(starts, t) - 1)
+            if self._block is None or self._block[0] != b:
+                edges = starts[b] + np.concatenate([[0.0], np.cumsum(self._lengths(b))])
+                self._block = (b, edges)
+            edges = self._block[1]
+        j = min(max(int(np.searchsorted(edges, t, side="right")) - 1, 0), SWEEP_BLOCK - 1)
+        return b * SWEEP_BLOCK + j, (t - edges[j]) / (edges[j + 1] - edges[j])
+
+
+@functools.lru_cache(maxsize=8)
+def sweep_clock(sweep: float, seed: int) -> SweepClock:
+    """The clock of (``sweep``, ``seed``): shared by the derived faults of every parameter
+    change of a run, so that a change late in a long run does not redraw its sweeps."""
+    return SweepClock(sweep, seed)
 
 
 class BallDefect(MovingDefect):
@@ -56,7 +101,7 @@ class BallDefect(MovingDefect):
         # from the rolling equator is within its half-length on the ball's radius
         self.sweep, self.seed = d.axis_sweep, d.seed
         self.track_half = min(1.0, 0.5 * d.length / (0.5 * b.ball_diameter))
-        self._sweep_ends: list[float] = []  # the sweeps' start times (s), grown on demand
+        self._clock = sweep_clock(self.sweep, self.seed) if self.sweep > 0.0 else None
         # rough rolling: white noise of density d.roughness at the most loaded position; a
         # roughness between ball and race makes a force through the contact's stiffness
         # dQ/d(delta) = 1.5 K^(2/3) Q^(1/3), so its amplitude goes as the cube root of the
@@ -72,23 +117,13 @@ class BallDefect(MovingDefect):
     def latitude(self, t: float) -> float:
         """Sine of the defect's latitude from the rolling equator at time ``t`` (s), 0 with
         a fixed axis: the axis carries the defect across the ball and back at a steady rate
-        that changes from one sweep to the next (sweep k lasts axis_sweep times a seeded
-        uniform 0.5-1.5), so the sine is uniform on [-1, 1] over a sweep (a point at random
-        on the sphere) and a function of the time alone."""
-        if self.sweep <= 0.0:
+        that changes from one sweep to the next (:class:`SweepClock`), so the sine is
+        uniform on [-1, 1] over a sweep (a point at random on the sphere) and a function of
+        the time alone."""
+        if self._clock is None:
             return 0.0
-        ends = self._sweep_ends
-        if not ends:  # at t = 0 halfway through sweep 0: the defect on the track's equator
-            ends.append(-0.5 * self._sweep_length(0))  # (ball_defect.angle_deg places it)
-        while ends[-1] <= t:
-            ends.append(ends[-1] + self._sweep_length(len(ends) - 1))
-        k = bisect.bisect_right(ends, t) - 1  # sweep k from ends[k] to ends[k + 1]
-        f = (t - ends[k]) / (ends[k + 1] - ends[k])
+        k, f = self._clock.at(t)
         return 1.0 - 2.0 * f if k % 2 == 0 else 2.0 * f - 1.0
-
-    def _sweep_length(self, k: int) -> float:
-        rng = np.random.Generator(np.random.PCG64([self.seed, 17, k]))
-        return self.sweep * float(rng.uniform(0.5, 1.5))
 
     def meets(self, t: float) -> bool:
         return self.sweep <= 0.0 or abs(self.latitude(t)) <= self.track_half
