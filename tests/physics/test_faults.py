@@ -516,6 +516,11 @@ def test_a_wandering_spin_axis_strikes_only_while_the_defect_is_on_the_track():
     assert np.all(np.abs(counts / counts.mean() - 1.0) < 0.05)  # uniform (5 %, 40,000 each)
     on = np.mean(np.abs(u) <= fault.track_half)
     assert on == pytest.approx(fault.track_half, rel=0.05)
+    # one clock for the run: a parameter change rebuilds the fault, not its sweeps
+    clock = fault._clock
+    sim.update({"radial_load": 250.0})
+    sim.advance(0.001)
+    assert sim.derived.faults[0]._clock is clock
     # the strikes: the fixed axis's meetings at the times the defect is on the track
     struck = np.array([abs(fault.latitude(x)) <= fault.track_half for x in fixed.impacts.t])
     assert 0 < struck.sum() < 0.3 * struck.size
