@@ -156,6 +156,10 @@ class InnerDefect:
                             "deg", 0.1, 359.9, "no source: a user's choice")
 
 
+#: the shortest sweep of a wandering spin axis (s): a few of the ball's spin turns at speed
+MIN_AXIS_SWEEP = 0.01
+
+
 @dataclass(frozen=True)
 class BallDefect:
     """Localized defect on one rolling element: it strikes both races (docs/model.md)."""
@@ -171,9 +175,10 @@ class BallDefect:
     edge_radius: float = _edge_radius()
     axis_sweep: float = _p(
         0.0, "Time in which the ball's wandering spin axis carries the defect once across "
-        "the ball (its latitude a random walk, seeded): the defect meets the races only while "
-        "it lies on the rolling track (its half-length of the track's equator); 0: a fixed "
-        "axis, the defect on the track at every turn", "s", 0.0, 100.0,
+        "the ball (back and forth, at a seeded rate that changes every sweep): the defect "
+        "meets the races only while it lies on the rolling track (its half-length of the "
+        "track's equator); 0: a fixed axis, the defect on the track at every turn; else at "
+        "least 0.01 s", "s", 0.0, 100.0,
         "0: a fixed axis, as the models of a ball defect assume; a ball's spin axis is not "
         "fixed, so its defect need not meet the races at every turn (Smith & Randall, MSSP "
         "64-65 (2015) 100-131, on the CWRU ball records); no source for the time "
@@ -435,6 +440,10 @@ def _check_consistency(p: ModelParameters) -> None:
     if p.ball_defect.enabled and p.ball_defect.ball > b.n_balls:
         raise ParameterError("ball_defect.ball", p.ball_defect.ball,
                              f"1 .. bearing.n_balls = {b.n_balls}")
+    if 0.0 < p.ball_defect.axis_sweep < MIN_AXIS_SWEEP:
+        raise ParameterError("ball_defect.axis_sweep", p.ball_defect.axis_sweep,
+                             f"0 (a fixed axis) or {MIN_AXIS_SWEEP:g} .. 100 s",
+                             "faster than a few spin turns per sweep is no wander")
 
 
 def _check_defect(p: ModelParameters, group: str, kind: str) -> None:

@@ -318,12 +318,13 @@ def test_exponential_growth():
 
 def test_bad_fault_parameters_name_the_field():
     """A defect on a ball that does not exist, a defect larger than the ball, overlapping
-    defects: each refused with the field named."""
+    defects, a spin axis swept faster than 0.01 s: each refused with the field named."""
     from bearing_sim_ros.errors import ParameterError
     for upd, field in (({"ball_defect.enabled": True, "ball_defect.ball": 8}, "ball_defect.ball"),
                        ({"inner_defect.enabled": True, "inner_defect.length": 9e-3},
                         "inner_defect.length"),
-                       ({"defect.count": 2, "defect.spacing_deg": 0.5}, "defect.spacing_deg")):
+                       ({"defect.count": 2, "defect.spacing_deg": 0.5}, "defect.spacing_deg"),
+                       ({"ball_defect.axis_sweep": 1e-4}, "ball_defect.axis_sweep")):
         with pytest.raises(ParameterError, match=field.replace(".", r"\.")):
             HEALTHY.with_updates({"defect.enabled": True, **upd})
 
