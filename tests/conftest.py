@@ -17,6 +17,35 @@ def pytest_collection_modifyitems(config, items):
             item.add_marker(pytest.mark.ros)
 
 
+def pytest_sessionfinish(session, exitstatus):
+    """No test leaves a process behind: a child of this run still alive at the end (a node
+    that did not stop holds a core, and the next benchmark measures a busy machine) is
+    killed and named."""
+    import signal
+
+    if not os.path.isdir("/proc"):
+        return
+    me = os.getpid()
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/stat") as f:
+                state, ppid = f.read().rsplit(")", 1)[1].split()[:2]
+            with open(f"/proc/{entry}/cmdline", "rb") as f:
+                cmd = f.read().replace(b"\0", b" ").decode(errors="replace").strip()
+        except (OSError, ValueError):
+            continue
+        # multiprocessing's own helpers (Dask's clusters start them) end with this process
+        helper = "from multiprocessing." in cmd
+        if int(ppid) == me and state != "Z" and not helper:
+            try:
+                os.kill(int(entry), signal.SIGKILL)
+            except OSError:
+                continue
+            print(f"\ntests/conftest.py: killed process {entry} left running: {cmd[:200]}")
+
+
 class _Filling:
     """A file whose writes fail with ENOSPC once ``budget["left"]`` bytes are used up."""
 
