@@ -120,7 +120,7 @@ class TransmissionPath:
     def apply(self, x: np.ndarray, shaft_angle: np.ndarray | None = None) -> np.ndarray:
         """The sensor's reading of the housing acceleration ``x`` (one chunk, in order);
         ``shaft_angle`` (rad per sample) when the machine's vibration is modulated."""
-        if not self.enabled or x.size == 0:
+        if not self.enabled:
             return x
         a_in = np.asarray(x, dtype=np.float64)
         mod = self._modulation(shaft_angle)
@@ -134,16 +134,6 @@ class TransmissionPath:
             _cascade(n, 0.0, np.ones(1), self._band_b, self._band_a, self._band_state, band)
             out += band
         return out
-
-    def warm(self) -> None:
-        """Load the compiled biquads (numba: at their first call) with no sample: nothing
-        changes."""
-        e = np.empty(0)
-        if self.enabled:
-            _cascade(e, self.direct, self._gains, self._b, self._a, self._state, np.empty(0))
-        if self.band_rms > 0.0:
-            _cascade(e, 0.0, np.ones(1), self._band_b, self._band_a, self._band_state,
-                     np.empty(0))
 
     def response(self, f_hz: np.ndarray) -> np.ndarray:
         """|a_sensor / a| at f_hz (the continuous-time transmissibility)."""

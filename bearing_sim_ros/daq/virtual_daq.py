@@ -88,10 +88,9 @@ class VirtualDaq:
         return DaqBlock(k0, self.rate, h, s, nlz, clipped)
 
     def warm(self) -> None:
-        """Load the compiled filters (numba: at their first call, a few ms each) by
-        processing no sample: nothing changes."""
+        """Load the compiled filters and the transmission path's biquads (numba: at their
+        first call, a few ms each) by processing no sample: nothing changes."""
         e = np.empty(0)
-        self._path.warm()
         self.process(e, e, np.empty(0, dtype=np.int8), e if self.needs_shaft_angle else None)
 
     def _nlz_at_samples(self, k0: int, n: int, n_lz: np.ndarray) -> np.ndarray:

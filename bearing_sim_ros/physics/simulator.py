@@ -270,10 +270,8 @@ class Simulator:
         if n_steps < 0:
             raise ParameterError("n_steps", n_steps, ">= 0")
         n0, dt = self._step, self._dt
-        a_h, a_s, nlz = np.empty(n_steps), np.empty(n_steps), np.empty(n_steps, dtype=np.int8)
-        k = n_steps if self._full else 0
-        xs, vs, xh, vh, ce = (np.empty(k) for _ in range(5))
-        whole = Outputs(self._full, xs, vs, xh, vh, a_s, a_h, nlz, ce)
+        whole = self._outputs(n_steps)
+        xs, vs, xh, vh, a_s, a_h, nlz, ce = whole[1:]
         angles = np.empty(n_steps) if self.cage_angle_output else None
         shaft = np.empty(n_steps) if self.shaft_angle_output else None
         found = []
@@ -306,6 +304,14 @@ class Simulator:
                      cage_angle=angles, shaft_angle=shaft,
                      impacts=ImpactEvents.concatenate(found),
                      nonfinite=nonfinite, **full)
+
+    def _outputs(self, n_steps: int) -> Outputs:
+        """Output arrays for ``n_steps`` steps (displacements, velocities and C_e only when
+        every output is recorded)."""
+        k = n_steps if self._full else 0
+        xs, vs, xh, vh, ce = (np.empty(k) for _ in range(5))
+        return Outputs(self._full, xs, vs, xh, vh, np.empty(n_steps), np.empty(n_steps),
+                       np.empty(n_steps, dtype=np.int8), ce)
 
     def _stair(self, n: int) -> None:
         """At a step boundary of a ramp or of defect growth: the constants in force from
@@ -353,11 +359,9 @@ class Simulator:
         chunk; and the faults' (their events, the moving defects' windows). Calls with the
         arguments of real ones for no step and no window: nothing changes."""
         n, d = self._step, self._derived
-        out = Outputs(self._full, *(np.empty(0) for _ in range(6)),
-                      np.empty(0, dtype=np.int8), np.empty(0))
         ev = Events(self._pending, self._pending_windows,
                     _busy(self._pending, self._pending_windows))
-        self._integrate(n, 0, ev, out)
+        self._integrate(n, 0, ev, self._outputs(0))
         for fault in d.faults:
             fault.warm()
         if any(f.holds_balls for f in d.faults):

@@ -99,9 +99,9 @@ class BallDefect(MovingDefect):
         super().__init__(b.n_balls, ball_force, [track])
         # the spin axis' wander: the defect meets the races while the sine of its latitude
         # from the rolling equator is within its half-length on the ball's radius
-        self.sweep, self.seed = d.axis_sweep, d.seed
+        self.seed = d.seed
         self.track_half = min(1.0, 0.5 * d.length / (0.5 * b.ball_diameter))
-        self._clock = sweep_clock(self.sweep, self.seed) if self.sweep > 0.0 else None
+        self._clock = sweep_clock(d.axis_sweep, d.seed) if d.axis_sweep > 0.0 else None
         # rough rolling: white noise of density d.roughness at the most loaded position; a
         # roughness between ball and race makes a force through the contact's stiffness
         # dQ/d(delta) = 1.5 K^(2/3) Q^(1/3), so its amplitude goes as the cube root of the
@@ -126,7 +126,7 @@ class BallDefect(MovingDefect):
         return 1.0 - 2.0 * f if k % 2 == 0 else 2.0 * f - 1.0
 
     def meets(self, t: float) -> bool:
-        return self.sweep <= 0.0 or abs(self.latitude(t)) <= self.track_half
+        return self._clock is None or abs(self.latitude(t)) <= self.track_half
 
     def housing_noise(self, schedule, n0: int, n: int) -> np.ndarray | None:
         if self.noise_rms <= 0.0 or n <= 0:
