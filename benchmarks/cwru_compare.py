@@ -4,14 +4,17 @@ parameter set, each record's fault), with the calibration's tolerances (docs/val
 "A real machine"; bearing_sim_ros/offline/cwru.py).
 
     .venv/bin/python benchmarks/cwru_compare.py [--seconds 0] [--set NAME=VALUE ...]
-                                                [--figures docs/figures]
+                                                [--seeds N] [--figures docs/figures]
 
 Figures (bearing_sim_ros/monitor/signature.py): rms, kurtosis, crest factor, the 10/50/90 %
 points of the energy above 1 kHz, and the envelope spectrum's lines over its floor at the
 fault frequency, 1X and FTF. Tolerances: kurtosis and crest factor +-50 %, energy median
 +-15 %, envelope ratios within a factor 3, rms within a factor 2. ``--set`` changes the
 shared parameters of all four (the structure, noise, load, slip; never per record). Prints
-the table and how many figures are within tolerance.
+the table and how many figures are within tolerance; ``--seeds N`` then runs the scenarios
+N more times, every random process (offline.cwru.seed_set: the sensor's noise, the
+slip, the machine's vibration, the ball's wander and rough rolling) seeded 1..N, and prints
+how often each figure is within and the range of its deviation (in units of its tolerance).
 """
 
 from __future__ import annotations
@@ -21,7 +24,13 @@ import time
 from pathlib import Path
 
 from bearing_sim_ros.config.files import parse_assignment
-from bearing_sim_ros.offline.cwru import compare, shared_parameters
+from bearing_sim_ros.offline.cwru import (
+    FIGURES,
+    compare,
+    process_pool,
+    seed_set,
+    shared_parameters,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT.parent / "shared" / "data" / "cwru"
@@ -45,12 +54,36 @@ def print_table(results) -> int:
     return ok
 
 
+def print_seeds(results_by_seed) -> None:
+    """How often each figure is within over the seed sets, and its deviations' range."""
+    n = len(results_by_seed)
+    print(f"over {n} seed sets (1..{n}): within / deviation in tolerances, "
+          "min..max")
+    labels = [label for label, _ in FIGURES]
+    print(f"{'case':14s} " + " ".join(f"{lab:>15s}" for lab in labels))
+    total = 0
+    for i, c in enumerate(results_by_seed[0]):
+        errs = [r[i].errors for r in results_by_seed]
+        cells = []
+        for k in range(len(labels)):
+            col = [e[k] for e in errs]
+            inside = sum(abs(e) <= 1.0 for e in col)
+            total += inside
+            cells.append(f"{inside}/{n} {min(col):+.2f}..{max(col):+.2f}")
+        print(f"{c.case.name:14s} " + " ".join(f"{cell:>15s}" for cell in cells))
+    print(f"{total} of {7 * len(results_by_seed[0]) * n} figures within tolerance")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--seconds", type=float, default=0.0,
                     help="simulated seconds per case (0: as long as the real record)")
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                     help="change a shared parameter of the four scenarios")
+    ap.add_argument("--seeds", type=int, default=0, metavar="N",
+                    help="then N more runs, every random process seeded 1..N")
+    ap.add_argument("--workers", type=int, default=2,
+                    help="processes simulating the four cases (the same figures)")
     ap.add_argument("--figures", metavar="DIR",
                     help="also draw the overlays of each case into DIR (cwru_6205_*.png)")
     a = ap.parse_args()
@@ -58,9 +91,13 @@ def main() -> None:
     shared = {**shared_parameters(CONFIG), **overrides}
     print(f"# cwru_compare  {time.strftime('%Y-%m-%d %H:%M')}  shared: "
           + ", ".join(f"{k}={v}" for k, v in sorted(shared.items())))
-    results = compare(DATA, CONFIG, overrides, a.seconds)
-    ok = print_table(results)
-    print(f"{ok} of {7 * len(results)} figures within tolerance")
+    with process_pool(a.workers) as pool:
+        results = compare(DATA, CONFIG, overrides, a.seconds, pool)
+        ok = print_table(results)
+        print(f"{ok} of {7 * len(results)} figures within tolerance", flush=True)
+        if a.seeds > 0:
+            print_seeds([compare(DATA, CONFIG, {**overrides, **seed_set(s)}, a.seconds, pool)
+                         for s in range(1, a.seeds + 1)])
     if a.figures:
         Path(a.figures).mkdir(parents=True, exist_ok=True)
         from bearing_sim_ros.plots.cwru import make_cwru

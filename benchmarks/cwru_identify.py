@@ -1,17 +1,18 @@
 """Identify the CWRU rig's shared parameters from its four records (docs/validation.md,
 "A real machine", the procedure): a coordinate search over the structure, noise, load, slip
 and shaft parameters that are the same for every record, minimising the summed squared
-deviations of the figures of bearing_sim_ros/offline/cwru.py in units of their tolerances
-(each capped at 3 tolerances, so that a figure the model cannot reach does not drag the
-others). The faults themselves stay as the records' (0.007 in, the data's README).
+deviations of the figures of bearing_sim_ros/offline/cwru.py in units of their tolerances,
+plus ten times the squared excess of a figure over its tolerance (the targets are bands),
+each capped (at 3 tolerances and an excess of 2, so that a figure the model cannot reach
+does not drag the others). The faults themselves stay as the records' (0.007 in, the data's README).
 
     .venv/bin/python benchmarks/cwru_identify.py [--budget 80] [--seconds 0] [--set N=V ...]
-                                                 [--only NAME,...] [--write]
+                                                 [--only NAME,...] [--workers 2] [--write]
 
 Starts from config/cwru_6205_*.yaml (and ``--set``), prints every accepted step and the
 result as ``--set`` arguments; ``--write`` writes the result into the four files (their
 shared block; the faults stay). Deterministic (every seed fixed). One evaluation simulates
-the four records' lengths (15-20 s on the 2-core machine).
+the four records' lengths (10 s on one core of the 2-core machine, 6 s on two).
 """
 
 from __future__ import annotations
@@ -19,13 +20,22 @@ from __future__ import annotations
 import argparse
 import math
 import time
+from concurrent.futures import Executor
 from pathlib import Path
 
 import yaml
 
 from bearing_sim_ros.config.files import parse_assignment, read_parameter_file
 from bearing_sim_ros.config.scenario import scenario_from_flat
-from bearing_sim_ros.offline.cwru import CASES, FAULT_GROUPS, OWN, compare, shared_parameters
+from bearing_sim_ros.offline.cwru import (
+    CASES,
+    FAULT_GROUPS,
+    OWN,
+    compare_case,
+    process_pool,
+    seed_set,
+    shared_parameters,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT.parent / "shared" / "data" / "cwru"
@@ -54,13 +64,32 @@ SEARCH = (
 )
 
 
-def loss(overrides: dict, seconds: float, config: Path) -> tuple[float, int]:
+#: the weight of a figure's excess over its tolerance (the targets are bands: a point with
+#: every figure within beats one closer on most but outside on one)
+BAND_WEIGHT = 10.0
+
+
+def figure_loss(e: float) -> float:
+    """A figure's part of the loss, ``e`` its deviation in units of its tolerance: e^2, plus
+    BAND_WEIGHT times the squared excess over the tolerance; each capped (at 3 tolerances,
+    and an excess of 2), so that a figure out of reach does not drag the others."""
+    excess = min(max(abs(e) - 1.0, 0.0), 2.0)
+    return min(e * e, 9.0) + BAND_WEIGHT * excess * excess
+
+
+def loss(overrides: dict, seconds: float, config: Path, pool: Executor, seeds: int = 1
+         ) -> tuple[float, int]:
+    """The mean over ``seeds`` seed sets (the files' 0, then seed_set 1, 2, ...) of the summed
+    figure losses, and how many figures are outside in all of them."""
+    sets = [overrides] + [{**overrides, **seed_set(s)} for s in range(1, seeds)]
+    jobs = [pool.submit(compare_case, case, DATA, config, o, seconds)
+            for o in sets for case in CASES]
     total, fails = 0.0, 0
-    for c in compare(DATA, config, overrides, seconds):
-        for e in c.errors:
-            total += min(e * e, 9.0)
+    for job in jobs:
+        for e in job.result().errors:
+            total += figure_loss(e)
             fails += abs(e) > 1.0
-    return total, fails
+    return total / len(sets), fails
 
 
 def nest(flat: dict) -> dict:
@@ -88,33 +117,11 @@ def write(shared: dict, config: Path) -> None:
         print(f"wrote {path}")
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--budget", type=int, default=80, help="evaluations at most")
-    ap.add_argument("--seconds", type=float, default=0.0,
-                    help="simulated seconds per case (0: the real records' lengths)")
-    ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
-                    help="start from (or fix) a shared parameter")
-    ap.add_argument("--only", default="", help="comma-separated names to search (default all)")
-    ap.add_argument("--write", action="store_true",
-                    help="write the result into config/cwru_6205_*.yaml")
-    ap.add_argument("--config", type=Path, default=CONFIG,
-                    help="directory of the cwru_6205_*.yaml to start from and write")
-    a = ap.parse_args()
-    start = shared_parameters(a.config)
-    x = dict(parse_assignment(s) for s in a.set)
-    only = set(filter(None, a.only.split(",")))
-    space = [row for row in SEARCH if not only or row[0] in only]
-    defaults = {"transmission.mode2_hz": 2700.0, "transmission.mode2_participation": 0.0,
-                "transmission.mode3_hz": 1320.0, "transmission.mode3_participation": 0.0,
-                "bearing.clearance": 10e-6, "structure.cross_axis": 0.0,
-                "bearing.ball_size_spread": 0.0, "forcing.unbalance": 1e-4,
-                "transmission.band_noise": 0.01}
-    given = scenario_from_flat({}).to_flat()  # a parameter's own default otherwise
-    for name, *_ in space:
-        x[name] = float(x.get(name, start.get(name, defaults.get(name, given[name]))))
+def search(x: dict, space, a, pool: Executor) -> tuple[dict, float, int, int]:
+    """The coordinate search from ``x`` over ``space``: each parameter up and down by its
+    step, the first step that lowers the loss taken; every step halved when none does."""
     steps = {name: step for name, _, _, _, step in space}
-    best, fails = loss(x, a.seconds, a.config)
+    best, fails = loss(x, a.seconds, a.config, pool, a.seeds)
     used = 1
     print(f"# cwru_identify {time.strftime('%Y-%m-%d %H:%M')}  start: loss {best:.3f}, "
           f"{fails} figures outside", flush=True)
@@ -133,7 +140,7 @@ def main() -> None:
                 if w == v:
                     continue
                 trial = {**x, name: w}
-                f, n = loss(trial, a.seconds, a.config)
+                f, n = loss(trial, a.seconds, a.config, pool, a.seeds)
                 used += 1
                 if f < best:
                     best, fails, x, improved = f, n, trial, True
@@ -145,6 +152,40 @@ def main() -> None:
                 steps[name] /= 2.0
             if all(steps[n] < 1e-3 * max(abs(x[n]), 1e-9) for n in steps):
                 break
+    return x, best, fails, used
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--budget", type=int, default=80, help="evaluations at most")
+    ap.add_argument("--seconds", type=float, default=0.0,
+                    help="simulated seconds per case (0: the real records' lengths)")
+    ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                    help="start from (or fix) a shared parameter")
+    ap.add_argument("--only", default="", help="comma-separated names to search (default all)")
+    ap.add_argument("--write", action="store_true",
+                    help="write the result into config/cwru_6205_*.yaml")
+    ap.add_argument("--seeds", type=int, default=1,
+                    help="seed sets each evaluation averages over (0, then 1, 2, ...)")
+    ap.add_argument("--workers", type=int, default=2,
+                    help="processes evaluating the four cases (the same figures)")
+    ap.add_argument("--config", type=Path, default=CONFIG,
+                    help="directory of the cwru_6205_*.yaml to start from and write")
+    a = ap.parse_args()
+    start = shared_parameters(a.config)
+    x = dict(parse_assignment(s) for s in a.set)
+    only = set(filter(None, a.only.split(",")))
+    space = [row for row in SEARCH if not only or row[0] in only]
+    defaults = {"transmission.mode2_hz": 2700.0, "transmission.mode2_participation": 0.0,
+                "transmission.mode3_hz": 1320.0, "transmission.mode3_participation": 0.0,
+                "bearing.clearance": 10e-6, "structure.cross_axis": 0.0,
+                "bearing.ball_size_spread": 0.0, "forcing.unbalance": 1e-4,
+                "transmission.band_noise": 0.01}
+    given = scenario_from_flat({}).to_flat()  # a parameter's own default otherwise
+    for name, *_ in space:
+        x[name] = float(x.get(name, start.get(name, defaults.get(name, given[name]))))
+    with process_pool(a.workers) as pool:
+        x, best, fails, used = search(x, space, a, pool)
     print(f"# {used} evaluations: loss {best:.3f}, {fails} figures outside")
     print(" ".join(f"--set {n}={v:.6g}" if isinstance(v, float) else f"--set {n}={v}"
                    for n, v in x.items()))

@@ -14,6 +14,8 @@ the shared parameters, the tests assert the tolerances.
 from __future__ import annotations
 
 import math
+import multiprocessing as mp
+from concurrent.futures import Executor, ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
@@ -26,6 +28,7 @@ from ..monitor.diagnosis import FaultFrequencies
 from ..monitor.signature import Signature, signature
 from ..physics.kinematics import Kinematics, kinematics
 from ..stream.sample_stream import SampleStream
+from .dataset.spec import REPEAT_SEEDS
 from .recordings import read_recording
 
 
@@ -123,9 +126,29 @@ def compare_case(case: Case, data_dir: Path, config_dir: Path,
                       signature(sim, case.rate, fr, fault_hz))
 
 
+def process_pool(workers: int) -> ProcessPoolExecutor:
+    """A pool for :func:`compare`: ``workers`` processes started afresh ("spawn": a forked
+    child of a process that had already simulated hung here, 2026-12-17; not investigated,
+    a parent's thread pools do not survive a fork)."""
+    return ProcessPoolExecutor(max(int(workers), 1), mp_context=mp.get_context("spawn"))
+
+
 def compare(data_dir: Path, config_dir: Path, overrides: Mapping[str, Any] | None = None,
-            seconds: float = 0.0) -> list[Comparison]:
-    return [compare_case(c, data_dir, config_dir, overrides, seconds) for c in CASES]
+            seconds: float = 0.0, pool: Executor | None = None) -> list[Comparison]:
+    """The four cases, in :data:`CASES`' order; in ``pool``'s processes if given (the same
+    figures: every case is seeded)."""
+    if pool is None:
+        return [compare_case(c, data_dir, config_dir, overrides, seconds) for c in CASES]
+    jobs = [pool.submit(compare_case, c, data_dir, config_dir, overrides, seconds)
+            for c in CASES]
+    return [j.result() for j in jobs]
+
+
+def seed_set(seed: int) -> dict[str, int]:
+    """Every random process of a scenario seeded ``seed`` (the dataset's repeats'
+    REPEAT_SEEDS: the sensor's noise, the slip, the machine's vibration, the ball's wander
+    and rough rolling); the scenario files seed them 0."""
+    return dict.fromkeys(REPEAT_SEEDS, int(seed))
 
 
 def shared_parameters(config_dir: Path) -> dict[str, Any]:
@@ -144,5 +167,6 @@ def shared_parameters(config_dir: Path) -> dict[str, Any]:
 
 
 __all__ = ["CASES", "Case", "Comparison", "FAULT_GROUPS", "FIGURES", "OWN", "compare",
-           "compare_case", "error", "figures", "frequencies", "scenario_parameters",
+           "compare_case", "error", "figures", "frequencies", "process_pool", "scenario_parameters",
+           "seed_set",
            "shared_parameters", "simulate"]

@@ -76,3 +76,18 @@ def test_the_monitor_names_each_calibrated_scenario(case):
     else:
         assert d.fault == NAMED[case.name], d.summary()
         assert d.strong or d.fault == "healthy", d.summary()
+
+
+def test_a_process_pool_gives_the_same_figures_in_the_same_order():
+    """benchmarks/cwru_identify.py and cwru_compare.py simulate the cases in processes: the
+    figures are those of the sequential run, case by case (every case is seeded); another
+    seed set changes them."""
+    from bearing_sim_ros.offline.cwru import compare, process_pool, seed_set
+
+    alone = compare(CWRU_DIR, CONFIG, None, 0.5)
+    with process_pool(2) as pool:
+        pooled = compare(CWRU_DIR, CONFIG, None, 0.5, pool)
+        other = compare(CWRU_DIR, CONFIG, seed_set(1), 0.5, pool)
+    assert [c.case for c in pooled] == list(CASES)
+    assert [c.errors for c in pooled] == [c.errors for c in alone]
+    assert [c.errors for c in other] != [c.errors for c in alone]
