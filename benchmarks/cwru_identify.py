@@ -4,15 +4,21 @@ and shaft parameters that are the same for every record, minimising the summed s
 deviations of the figures of bearing_sim_ros/offline/cwru.py in units of their tolerances,
 plus ten times the squared excess of a figure over its tolerance (the targets are bands),
 each capped (at 3 tolerances and an excess of 2, so that a figure the model cannot reach
-does not drag the others). The faults themselves stay as the records' (0.007 in, the data's README).
+does not drag the others), averaged over ``--seeds`` seed sets (the files' seeds, then
+offline.cwru.seed_set 1, 2, ...). The faults themselves stay as the records' (0.007 in, the
+data's README).
 
     .venv/bin/python benchmarks/cwru_identify.py [--budget 80] [--seconds 0] [--set N=V ...]
-                                                 [--only NAME,...] [--workers 2] [--write]
+                                                 [--only NAME,...] [--seeds 1] [--workers 2]
+                                                 [--write]
 
 Starts from config/cwru_6205_*.yaml (and ``--set``), prints every accepted step and the
 result as ``--set`` arguments; ``--write`` writes the result into the four files (their
 shared block; the faults stay). Deterministic (every seed fixed). One evaluation simulates
-the four records' lengths (10 s on one core of the 2-core machine, 6 s on two).
+the four records' lengths per seed set (10 s on one core of the 2-core machine, 6 s on
+two). ``--write`` keeps a file's comment lines at the top only (indented ones are lost).
+The committed set (docs/validation.md): 130 + 110 evaluations with one seed set, then 90
+with ``--seeds 4``, 2026-12-17.
 """
 
 from __future__ import annotations
