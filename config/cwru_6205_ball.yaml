@@ -24,12 +24,12 @@ bearing_sim:
       enabled: true
     transmission:
       direct: 0.0
-      mode1_hz: 3350.0
-      mode1_damping: 0.0081
-      mode1_participation: 0.15
-      machine_noise: 0.005
-      noise_modulation: 0.35
-      band_noise: 0.027
+      mode1_hz: 3251.0
+      mode1_damping: 0.0127
+      mode1_participation: 0.183
+      machine_noise: 0.000554
+      noise_modulation: 0.2
+      band_noise: 0.0423
     daq_rate: 12000.0
     defect:
       enabled: false

@@ -26,7 +26,7 @@ ROOT = Path(__file__).resolve().parents[2]
 CWRU_DIR = ROOT.parent / "shared" / "data" / "cwru"
 CONFIG = ROOT / "config"
 #: the figures the calibration does not reach (docs/validation.md, "What does not match")
-GAPS = {"inner race": {"E50"}}
+GAPS: dict[str, set[str]] = {}
 #: each scenario's fault: the enabled fault groups
 FAULTS = {"normal": set(), "outer race @6": {"defect"}, "inner race": {"inner_defect"},
           "ball": {"ball_defect"}}
