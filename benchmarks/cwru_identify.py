@@ -13,12 +13,11 @@ data's README).
                                                  [--write]
 
 Starts from config/cwru_6205_*.yaml (and ``--set``), prints every accepted step and the
-result as ``--set`` arguments; ``--write`` writes the result into the four files (their
-shared block; the faults stay). Deterministic (every seed fixed). One evaluation simulates
-the four records' lengths per seed set (10 s on one core of the 2-core machine, 6 s on
-two). ``--write`` keeps a file's comment lines at the top only (indented ones are lost).
-The committed set (docs/validation.md): 130 + 110 evaluations with one seed set, then 90
-with ``--seeds 4``, 2026-12-17.
+result as ``--set`` arguments; ``--write`` sets the result in the four files in place (their
+shared values; comments, order and faults stay). Deterministic (every seed fixed). One
+evaluation simulates the four records' lengths per seed set (10 s on one core of the 2-core
+machine, 6 s on two). The committed set (docs/validation.md): 130 + 110 evaluations with
+one seed set, then 90 with ``--seeds 4``, 2026-12-17.
 """
 
 from __future__ import annotations
@@ -29,14 +28,14 @@ import time
 from concurrent.futures import Executor
 from pathlib import Path
 
-import yaml
-
-from bearing_sim_ros.config.files import parse_assignment, read_parameter_file
+from bearing_sim_ros.config.files import (
+    parse_assignment,
+    read_parameter_file,
+    update_parameter_file,
+)
 from bearing_sim_ros.config.scenario import scenario_from_flat
 from bearing_sim_ros.offline.cwru import (
     CASES,
-    FAULT_GROUPS,
-    OWN,
     compare_case,
     process_pool,
     seed_set,
@@ -98,28 +97,16 @@ def loss(overrides: dict, seconds: float, config: Path, pool: Executor, seeds: i
     return total / len(sets), fails
 
 
-def nest(flat: dict) -> dict:
-    out: dict = {}
-    for name, value in flat.items():
-        node = out
-        *path, leaf = name.split(".")
-        for p in path:
-            node = node.setdefault(p, {})
-        node[leaf] = value
-    return out
-
-
 def write(shared: dict, config: Path) -> None:
-    """Each scenario file: its comment lines, the shared block, its fault and name."""
+    """Each scenario file's shared values set in place (config.files.update_parameter_file:
+    its comments and order kept, its fault untouched); a parameter the file does not name is
+    added only if it differs from its default."""
+    given = scenario_from_flat({}).to_flat()
     for case in CASES:
         path = config / case.config
-        text = path.read_text()
-        comments = [line for line in text.splitlines() if line.startswith("#")]
         flat = read_parameter_file(path)
-        own = {k: v for k, v in flat.items() if k.startswith(FAULT_GROUPS) or k in OWN}
-        body = yaml.safe_dump({"bearing_sim": {"ros__parameters": nest({**shared, **own})}},
-                              sort_keys=False, default_flow_style=False)
-        path.write_text("\n".join(comments) + "\n" + body)
+        update_parameter_file(path, {k: v for k, v in shared.items()
+                                     if k in flat or v != given.get(k)})
         print(f"wrote {path}")
 
 

@@ -1,11 +1,13 @@
 """Read ROS 2 parameter files (``<node>: ros__parameters: {...}``) as flat dotted names.
 
 The CLI and the node read the same files from config/; nested mappings become
-dotted names (``defect: {length: 1e-3}`` -> ``defect.length``).
+dotted names (``defect: {length: 1e-3}`` -> ``defect.length``). :func:`update_parameter_file`
+changes values in such a file in place, its comments and order kept.
 """
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
@@ -100,3 +102,97 @@ def parse_assignment(text: str) -> tuple[str, Any]:
     except yaml.YAMLError:
         value = raw
     return name.strip(), value
+
+
+#: a block-mapping line ``key: value  # comment`` (the value and comment optional)
+_KEY_LINE = re.compile(r"^(?P<indent> *)(?P<key>[^\s#:'\"-][^:#]*?):(?:\s+(?P<rest>.*))?$")
+
+
+def _scalar(value: Any) -> str:
+    """``value`` as a YAML scalar on one line."""
+    text = yaml.safe_dump(value, default_flow_style=True).strip()
+    return text[:-3].strip() if text.endswith("\n...") or text.endswith("...") else text
+
+
+def _set_in_lines(lines: list[str], path: list[str], value: Any, node: str) -> list[str]:
+    """``lines`` with the mapping key at ``path`` (under the last section for ``node``) set to
+    ``value``: its line rewritten (an inline comment kept), or new lines for the missing part
+    of the path after the last line of its deepest existing ancestor."""
+    stack: list[tuple[int, str]] = []
+    found: tuple[int, re.Match] | None = None
+    last: dict[tuple[str, ...], int] = {}
+    child_indent: dict[tuple[str, ...], int] = {}
+    own_indent: dict[tuple[str, ...], int] = {}
+    for i, line in enumerate(lines):
+        if not line.strip() or line.lstrip().startswith("#"):
+            continue
+        m = _KEY_LINE.match(line)
+        if not m:
+            continue
+        indent, key = len(m["indent"]), m["key"].strip()
+        while stack and stack[-1][0] >= indent:
+            stack.pop()
+        stack.append((indent, key))
+        if not applies_to(stack[0][1], node):
+            continue
+        rel = tuple(k for _, k in stack[1:])
+        for d in range(len(rel) + 1):
+            if rel[:d] == tuple(path[:d]):
+                last[rel[:d]] = i
+        if rel and rel[:-1] == tuple(path[:len(rel) - 1]):
+            child_indent.setdefault(rel[:-1], indent)
+        if rel == tuple(path[:len(rel)]):
+            own_indent[rel] = indent
+        if list(rel) == path:
+            found = (i, m)
+    out = list(lines)
+    if found is not None:
+        i, m = found
+        rest = m["rest"] or ""
+        c = re.search(r"\s+#", rest)
+        comment = rest[c.start():] if c else ""
+        out[i] = f"{m['indent']}{m['key'].strip()}: {_scalar(value)}{comment}"
+        return out
+    depth = max(d for d in range(len(path) + 1) if tuple(path[:d]) in last)
+    anchor = tuple(path[:depth])
+    indent = child_indent.get(anchor, own_indent.get(anchor, -2) + 2)
+    new = []
+    for k, key in enumerate(path[depth:]):
+        leaf = depth + k == len(path) - 1
+        new.append(" " * (indent + 2 * k) + (f"{key}: {_scalar(value)}" if leaf else f"{key}:"))
+    at = last[anchor] + 1
+    return out[:at] + new + out[at:]
+
+
+def update_parameter_file(path: str | Path, values: Mapping[str, Any],
+                          node: str = NODE_NAME) -> None:
+    """Set the dotted ``values`` in the parameter file ``path`` for ``node`` in place: each
+    existing key's line rewritten (its inline comment kept), a missing one added under its
+    group; a value equal to the file's is left as it is spelled; every other line (comments,
+    order, other sections) unchanged. The result is read
+    back before it replaces the file: if it does not give the file's parameters with
+    ``values`` set (a layout this line editor does not handle, as flow style), the file is
+    left as it was and ConfigFileError names it."""
+    p = Path(path)
+    before = read_parameter_file(p, node)
+    lines = p.read_text(encoding="utf-8").splitlines()
+    if not any(_KEY_LINE.match(ln) and ln.strip().startswith("ros__parameters")
+               for ln in lines):
+        raise ConfigFileError(f"parameter file {p}: no 'ros__parameters:' line to update")
+    changed = {k: v for k, v in values.items() if k not in before or before[k] != v}
+    if not changed:
+        return
+    for name, value in changed.items():
+        lines = _set_in_lines(lines, ["ros__parameters", *name.split(".")], value, node)
+    tmp = p.with_name(p.name + ".update.tmp")
+    tmp.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    try:
+        after = read_parameter_file(tmp, node)
+        wanted = {**before, **values}
+        if after != wanted:
+            diff = sorted(k for k in set(after) | set(wanted) if after.get(k) != wanted.get(k))
+            raise ConfigFileError(f"parameter file {p}: cannot update {diff} in place "
+                                  "(block-style mappings are expected); the file is unchanged")
+        tmp.replace(p)
+    finally:
+        tmp.unlink(missing_ok=True)
