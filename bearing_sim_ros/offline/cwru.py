@@ -127,9 +127,9 @@ def compare_case(case: Case, data_dir: Path, config_dir: Path,
 
 
 def process_pool(workers: int) -> ProcessPoolExecutor:
-    """A pool for :func:`compare`: ``workers`` processes started afresh ("spawn": a forked
-    child of a process that had already simulated hung here, 2026-12-17; not investigated,
-    a parent's thread pools do not survive a fork)."""
+    """A pool for :func:`compare`: ``workers`` processes started afresh ("spawn": each
+    child loads what it needs, not a copy of the parent's tables; a fork works too since the
+    table fill is fork-safe, physics/kernels/blocks.py)."""
     return ProcessPoolExecutor(max(int(workers), 1), mp_context=mp.get_context("spawn"))
 
 

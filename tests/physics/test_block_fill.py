@@ -61,3 +61,42 @@ def test_wait_raises_the_failure_of_a_block():
         fill.wait(["b"])
     with pytest.raises(ValueError, match="row 7"):
         fill.wait_all()
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="POSIX fork")
+def test_a_child_forked_mid_fill_fills_the_table_itself():
+    """A process forked while a table is being filled (blocks running and queued in the
+    parent's runner threads, which the child does not have) fills the unfinished blocks
+    itself: its wait returns (it used to wait for ever), every block exactly once there."""
+    parent = os.getpid()
+    order: list = []
+    gate = threading.Event()
+
+    def block(i):
+        if os.getpid() == parent:
+            gate.wait(5.0)
+        order.append(i)
+
+    runners = os.cpu_count() or 1
+    n = 3 * runners + 5
+    fill = BlockFill()
+    for i in range(n):
+        fill.submit(i, block, i)
+    fill.start()
+    time.sleep(0.05)  # every runner holds a block at the gate
+    pid = os.fork()
+    if pid == 0:  # the child: no test framework here, only an exit status
+        import signal
+
+        signal.alarm(20)  # a hang ends the child (and fails the test)
+        try:
+            fill.wait_all()
+            ok = fill.complete and sorted(order) == list(range(n))
+        except BaseException:  # noqa: BLE001
+            ok = False
+        os._exit(0 if ok else 1)
+    _, status = os.waitpid(pid, 0)
+    gate.set()
+    fill.wait_all()
+    assert sorted(order) == list(range(n))
+    assert os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0, status

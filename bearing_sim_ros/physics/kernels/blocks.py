@@ -1,12 +1,18 @@
 """Filling a table's rows in parallel threads: the compiled builders release the GIL and
 each block of rows is a pure function of its row range, so the table is the same for any
 number of threads (the phase table's Newton runs restart at every TABLE_BLOCK rows, wherever
-the ranges are cut)."""
+the ranges are cut).
+
+Fork-safe: a child forked while a table was being filled (the parent's runner threads do
+not exist in it, their lock may be held) gets runners of its own on first use, and every
+table not complete at the fork has its unfinished blocks filled again there (a block is a
+pure function of its rows: the same contents)."""
 
 from __future__ import annotations
 
 import os
 import threading
+import weakref
 from typing import Callable
 
 _lock = threading.Lock()
@@ -59,9 +65,11 @@ class _Runners:
     def _take(self):
         while self.fills:
             fill = self.fills[-1]
-            if fill._next < len(fill._jobs):
+            while fill._next < len(fill._jobs):
                 fill._next += 1
-                return fill, fill._jobs[fill._next - 1]
+                job = fill._jobs[fill._next - 1]
+                if job[0] not in fill._done:  # done before a fork: not again
+                    return fill, job
             self.fills.pop()
         return None
 
@@ -82,6 +90,10 @@ class _Runners:
 
 
 _runners: _Runners | None = None
+#: the fills handed to the runners and not known complete (for a forked child)
+_started: "weakref.WeakSet[BlockFill]" = weakref.WeakSet()
+#: a forked child's fills to hand to its own runners
+_orphans: list = []
 
 
 def _runners_started() -> _Runners:
@@ -89,7 +101,23 @@ def _runners_started() -> _Runners:
     with _lock:
         if _runners is None:
             _runners = _Runners()
+            for fill in _orphans:
+                _runners.add(fill)
+            _orphans.clear()
         return _runners
+
+
+def _after_fork_in_child() -> None:
+    """The parent's runners are gone: new ones on first use, and the unfinished blocks of
+    every table not complete (those that were running included) queued for them."""
+    global _runners, _lock
+    _runners, _lock = None, threading.Lock()
+    _orphans[:] = [f for f in list(_started) if not f._complete and len(f._done) < len(f._jobs)]
+    for fill in _orphans:
+        fill._next = 0
+
+
+os.register_at_fork(after_in_child=_after_fork_in_child)
 
 
 class BlockFill:
@@ -115,6 +143,7 @@ class BlockFill:
         """Hand the blocks to the runners (again, when the simulator returns to this table:
         its blocks not started yet go first)."""
         if not self._complete:
+            _started.add(self)
             _runners_started().add(self)
 
     @property
@@ -142,6 +171,7 @@ class BlockFill:
         if not self._complete:
             self.wait([key for key, _, _ in self._jobs])
             self._complete = True
+            _started.discard(self)
 
 
 __all__ = ["BlockFill", "fill_rows"]
