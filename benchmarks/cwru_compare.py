@@ -99,7 +99,6 @@ def main() -> None:
             print_seeds([compare(DATA, CONFIG, {**overrides, **seed_set(s)}, a.seconds, pool)
                          for s in range(1, a.seeds + 1)])
     if a.figures:
-        Path(a.figures).mkdir(parents=True, exist_ok=True)
         from bearing_sim_ros.plots.cwru import make_cwru
 
         for p in make_cwru(a.figures, DATA, CONFIG, overrides):

@@ -36,7 +36,7 @@ from bearing_sim_ros.config.files import (
 from bearing_sim_ros.config.scenario import scenario_from_flat
 from bearing_sim_ros.offline.cwru import (
     CASES,
-    compare_case,
+    compare,
     process_pool,
     seed_set,
     shared_parameters,
@@ -87,13 +87,12 @@ def loss(overrides: dict, seconds: float, config: Path, pool: Executor, seeds: i
     """The mean over ``seeds`` seed sets (the files' 0, then seed_set 1, 2, ...) of the summed
     figure losses, and how many figures are outside in all of them."""
     sets = [overrides] + [{**overrides, **seed_set(s)} for s in range(1, seeds)]
-    jobs = [pool.submit(compare_case, case, DATA, config, o, seconds)
-            for o in sets for case in CASES]
     total, fails = 0.0, 0
-    for job in jobs:
-        for e in job.result().errors:
-            total += figure_loss(e)
-            fails += abs(e) > 1.0
+    for o in sets:
+        for c in compare(DATA, config, o, seconds, pool):
+            for e in c.errors:
+                total += figure_loss(e)
+                fails += abs(e) > 1.0
     return total / len(sets), fails
 
 

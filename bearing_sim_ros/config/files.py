@@ -110,14 +110,15 @@ _KEY_LINE = re.compile(r"^(?P<indent> *)(?P<key>[^\s#:'\"-][^:#]*?):(?:\s+(?P<re
 
 def _scalar(value: Any) -> str:
     """``value`` as a YAML scalar on one line."""
-    text = yaml.safe_dump(value, default_flow_style=True).strip()
-    return text[:-3].strip() if text.endswith("\n...") or text.endswith("...") else text
+    return yaml.safe_dump(value, default_flow_style=True).strip().removesuffix("...").strip()
 
 
-def _set_in_lines(lines: list[str], path: list[str], value: Any, node: str) -> list[str]:
+def _set_in_lines(lines: list[str], path: list[str], value: Any, node: str
+                  ) -> list[str] | None:
     """``lines`` with the mapping key at ``path`` (under the last section for ``node``) set to
     ``value``: its line rewritten (an inline comment kept), or new lines for the missing part
-    of the path after the last line of its deepest existing ancestor."""
+    of the path after the last line of its deepest existing ancestor; None without a section
+    line for ``node`` this line editor reads."""
     stack: list[tuple[int, str]] = []
     found: tuple[int, re.Match] | None = None
     last: dict[tuple[str, ...], int] = {}
@@ -153,6 +154,8 @@ def _set_in_lines(lines: list[str], path: list[str], value: Any, node: str) -> l
         comment = rest[c.start():] if c else ""
         out[i] = f"{m['indent']}{m['key'].strip()}: {_scalar(value)}{comment}"
         return out
+    if () not in last:
+        return None
     depth = max(d for d in range(len(path) + 1) if tuple(path[:d]) in last)
     anchor = tuple(path[:depth])
     indent = child_indent.get(anchor, own_indent.get(anchor, -2) + 2)
@@ -175,24 +178,25 @@ def update_parameter_file(path: str | Path, values: Mapping[str, Any],
     left as it was and ConfigFileError names it."""
     p = Path(path)
     before = read_parameter_file(p, node)
-    lines = p.read_text(encoding="utf-8").splitlines()
-    if not any(_KEY_LINE.match(ln) and ln.strip().startswith("ros__parameters")
-               for ln in lines):
-        raise ConfigFileError(f"parameter file {p}: no 'ros__parameters:' line to update")
     changed = {k: v for k, v in values.items() if k not in before or before[k] != v}
     if not changed:
         return
+    refused = ConfigFileError(f"parameter file {p}: cannot update {sorted(changed)} in place "
+                              "(block-style mappings are expected); the file is unchanged")
+    lines: list[str] | None = p.read_text(encoding="utf-8").splitlines()
     for name, value in changed.items():
         lines = _set_in_lines(lines, ["ros__parameters", *name.split(".")], value, node)
+        if lines is None:
+            raise refused
     tmp = p.with_name(p.name + ".update.tmp")
     tmp.write_text("\n".join(lines) + "\n", encoding="utf-8")
     try:
-        after = read_parameter_file(tmp, node)
-        wanted = {**before, **values}
-        if after != wanted:
-            diff = sorted(k for k in set(after) | set(wanted) if after.get(k) != wanted.get(k))
-            raise ConfigFileError(f"parameter file {p}: cannot update {diff} in place "
-                                  "(block-style mappings are expected); the file is unchanged")
+        try:
+            after = read_parameter_file(tmp, node)
+        except ConfigFileError:
+            after = None
+        if after != {**before, **values}:
+            raise refused
         tmp.replace(p)
     finally:
         tmp.unlink(missing_ok=True)

@@ -167,6 +167,5 @@ def shared_parameters(config_dir: Path) -> dict[str, Any]:
 
 
 __all__ = ["CASES", "Case", "Comparison", "FAULT_GROUPS", "FIGURES", "OWN", "compare",
-           "compare_case", "error", "figures", "frequencies", "process_pool", "scenario_parameters",
-           "seed_set",
-           "shared_parameters", "simulate"]
+           "compare_case", "error", "figures", "frequencies", "process_pool",
+           "scenario_parameters", "seed_set", "shared_parameters", "simulate"]

@@ -74,7 +74,9 @@ def case_figure(case: Case, data_dir: Path, config_dir: Path, out: Path,
 
 def make_cwru(out: str | Path, data_dir: Path, config_dir: Path,
               overrides: dict | None = None) -> list[Path]:
-    return [case_figure(c, data_dir, config_dir, Path(out), overrides) for c in CASES]
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    return [case_figure(c, data_dir, config_dir, out, overrides) for c in CASES]
 
 
 __all__ = ["case_figure", "make_cwru"]

@@ -90,10 +90,9 @@ class _Runners:
 
 
 _runners: _Runners | None = None
-#: the fills handed to the runners and not known complete (for a forked child)
+#: the fills handed to the runners and not known complete (what a forked child's new
+#: runners take up)
 _started: "weakref.WeakSet[BlockFill]" = weakref.WeakSet()
-#: a forked child's fills to hand to its own runners
-_orphans: list = []
 
 
 def _runners_started() -> _Runners:
@@ -101,9 +100,8 @@ def _runners_started() -> _Runners:
     with _lock:
         if _runners is None:
             _runners = _Runners()
-            for fill in _orphans:
+            for fill in list(_started):  # after a fork: the tables the parent was filling
                 _runners.add(fill)
-            _orphans.clear()
         return _runners
 
 
@@ -112,9 +110,8 @@ def _after_fork_in_child() -> None:
     every table not complete (those that were running included) queued for them."""
     global _runners, _lock
     _runners, _lock = None, threading.Lock()
-    _orphans[:] = [f for f in list(_started) if not f._complete and len(f._done) < len(f._jobs)]
-    for fill in _orphans:
-        fill._next = 0
+    for fill in list(_started):
+        fill._next = 0  # the runners skip the blocks done
 
 
 os.register_at_fork(after_in_child=_after_fork_in_child)
