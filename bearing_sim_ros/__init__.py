@@ -5,9 +5,11 @@ stream/; bag/ (generic rosbag2/MCAP I/O); monitor/; offline/; plots/ (matplotlib
 ros/ (the only rclpy user); cli/ (the bearing-sim command).
 """
 
+from ._allocator import configure as _configure_allocator
 from ._numba_cache import configure as _configure_numba_cache
 
 _configure_numba_cache()
+_configure_allocator()
 
 #: the Python API's entry points, loaded on first use
 __all__ = ["iter_blocks", "load_bag", "open_dataset"]

@@ -1,6 +1,9 @@
 """Real-time factor of the physics core, and a plain scipy solve_ivp baseline.
 
     .venv/bin/python benchmarks/bench_physics.py [--seconds 5] [--baseline-ms 5]
+    .venv/bin/python benchmarks/bench_physics.py --params config/cwru_6205_outer_race.yaml \
+        [--kernels]                        # a scenario beside the default, one run
+    .venv/bin/python benchmarks/bench_physics.py --in-a-row 4 [--params FILE]
 
 Prints, for the default defective case (Table 1/2, 1500 rpm, 100 N, dt = 5e-7 s):
 - the table path in node-sized chunks (50 ms), recording accelerations only and all outputs;
@@ -10,6 +13,12 @@ Prints, for the default defective case (Table 1/2, 1500 rpm, 100 N, dt = 5e-7 s)
 - a straightforward scipy implementation of the same equations (solve_ivp, RK45, the
   quasi-static solve with scipy.optimize.brentq inside the right-hand side), over a short
   span, and the speed ratio against it. All figures come from this one run.
+
+With ``--params FILE`` (repeatable), the simulator alone (50 ms chunks, accelerations only)
+of the default scenario and of each file, interleaved three times (the best of each), and
+with ``--kernels`` the map kernel of each, side by side with their ratios to the default.
+With ``--in-a-row N``, N simulators built one after the other in one process against a
+fresh process for each (alternated): the speed of the k-th simulator of a process.
 """
 
 from __future__ import annotations
@@ -26,6 +35,9 @@ from scipy import integrate, optimize
 
 from bearing_sim_ros.physics.parameters import FORMULATIONS, ModelParameters
 from bearing_sim_ros.physics.simulator import Simulator
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from scenarios import add_params_argument, measured, scenario  # noqa: E402
 
 #: the fault types and imperfections measured side by side (Table 1 bearing, 1500 rpm, 100 N)
 FAULT_CASES = {
@@ -106,6 +118,78 @@ for _ in range(n):
     sim.advance(0.05)
 print(n * 0.05 / (time.perf_counter() - t0))
 """
+
+#: argv: chunks, updates (JSON), simulators in a row, parameter files (JSON)
+_ROW_CHILD = """
+import json, sys, time
+from bearing_sim_ros.config.scenario import load_scenario
+from bearing_sim_ros.physics.simulator import Simulator
+params = load_scenario(json.loads(sys.argv[4])).model.with_updates(json.loads(sys.argv[2]))
+for _ in range(int(sys.argv[3])):
+    sim = Simulator(params, record="accel")
+    sim.advance(0.05)
+    sim.tables  # every row filled (the background fill would share the core)
+    n = int(sys.argv[1])
+    t0 = time.perf_counter()
+    for _ in range(n):
+        sim.advance(0.05)
+    print(n * 0.05 / (time.perf_counter() - t0), flush=True)
+"""
+
+
+def in_a_row(count: int, seconds: float, files: list[str], rounds: int) -> None:
+    """``count`` simulators one after the other in one process, against one simulator in a
+    fresh process, alternated ``rounds`` times in this run: each one's x real time and its
+    ratio to the fresh process's median (issue 27, item 3)."""
+    import json
+    import subprocess
+
+    n = str(max(1, int(round(seconds / 0.05))))
+
+    def child(k: int) -> list[float]:
+        r = subprocess.run([sys.executable, "-c", _ROW_CHILD, n, "{}", str(k),
+                            json.dumps(files)],
+                           check=True, capture_output=True, text=True)
+        return [float(v) for v in r.stdout.split()]
+
+    child(1)  # the numba cache warm
+    fresh, row = [], []
+    for _ in range(rounds):
+        fresh += child(1)
+        row.append(child(count))
+    ref = float(np.median(fresh))
+    label = files[0] if files else "default scenario"
+    print(f"{label}: a fresh process {', '.join(f'{v:.2f}' for v in fresh)} x real time "
+          f"(median {ref:.2f})")
+    for i, r in enumerate(row):
+        print(f"  {count} in a row, round {i + 1}: " + ", ".join(
+            f"#{k + 1} {v:.2f}x ({v / ref:.2f})" for k, v in enumerate(r)))
+    med = [float(np.median([r[k] for r in row])) for k in range(count)]
+    print("  median over the rounds, each position / a fresh process: " + ", ".join(
+        f"#{k + 1} {v / ref:.2f}" for k, v in enumerate(med)))
+
+
+def side_by_side(a) -> None:
+    """The simulator alone (and with --kernels its map kernel) of the default scenario and
+    of each --params file, interleaved in this run (issue 27, items 2 and 6)."""
+    cases = [(label, scenario(files).model) for label, files in measured(a)]
+    rtf = {label: 0.0 for label, _ in cases}
+    for _ in range(3):
+        for label, params in cases:
+            rtf[label] = max(rtf[label], real_time_factor(
+                Simulator(params, record="accel"), a.seconds / 3, 0.05))
+    ref = rtf[cases[0][0]]
+    for label, _ in cases:
+        print(f"simulator alone, 50 ms chunks, accelerations only, {label:28s}: "
+              f"{rtf[label]:6.2f} x real time (default / it {ref / rtf[label]:.2f})")
+    if a.kernels:
+        kern = {label: kernel_ns_per_step(params) for label, params in cases}
+        k0 = kern[cases[0][0]]["map"]
+        for label, _ in cases:
+            ns = kern[label]
+            print(f"map kernel alone (best of 5), {label:28s}: {ns['map']:5.1f} ns/step "
+                  f"(it / default {ns['map'] / k0:.2f}); explicit RK4 on its table "
+                  f"{ns['explicit']:.1f} ns/step")
 
 
 def against_reference(ref: str, seconds: float, rounds: int = 3,
@@ -220,11 +304,21 @@ def main() -> None:
     ap.add_argument("--kernels", action="store_true",
                     help="only the kernels alone: today's map loop, the one before issue 15 "
                          "and the explicit RK4 loop, side by side")
+    ap.add_argument("--in-a-row", type=int, default=0, metavar="N",
+                    help="N simulators in a row in one process against a fresh process")
+    add_params_argument(ap)
     a = ap.parse_args()
     params = ModelParameters()
     cpu = platform.processor() or platform.machine()
     print(f"# bench_physics  {time.strftime('%Y-%m-%d %H:%M')}  {cpu}"
           f"  cores={os.cpu_count()}  python {platform.python_version()}")
+    if a.in_a_row:
+        for _, files in measured(a):
+            in_a_row(a.in_a_row, a.seconds / 3, files, a.rounds)
+        return
+    if a.params:
+        side_by_side(a)
+        return
     if a.kernels:
         print_kernels(params)
         return
