@@ -11,10 +11,12 @@ thousand page faults per second of signal, 2-3x slower (measured: benchmarks/ben
 MMAP_THRESHOLD come from the heap, and up to TRIM_THRESHOLD of freed heap is kept for the
 next chunk, so every simulator of a process runs on recycled pages.
 
-A user's own ``MALLOC_MMAP_THRESHOLD_`` or ``MALLOC_TRIM_THRESHOLD_`` (glibc's tunables)
-wins, and ``BEARING_SIM_MALLOC=default`` leaves the allocator as glibc sets it. Other C
-libraries (musl, macOS) are left alone. Set when the package is imported
-(``bearing_sim_ros/__init__.py``).
+It overrides glibc's own ``MALLOC_TRIM_THRESHOLD_`` and ``MALLOC_MMAP_THRESHOLD_``: Dask's
+nanny sets the trim threshold to 64 kB in every worker's environment (its
+``distributed.nanny.pre-spawn-environ``), and a dataset's workers then stepped on fresh
+pages in every chunk. ``BEARING_SIM_MALLOC=default`` leaves the allocator as glibc and the
+environment set it. Other C libraries (musl, macOS) are left alone. Set when the package is
+imported (``bearing_sim_ros/__init__.py``).
 """
 
 from __future__ import annotations
@@ -29,9 +31,6 @@ MMAP_THRESHOLD = 64 << 20
 TRIM_THRESHOLD = 256 << 20
 #: mallopt's parameter numbers (glibc malloc.h)
 _M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3
-#: the environment variables that leave the allocator alone
-_USER = ("MALLOC_MMAP_THRESHOLD_", "MALLOC_TRIM_THRESHOLD_", "GLIBC_TUNABLES")
-
 _state = {"configured": None}
 
 
@@ -40,8 +39,7 @@ def configure() -> bool:
     if _state["configured"] is not None:
         return _state["configured"]
     done = False
-    if os.environ.get("BEARING_SIM_MALLOC", "") != "default" and not any(
-            v in os.environ for v in _USER):
+    if os.environ.get("BEARING_SIM_MALLOC", "") != "default":
         libc = _glibc()
         if libc is not None:
             done = bool(libc.mallopt(_M_MMAP_THRESHOLD, MMAP_THRESHOLD)) and bool(

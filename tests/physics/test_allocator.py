@@ -1,6 +1,7 @@
 """No fresh pages per chunk (issue 27, item 3): the second simulator of a process runs on
 recycled memory like the first (bearing_sim_ros/_allocator.py sets glibc's thresholds)."""
 
+import os
 import subprocess
 import sys
 
@@ -29,19 +30,18 @@ print(*faults)
 
 @pytest.mark.skipif(_allocator._glibc() is None, reason="the thresholds are glibc's")
 def test_every_simulator_of_a_process_steps_on_recycled_pages():
+    """Also in a Dask worker's environment (its nanny sets a 64 kB trim threshold)."""
+    env = {**os.environ, "MALLOC_TRIM_THRESHOLD_": "65536"}
+    env.pop("BEARING_SIM_MALLOC", None)
     out = subprocess.run([sys.executable, "-c", CHILD], check=True, capture_output=True,
-                         text=True).stdout.split()
+                         text=True, env=env).stdout.split()
     faults = [int(v) for v in out]
     # 20 chunks of 100,000 steps write 2 x 800 kB of accelerations each: on fresh pages that
     # is about 400 faults a chunk (8,000 in all); recycled, a few hundred in all
     assert max(faults) < 1000, faults
 
 
-def test_the_users_own_setting_wins(monkeypatch):
+def test_bearing_sim_malloc_default_leaves_the_allocator_alone(monkeypatch):
     monkeypatch.setitem(_allocator._state, "configured", None)
-    monkeypatch.setenv("MALLOC_TRIM_THRESHOLD_", "1000000")
-    assert _allocator.configure() is False
-    monkeypatch.setitem(_allocator._state, "configured", None)
-    monkeypatch.delenv("MALLOC_TRIM_THRESHOLD_")
     monkeypatch.setenv("BEARING_SIM_MALLOC", "default")
     assert _allocator.configure() is False
