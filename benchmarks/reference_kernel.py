@@ -14,11 +14,88 @@ import numpy as np
 from numba import njit
 
 from bearing_sim_ros.physics.kernels import equations
-from bearing_sim_ros.physics.kernels.linear_map import _rotations, block_angles, block_forces
+from bearing_sim_ros.physics.kernels.quasi_static import force_at
 from bearing_sim_ros.physics.kernels.simd import MAP_COLUMNS, MATRIX_COLUMNS
+from bearing_sim_ros.physics.schedule import shaft_angle
 
 #: steps whose maps were interpolated together before they were applied
 MAP_BLOCK = 1024
+
+# The cage angles and shaft forces of the blocks as they were at commit 68a1ce4 (before
+# issue 27 rewrote them in the package), frozen here with the kernel.
+
+
+@njit(cache=True, nogil=True)
+def block_angles(ph, n_first, nb, angs):
+    """cage_angle(ph, n) for n = n_first .. n_first + nb - 1 into angs, the same operations,
+    with the slip clock's knot followed step by step instead of divided for; at steady
+    speed without slip the linear phase alone, without the branches. The phase's fields are
+    read once (a tuple's array field counts a reference at every read)."""
+    psi_ref, w_dt, n_ref, w_acc, slip = ph.psi_ref, ph.w_dt, ph.n_ref, ph.w_acc, ph.slip
+    if w_acc == 0.0 and slip == 0.0:
+        for b in range(nb):
+            angs[b] = psi_ref + w_dt * (n_first + b - n_ref)
+        return
+    cum, xi, k_steps, knot0, u_ref = ph.cum, ph.xi, ph.knot_steps, ph.knot0, ph.u_ref
+    k = n_first // k_steps
+    nxt = (k + 1) * k_steps
+    for b in range(nb):
+        n = n_first + b
+        psi = psi_ref + w_dt * (n - n_ref)
+        if w_acc != 0.0:
+            m = n - n_ref
+            psi += 0.5 * w_acc * m * m
+        if slip != 0.0:
+            while n >= nxt:
+                k += 1
+                nxt += k_steps
+            ii = k - knot0
+            u = cum[ii] + xi[ii] * (float(n) - k * k_steps)
+            psi += w_dt * slip * (u - u_ref)
+        angs[b] = psi
+
+
+#: steps between exact evaluations of the shaft angle in :func:`block_forces`
+ANCHOR = 64
+
+
+@njit(cache=True)
+def _rotations(ws_dt):
+    """cos, sin of k omega_s dt for k = 0 .. ANCHOR, and of half a step (last row)."""
+    r = np.empty((ANCHOR + 2, 2))
+    for k in range(ANCHOR + 1):
+        r[k, 0] = math.cos(k * ws_dt)
+        r[k, 1] = math.sin(k * ws_dt)
+    r[ANCHOR + 1, 0] = math.cos(0.5 * ws_dt)
+    r[ANCHOR + 1, 1] = math.sin(0.5 * ws_dt)
+    return r
+
+
+@njit(cache=True, nogil=True)
+def block_forces(ph, dyn, n_first, nb, rot, fb):
+    """The shaft force at the start and the middle of steps n_first .. into fb[:, 0:2]: the
+    shaft angle exact at every absolute multiple of ANCHOR steps, rotated by k omega_s dt in
+    between (a ramp's acceleration is neglected over 64 steps: 3e-8 rad at 1000 rpm/s), so the
+    values depend on the absolute step only."""
+    anchor = -1
+    ca = 0.0
+    sa = 0.0
+    hc, hs = rot[ANCHOR + 1, 0], rot[ANCHOR + 1, 1]
+    for b in range(nb):
+        n = n_first + b
+        a = n - n % ANCHOR
+        if a != anchor:
+            anchor = a
+            th = shaft_angle(ph, float(a))
+            ca = math.cos(th)
+            sa = math.sin(th)
+        k = n - a
+        c = ca * rot[k, 0] - sa * rot[k, 1]
+        s = sa * rot[k, 0] + ca * rot[k, 1]
+        fb[b, 0] = force_at(dyn, c, s)
+        fb[b, 1] = force_at(dyn, c * hc - s * hs, s * hc + c * hs)
+
+
 
 
 def row_major(maps: np.ndarray) -> np.ndarray:

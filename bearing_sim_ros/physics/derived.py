@@ -16,7 +16,7 @@ from . import contact, formulations, lubrication
 from .faults import BallDefect, Fault, InnerRaceDefect, OuterRaceDefect
 from .faults.base import Strike
 from .faults.outer_race import ABSENT
-from .kernels.quasi_static import ball_loads, quasi_static, solve_approach
+from .kernels.quasi_static import ball_force, quasi_static
 from .kernels.types import BearingConstants, DynamicsConstants
 from .kinematics import Kinematics, kinematics
 from .parameters import ModelParameters
@@ -212,19 +212,8 @@ def _ball_force(k: BearingConstants, psi: float, deltas: np.ndarray | None = Non
     """Quasi-static load (N) of ball ``ball`` (0-based) standing at angle psi: the bearing's
     balls at psi + (j - ball) phi_s (Eq. 22) under the radial load ``load`` (None: F_r).
     With diameter deviations, ball j's offset is smaller by delta_j / 2 (a larger ball
-    closes the clearance)."""
-    n = k.n_balls
-    if load is not None and load != k.radial_load:
-        if load <= 0.0:
-            return 0.0
-        k = k._replace(radial_load=load)
-    if deltas is None or not np.any(deltas):
-        forces = np.zeros(n)
-        ball_loads(psi, k, np.empty(n), np.empty(n), np.empty(n), forces)
-        return float(forces[0])
-    c = np.cos(psi + (np.arange(n) - ball) * k.spacing)
-    off = k.offset - 0.5 * deltas
-    # Eq. 22's own solver (the outer race's sink ignored: the ball is at a defect's entry)
-    x = solve_approach(c, off, np.full(n, k.kn), n, k.radial_load, -1.0)
-    d = x * c[ball] - off[ball]
-    return float(k.kn * d ** 1.5) if d > 0.0 else 0.0
+    closes the clearance); compiled (kernels/quasi_static.ball_force): a stream with
+    varying loads solves it at every impact."""
+    d = np.zeros(k.n_balls) if deltas is None else deltas
+    return float(ball_force(float(psi), k, d, int(ball),
+                            float(k.radial_load if load is None else load)))

@@ -61,9 +61,11 @@ class Chunk:
     housing_vel: np.ndarray | None = None   # m/s
     shaft_vel: np.ndarray | None = None
     squeeze_damping: np.ndarray | None = None  # total C_e on the load line (N s/m)
-    #: shaft angle (rad, unwrapped) at every step, when the simulator is asked for it
-    #: (Simulator.shaft_angle_output: the DAQ's once-per-revolution machine vibration)
+    #: shaft angle (rad, unwrapped) when the simulator is asked for it
+    #: (Simulator.shaft_angle_output: the DAQ's once-per-revolution machine vibration), at
+    #: the absolute steps of the chunk that are multiples of ``shaft_angle_stride``
     shaft_angle: np.ndarray | None = None
+    shaft_angle_stride: int = 1
     #: steps whose accelerations were not finite, set to 0 (rest) before the simulator
     #: restarted at equilibrium (Simulator.step); 0 in every healthy run
     nonfinite: int = 0
@@ -81,6 +83,7 @@ class Chunk:
         arrays = {f: None if getattr(first, f) is None
                   else np.concatenate([getattr(c, f) for c in chunks]) for f in ARRAYS}
         return Chunk(first.t0, first.dt, first.step0, **arrays,
+                     shaft_angle_stride=first.shaft_angle_stride,
                      impacts=ImpactEvents.concatenate([c.impacts for c in chunks]),
                      nonfinite=sum(c.nonfinite for c in chunks))
 

@@ -22,9 +22,10 @@ from ..errors import ParameterError
 from .derived import DerivedConstants, derive
 from .evolution import Evolution
 from .faults.base import merge
+from .faults.impact import warm as warm_impacts
 from .formulations import DIRECT, EXPLICIT, LINEAR_MAP, MODULES
 from .kernels.blocks import BlockFill, fill_rows
-from .kernels.linear_map import build_map, integrate_map
+from .kernels.linear_map import block_angles, build_map, integrate_map, shaft_angles
 from .kernels.quasi_static import TABLE_BLOCK, build_table, coefficients, fill_window_tables
 from .kernels.rk4 import integrate_explicit
 from .kernels.simd import MAP_COLUMNS
@@ -66,8 +67,10 @@ class Simulator:
             raise ParameterError("record", record, "'all' or 'accel'")
         self._method = method
         self._full = record == "all"
-        #: also return the shaft angle at every step (Chunk.shaft_angle)
-        self.shaft_angle_output = False
+        #: also return the shaft angle (Chunk.shaft_angle): 0 (False) no, 1 (True) at every
+        #: step, M at every absolute step that is a multiple of M (the DAQ's rate where it
+        #: reads it, daq/transmission.py)
+        self.shaft_angle_output = 0
         #: return the cage angle at every step (Chunk.cage_angle; None when False: the
         #: sample stream does not read it)
         self.cage_angle_output = True
@@ -273,7 +276,8 @@ class Simulator:
         whole = self._outputs(n_steps)
         xs, vs, xh, vh, a_s, a_h, nlz, ce = whole[1:]
         angles = np.empty(n_steps) if self.cage_angle_output else None
-        shaft = np.empty(n_steps) if self.shaft_angle_output else None
+        stride = int(self.shaft_angle_output)
+        shaft = np.empty(_multiples(n0, n0 + n_steps, stride)) if stride > 0 else None
         found = []
         n, end = n0, n0 + n_steps
         while True:
@@ -288,9 +292,13 @@ class Simulator:
             i, j = n - n0, stop - n0
             found.append(self._segment(n, stop, whole.between(i, j)))
             if angles is not None:
-                angles[i:j] = self._schedule.angles(n, stop - n)
+                block_angles(self._schedule.phase(n, stop), n, stop - n, angles[i:j],
+                             np.arange(stop - n, dtype=np.float64))
             if shaft is not None:
-                shaft[i:j] = self._schedule.shaft_angles_at(np.arange(n, stop, dtype=np.float64))
+                first = -(-n // stride) * stride
+                k = _multiples(n0, n, stride)
+                shaft_angles(self._schedule.phase(n, n), first, stride,
+                             shaft[k:k + _multiples(n, stop, stride)])
             n = stop
             if n >= end:
                 break
@@ -301,7 +309,7 @@ class Simulator:
         full = dict(housing_disp=xh, shaft_disp=xs, housing_vel=vh, shaft_vel=vs,
                     squeeze_damping=ce) if self._full else {}
         return Chunk(n0 * dt, dt, n0, housing_accel=a_h, shaft_accel=a_s, n_lz=nlz,
-                     cage_angle=angles, shaft_angle=shaft,
+                     cage_angle=angles, shaft_angle=shaft, shaft_angle_stride=max(stride, 1),
                      impacts=ImpactEvents.concatenate(found),
                      nonfinite=nonfinite, **full)
 
@@ -362,6 +370,11 @@ class Simulator:
         ev = Events(self._pending, self._pending_windows,
                     _busy(self._pending, self._pending_windows))
         self._integrate(n, 0, ev, self._outputs(0))
+        block_angles(self._schedule.phase(n, n), n, 0, np.empty(0), np.empty(0))
+        if self.shaft_angle_output:
+            shaft_angles(self._schedule.phase(n, n), n, 1, np.empty(0))
+        if d.faults:
+            warm_impacts()
         for fault in d.faults:
             fault.warm()
         if any(f.holds_balls for f in d.faults):
@@ -394,6 +407,13 @@ class Simulator:
         parts = [f.events(self._schedule, n_a, n_b) for f in self._derived.faults]
         events, pulses = merge([(e, p) for e, p, _ in parts])
         return events, pulses, Windows.concatenate([w for _, _, w in parts])
+
+
+def _multiples(n_a: int, n_b: int, m: int) -> int:
+    """How many multiples of m lie in [n_a, n_b) (0 when m < 1)."""
+    if m < 1 or n_b <= n_a:
+        return 0
+    return -(-n_b // m) - -(-n_a // m)
 
 
 def _blocks(lo: int, hi: int, n: int, size: int) -> list[int]:

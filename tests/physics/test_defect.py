@@ -103,3 +103,32 @@ def test_impact_grows_with_load_on_the_ball():
 def test_defect_outside_load_zone_has_no_impact():
     imp = _impact(**{"defect.angle_deg": 180.0})
     assert imp.contact_force == 0.0
+
+
+def test_compiled_strike_root_is_the_root_of_eq16():
+    """The compiled Eq. 16 root (faults/impact._strike: Newton guarded by its bracket, to 4
+    ulp) against scipy's brentq at rtol 1e-14, over loads of 0.5-1000 N, 3 rolling speeds
+    and 3 defect sizes on either race: the same root within 1e-13, and no float next to it
+    has a smaller residual."""
+    from scipy.optimize import brentq
+
+    from bearing_sim_ros.physics.faults.impact import impact
+    from bearing_sim_ros.physics.geometry import INNER, OUTER, defect_geometry
+
+    mb, edge = 2.05e-3, 3e10
+    for kind in (OUTER, INNER):
+        for length in (1.778e-4, 5.33e-4, 1e-3):
+            g = defect_geometry(kind, 0.03904, 0.00794, length, 1e-5)
+            for f in (0.5, 5.0, 50.0, 200.0, 1000.0):
+                for v2 in (0.5, 1.5, 3.0):
+                    imp = impact(f, mb, 0.00397, 0.0235, v2, 75.0, g, edge)
+                    a = 10.0 * f * math.cos(g.eta) / (7.0 * mb)
+                    b = 4.0 * edge / (7.0 * mb)
+
+                    def res(x, v=imp.velocity, a=a, b=b):
+                        return v * v + a * x - b * x ** 2.5
+                    ref = brentq(res, 0.0, 2.0 * imp.x_cmax, xtol=1e-18, rtol=1e-14)
+                    assert imp.x_cmax == pytest.approx(ref, rel=1e-13)
+                    x = imp.x_cmax
+                    for y in (np.nextafter(x, 0.0), np.nextafter(x, 1.0)):
+                        assert abs(res(x)) <= abs(res(y)) * (1 + 1e-9) + 1e-30

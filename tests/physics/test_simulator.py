@@ -205,7 +205,7 @@ def test_map_kernel_applies_the_interpolated_map(forcing):
     equations.rows and accel) to 1e-9 of their range (a_h is a difference of large ball
     forces), N_LZ and C_e (the full outputs) exactly."""
     from bearing_sim_ros.physics.kernels import equations
-    from bearing_sim_ros.physics.kernels.linear_map import map_run
+    from bearing_sim_ros.physics.kernels.linear_map import _rotations, map_run
     from bearing_sim_ros.physics.kernels.quasi_static import shaft_force
     from bearing_sim_ros.physics.kernels.simd import MATRIX_COLUMNS
     from bearing_sim_ros.physics.kernels.types import Outputs
@@ -222,7 +222,7 @@ def test_map_kernel_applies_the_interpolated_map(forcing):
                   np.empty(n))
     y0 = np.concatenate([sim.state, [0.0]])
     y = y0.copy()
-    map_run(y, 0, n, n0, ph, dyn, tab, out)
+    map_run(y, 0, n, n0, ph, dyn, tab, out, _rotations(ph.ws_dt))
     # the reference: the row interpolated, then applied
     state = y0[:4].copy()
     scale = tab.n_map / tab.spacing
@@ -261,6 +261,7 @@ def test_vector_block_equals_the_equations(formulation, forced):
     row's."""
     from bearing_sim_ros.physics.kernels import equations
     from bearing_sim_ros.physics.kernels.simd import (
+        MAP_BLOCK,
         MAP_COLUMNS,
         MATRIX_COLUMNS,
         advance_block,
@@ -281,7 +282,9 @@ def test_vector_block_equals_the_equations(formulation, forced):
     rows = rng.integers(0, n_rows, nb)
     weights = rng.uniform(0, 1, nb)
     unit = rng.normal(0, 1e-9, (n_rows + 1, 4))
-    fb = rng.normal(0, 50, (nb, 2)) if forced else np.zeros((nb, 2))
+    fb = np.zeros((2, MAP_BLOCK))  # the forces at the steps' start (row 0), middle (row 1)
+    if forced:
+        fb[:, :nb] = rng.normal(0, 50, (2, nb))
     y = np.array([1e-5, -1e-3, 2e-5, 5e-4])
     y0 = y.copy()
     kc = np.array((dyn.static_s, dyn.static_h, dyn.ks, dyn.cs, dyn.kh, dyn.ch, dyn.inv_ms,
@@ -303,13 +306,13 @@ def test_vector_block_equals_the_equations(formulation, forced):
         got = np.array([out.xs[k], out.vs[k], out.xh[k], out.vh[k]])
         np.testing.assert_allclose(got, state, rtol=0, atol=1e-15 * np.abs(state).max())
         assert out.ce[k] == pytest.approx(row[22], rel=1e-15)
-        ref = equations.accel(equations.rows(dyn, row[20], row[21], row[22], 0.0, fb[b, 0]),
+        ref = equations.accel(equations.rows(dyn, row[20], row[21], row[22], 0.0, fb[0, b]),
                               *got)
         np.testing.assert_allclose((out.a_s[k], out.a_h[k]), ref, rtol=0, atol=1e-12 * scale)
         assert out.n_lz[k] == maps[j if w < 0.5 else j + 1, 23]
         state = row[MATRIX_COLUMNS] @ got + row[16:20]
         if forced:
-            state = state + fb[b, 1] * (unit[j] + w * (unit[j + 1] - unit[j]))
+            state = state + fb[1, b] * (unit[j] + w * (unit[j + 1] - unit[j]))
     np.testing.assert_allclose(y, state, rtol=0, atol=1e-15 * np.abs(state).max())
     # nothing before the offset is touched
     assert np.all(out.n_lz[:3] == 0) and np.all(out.a_h[:3] == -1.0) and np.all(out.xs[:3] == -1)

@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import optimize
+from numba import njit
 
 from ..geometry import DefectGeometry
 
@@ -32,6 +32,64 @@ class Impact:
     duration: float          # length of the force pulse: twice the compression time (s)
 
 
+@njit(cache=True)
+def _strike(contact_force, ball_mass, ball_radius, pivot_radius, v2, omega_b, eta, theta_d,
+            edge_constant, nodes, weights):
+    """(rf, omega_f, v0, x_cmax, force, duration) of Eq. 9-16 (compiled: a stream computes
+    one per impact when the balls' loads differ, forcing.bearing_share, ball_size_spread).
+    x_cmax is the root of g(x) = v0^2 + A x - B x^2.5, g concave with g(0) > 0: Newton's
+    method from the right of the root (where g < 0) converges monotonically from above;
+    a bisection step guards it, and it ends when the bracket is within 4 ulp, at the float
+    in it with the smallest residual."""
+    j = 0.4 * ball_mass * ball_radius ** 2
+    rf = contact_force * pivot_radius / j
+    omega_f = math.sqrt(omega_b ** 2 + rf * (theta_d / 2.0) ** 2)
+    v1 = omega_f * ball_radius
+    v_net = math.sqrt(v1 * v1 + v2 * v2 + 2.0 * v1 * v2 * math.cos(eta))
+    theta_net = math.atan2(v2 * math.sin(eta), v1 + v2 * math.cos(eta))
+    v0 = v_net * math.cos(theta_net + math.pi / 2.0 - 2.0 * eta)
+    if v0 <= 0.0:
+        return rf, omega_f, v0, 0.0, 0.0, 0.0
+    a = 10.0 * contact_force * math.cos(eta) / (7.0 * ball_mass)
+    b = 4.0 * edge_constant / (7.0 * ball_mass)
+    v2_0 = v0 * v0
+    lo = 0.0
+    hi = max((v2_0 / b) ** 0.4, (a / b) ** (1 / 1.5)) * 2.0 + 1e-12
+    while v2_0 + a * hi - b * hi ** 2.5 > 0.0:
+        lo = hi
+        hi *= 2.0
+    x = hi
+    for _ in range(200):
+        gx = v2_0 + a * x - b * x ** 2.5
+        if gx > 0.0:
+            lo = x
+        else:
+            hi = x
+        if hi - lo <= 4.0 * np.spacing(hi):
+            break
+        slope = a - 2.5 * b * x ** 1.5
+        step = x - gx / slope if slope < 0.0 else 0.5 * (lo + hi)
+        x = step if lo < step < hi else 0.5 * (lo + hi)
+    x_max, best, x = lo, abs(v2_0 + a * lo - b * lo ** 2.5), lo
+    while x < hi:  # the float of the bracket's few with the smallest residual
+        x = np.nextafter(x, np.inf)
+        r = abs(v2_0 + a * x - b * x ** 2.5)
+        if r < best:
+            x_max, best = x, r
+    # t_c with x = x_max (1 - u^2): dx = 2 x_max u du, and g ~ u^2 near u = 0
+    t_c = 0.0
+    for i in range(nodes.shape[0]):
+        u = 0.5 * (nodes[i] + 1.0)
+        xi = x_max * (1.0 - u * u)
+        gv = v2_0 + a * xi - b * xi ** 2.5
+        if u > 0.0 and gv > 0.0:
+            t_c += weights[i] * 2.0 * x_max * u / math.sqrt(gv)
+        elif u > 0.0:
+            t_c += weights[i] * 2.0 * x_max * u
+    t_c *= 0.5
+    return rf, omega_f, v0, x_max, edge_constant * x_max ** 1.5, 2.0 * t_c
+
+
 def impact(contact_force: float, ball_mass: float, ball_radius: float, pivot_radius: float,
            v2: float, omega_b: float, geometry: DefectGeometry, edge_constant: float) -> Impact:
     """Impact kinematics and force of a ball arriving at the defect centre.
@@ -48,35 +106,17 @@ def impact(contact_force: float, ball_mass: float, ball_radius: float, pivot_rad
     A = 10 F_co cos(eta) / (7 m_b), B = 4 k_c / (7 m_b); F_imp = k_c x_cmax^1.5.
     The compression time is t_c = int_0^x_cmax dx / xdot(x) from Eq. 15.
     """
-    eta = geometry.eta
-    j = 0.4 * ball_mass * ball_radius ** 2
-    rf = contact_force * pivot_radius / j
-    omega_f = math.sqrt(omega_b ** 2 + rf * (geometry.theta_d / 2.0) ** 2)
-    v1 = omega_f * ball_radius
-    v_net = math.sqrt(v1 * v1 + v2 * v2 + 2.0 * v1 * v2 * math.cos(eta))
-    theta_net = math.atan2(v2 * math.sin(eta), v1 + v2 * math.cos(eta))
-    v0 = v_net * math.cos(theta_net + math.pi / 2.0 - 2.0 * eta)
-    if v0 <= 0.0:
-        return Impact(contact_force, rf, omega_f, v0, 0.0, 0.0, 0.0)
-    a = 10.0 * contact_force * math.cos(eta) / (7.0 * ball_mass)
-    b = 4.0 * edge_constant / (7.0 * ball_mass)
-
-    def g(x: float) -> float:
-        return v0 * v0 + a * x - b * x ** 2.5
-
-    hi = max((v0 * v0 / b) ** 0.4, (a / b) ** (1 / 1.5)) * 2.0 + 1e-12
-    while g(hi) > 0.0:
-        hi *= 2.0
-    x_max = optimize.brentq(g, 0.0, hi, xtol=1e-18, rtol=1e-14)
-    # t_c with x = x_max (1 - u^2): dx = 2 x_max u du, and g ~ u^2 near u = 0
     nodes, weights = _GAUSS
-    u = 0.5 * (nodes + 1.0)
-    x = x_max * (1.0 - u * u)
-    gv = np.maximum(v0 * v0 + a * x - b * x ** 2.5, 0.0)
-    integrand = np.where(u > 0, 2.0 * x_max * u / np.sqrt(np.where(gv > 0, gv, 1.0)), 0.0)
-    t_c = 0.5 * float(np.sum(weights * integrand))
-    force = edge_constant * x_max ** 1.5
-    return Impact(contact_force, rf, omega_f, v0, x_max, force, 2.0 * t_c)
+    rf, omega_f, v0, x_max, force, duration = _strike(
+        float(contact_force), float(ball_mass), float(ball_radius), float(pivot_radius),
+        float(v2), float(omega_b), geometry.eta, geometry.theta_d, float(edge_constant),
+        nodes, weights)
+    return Impact(contact_force, rf, omega_f, v0, x_max, force, duration)
 
 
-__all__ = ["Impact", "impact"]
+def warm() -> None:
+    """Load the compiled strike (numba reads it from its cache at its first call)."""
+    _strike(1.0, 1e-3, 1e-3, 1e-2, 1.0, 1.0, 0.1, 0.1, 1e10, *_GAUSS)
+
+
+__all__ = ["Impact", "impact", "warm"]

@@ -19,9 +19,12 @@ import math
 import threading
 
 import numpy as np
+from numba import njit
 
 from ..geometry import BALL_INNER, BALL_OUTER, defect_geometry, radii
+from ..kernels.linear_map import block_angles
 from ..kinematics import Kinematics
+from ..noise import NormalStream
 from ..parameters import ball_mass
 from .base import BallForce
 from .impact import Impact, impact
@@ -33,6 +36,20 @@ LOAD_GRID = 180
 NOISE_BLOCK = 1 << 16
 #: sweeps of a wandering spin axis per block (each block seeded by its index)
 SWEEP_BLOCK = 1024
+
+
+@njit(cache=True, nogil=True)
+def _rough(angles, offset, load, rms, out):
+    """out *= rms times the load factor (linear on the grid of LOAD_GRID intervals over
+    -pi .. pi) at each step's ball angle, cage angle + ``offset`` wrapped to -pi .. pi."""
+    g = load.shape[0] - 1
+    turn = 1.0 / (2.0 * math.pi)
+    for i in range(angles.shape[0]):
+        f = (angles[i] + offset + math.pi) * turn
+        u = (f - math.floor(f)) * g
+        j = min(int(u), g - 1)
+        w = u - j
+        out[i] *= rms * (load[j] + w * (load[j + 1] - load[j]))
 
 
 class SweepClock:
@@ -131,21 +148,28 @@ class BallDefect(MovingDefect):
     def housing_noise(self, schedule, n0: int, n: int) -> np.ndarray | None:
         if self.noise_rms <= 0.0 or n <= 0:
             return None
-        ang = np.remainder(schedule.angles(n0, n) + self.ball * self.spacing + math.pi,
-                           2.0 * math.pi) - math.pi
-        grid, load = self._load_grid
-        return self.noise_rms * np.interp(ang, grid, load) * self._normals(n0, n)
+        angles = np.empty(n)
+        block_angles(schedule.phase(n0, n0 + n), n0, n, angles,
+                     np.arange(n, dtype=np.float64))
+        out = self._normals(n0, n)
+        _rough(angles, self.ball * self.spacing, self._load_grid[1], self.noise_rms, out)
+        return out
+
+    def warm(self) -> None:
+        super().warm()
+        if self.noise_rms > 0.0:
+            _rough(np.zeros(0), 0.0, self._load_grid[1], 0.0, np.zeros(0))
+            NormalStream(0).normal(0)
 
     def _normals(self, n0: int, n: int) -> np.ndarray:
         """Standard normal values of steps n0 .. n0 + n - 1, drawn by blocks of absolute
-        steps (seeded by the block's index)."""
+        steps (each block its own stream, seeded by its index: physics/noise.py)."""
         out = np.empty(n)
         i = 0
         while i < n:
             b, r = divmod(n0 + i, NOISE_BLOCK)
             if self._noise_block is None or self._noise_block[0] != b:
-                rng = np.random.Generator(np.random.PCG64([self.seed, 19, b]))
-                self._noise_block = (b, rng.standard_normal(NOISE_BLOCK))
+                self._noise_block = (b, NormalStream(self.seed, 19, b).normal(NOISE_BLOCK))
             m = min(n - i, NOISE_BLOCK - r)
             out[i:i + m] = self._noise_block[1][r:r + m]
             i += m

@@ -16,14 +16,13 @@ from numba import njit
 
 from ..schedule import cage_angle, shaft_angle
 from . import equations
-from .quasi_static import force_at, interpolate, shaft_force, window_at, window_row
+from .quasi_static import interpolate, window_at, window_row
 from .rk4 import pulse_at, step_linear
-from .simd import advance_block, advance_block_forced
+from .simd import MAP_BLOCK, advance_block, advance_block_forced
 
 #: fast-math of the loops around the vector block (simd.py): no reassociation
 FLAGS = {"nnan", "ninf", "nsz", "arcp", "contract", "afn"}
-#: steps whose rows and weights are found together before the vector block applies them
-MAP_BLOCK = 256
+
 
 
 @njit(cache=True)
@@ -75,25 +74,40 @@ def build_map(dyn, tab, w_dt, dt, j0, j1):
 
 
 @njit(cache=True, nogil=True)
-def block_angles(ph, n_first, nb, angs):
-    """cage_angle(ph, n) for n = n_first .. n_first + nb - 1 into angs, the same operations,
-    with the slip clock's knot followed step by step instead of divided for; at steady
-    speed without slip the linear phase alone, without the branches. The phase's fields are
-    read once (a tuple's array field counts a reference at every read)."""
+def block_angles(ph, n_first, nb, angs, ramp):
+    """cage_angle(ph, n) for n = n_first .. n_first + nb - 1 into angs, the same values:
+    the step counts as floats, ``ramp`` = 0, 1, 2, ... (at least nb; a float of an integer
+    below 2^53 is exact, so (n_first - n_ref) + ramp[b] is the float of n - n_ref, and the
+    loops vectorise: an int64 to double conversion per step does not), and with slip the
+    steps of one knot in a loop of their own. The phase's fields are read once (a tuple's
+    array field counts a reference at every read)."""
     psi_ref, w_dt, n_ref, w_acc, slip = ph.psi_ref, ph.w_dt, ph.n_ref, ph.w_acc, ph.slip
+    m0 = float(n_first - n_ref)
     if w_acc == 0.0 and slip == 0.0:
         for b in range(nb):
-            angs[b] = psi_ref + w_dt * (n_first + b - n_ref)
+            angs[b] = psi_ref + w_dt * (m0 + ramp[b])
         return
     cum, xi, k_steps, knot0, u_ref = ph.cum, ph.xi, ph.knot_steps, ph.knot0, ph.u_ref
+    if w_acc == 0.0:  # slip alone
+        f0 = float(n_first)
+        b = 0
+        while b < nb:
+            k = (n_first + b) // k_steps
+            end = min(nb, (k + 1) * k_steps - n_first)
+            ii = k - knot0
+            c_k, x_k, base = cum[ii], xi[ii], float(k * k_steps)
+            for q in range(b, end):
+                u = c_k + x_k * ((f0 + ramp[q]) - base)
+                angs[q] = psi_ref + w_dt * (m0 + ramp[q]) + w_dt * slip * (u - u_ref)
+            b = end
+        return
     k = n_first // k_steps
     nxt = (k + 1) * k_steps
     for b in range(nb):
         n = n_first + b
         psi = psi_ref + w_dt * (n - n_ref)
-        if w_acc != 0.0:
-            m = n - n_ref
-            psi += 0.5 * w_acc * m * m
+        m = n - n_ref
+        psi += 0.5 * w_acc * m * m
         if slip != 0.0:
             while n >= nxt:
                 k += 1
@@ -104,56 +118,94 @@ def block_angles(ph, n_first, nb, angs):
         angs[b] = psi
 
 
+@njit(cache=True, nogil=True)
+def shaft_angles(ph, first, stride, out):
+    """The shaft angle (rad) at absolute steps first, first + stride, ... into out."""
+    th_ref, ws_dt, ws_acc, n_ref = ph.th_ref, ph.ws_dt, ph.ws_acc, ph.n_ref
+    for b in range(out.shape[0]):
+        m = float(first + b * stride - n_ref)
+        out[b] = th_ref + ws_dt * m + 0.5 * ws_acc * m * m
+
+
 #: steps between exact evaluations of the shaft angle in :func:`block_forces`
-ANCHOR = 64
+ANCHOR = 256
 
 
 @njit(cache=True)
 def _rotations(ws_dt):
-    """cos, sin of k omega_s dt for k = 0 .. ANCHOR, and of half a step (last row)."""
-    r = np.empty((ANCHOR + 2, 2))
-    for k in range(ANCHOR + 1):
-        r[k, 0] = math.cos(k * ws_dt)
-        r[k, 1] = math.sin(k * ws_dt)
-    r[ANCHOR + 1, 0] = math.cos(0.5 * ws_dt)
-    r[ANCHOR + 1, 1] = math.sin(0.5 * ws_dt)
+    """Column k: cos, sin of k omega_s dt and of 2 k omega_s dt (rows 0-3), and of the same
+    at k + 1/2 (rows 4-7), k = 0 .. ANCHOR - 1: the shaft force's 1X and 2X phasors turned
+    from an anchor to a step's start and middle (a row per value: contiguous for the loop
+    of block_forces)."""
+    r = np.empty((8, ANCHOR))
+    for k in range(ANCHOR):
+        for c, a in ((0, k * ws_dt), (4, (k + 0.5) * ws_dt)):
+            r[c, k] = math.cos(a)
+            r[c + 1, k] = math.sin(a)
+            r[c + 2, k] = math.cos(2.0 * a)
+            r[c + 3, k] = math.sin(2.0 * a)
     return r
+
+
+@njit(cache=True, inline="always")
+def _phasors(ph, dyn, a):
+    """f1 e^(i theta_a) and f2 e^(2 i theta_a) (re, im each) at the anchor step a."""
+    th = shaft_angle(ph, float(a))
+    c, s = math.cos(th), math.sin(th)
+    c2, s2 = c * c - s * s, 2.0 * c * s
+    return (dyn.f1_re * c - dyn.f1_im * s, dyn.f1_re * s + dyn.f1_im * c,
+            dyn.f2_re * c2 - dyn.f2_im * s2, dyn.f2_re * s2 + dyn.f2_im * c2)
 
 
 @njit(cache=True, nogil=True)
 def block_forces(ph, dyn, n_first, nb, rot, fb):
-    """The shaft force at the start and the middle of steps n_first .. into fb[:, 0:2]: the
-    shaft angle exact at every absolute multiple of ANCHOR steps, rotated by k omega_s dt in
-    between (a ramp's acceleration is neglected over 64 steps: 3e-8 rad at 1000 rpm/s), so the
-    values depend on the absolute step only."""
-    anchor = -1
-    ca = 0.0
-    sa = 0.0
-    hc, hs = rot[ANCHOR + 1, 0], rot[ANCHOR + 1, 1]
-    for b in range(nb):
+    """The shaft force at the start and the middle of steps n_first .. into fb[0], fb[1]:
+    Re(f1 e^(i theta)) + Re(f2 e^(2 i theta)) with the phasors f1 e^(i theta_a),
+    f2 e^(2 i theta_a) exact at every absolute multiple a of ANCHOR steps, turned by
+    k omega_s dt (and its double) in between (a ramp's acceleration is neglected over 256
+    steps: 9e-7 rad at 1000 rpm/s), so the values depend on the absolute step only; the
+    loop over a run of steps of one anchor has no dependency between its steps."""
+    b = 0
+    while b < nb:
         n = n_first + b
         a = n - n % ANCHOR
-        if a != anchor:
-            anchor = a
-            th = shaft_angle(ph, float(a))
-            ca = math.cos(th)
-            sa = math.sin(th)
-        k = n - a
-        c = ca * rot[k, 0] - sa * rot[k, 1]
-        s = sa * rot[k, 0] + ca * rot[k, 1]
-        fb[b, 0] = force_at(dyn, c, s)
-        fb[b, 1] = force_at(dyn, c * hc - s * hs, s * hc + c * hs)
+        p1r, p1i, p2r, p2i = _phasors(ph, dyn, a)
+        k0 = n - a
+        run = min(ANCHOR - k0, nb - b)
+        r0, r1, r2, r3 = rot[0], rot[1], rot[2], rot[3]
+        r4, r5, r6, r7 = rot[4], rot[5], rot[6], rot[7]
+        start, middle = fb[0], fb[1]
+        for q in range(run):
+            k = k0 + q
+            start[b + q] = (p1r * r0[k] - p1i * r1[k]) + (p2r * r2[k] - p2i * r3[k])
+            middle[b + q] = (p1r * r4[k] - p1i * r5[k]) + (p2r * r6[k] - p2i * r7[k])
+        b += run
+
+
+@njit(cache=True, inline="always")
+def anchored_force(ph, dyn, rot, n, half, anchor):
+    """The shaft force at step n (half = 0) or n + 1/2 (half = 1), the value block_forces
+    gives the map steps, for the explicit steps between them; ``anchor`` holds the last
+    anchor step used and its phasors (anchor[0] = -1: none yet)."""
+    a = n - n % ANCHOR
+    if anchor[0] != a:
+        anchor[1], anchor[2], anchor[3], anchor[4] = _phasors(ph, dyn, a)
+        anchor[0] = a
+    k, c = n - a, 4 * half
+    return ((anchor[1] * rot[c, k] - anchor[2] * rot[c + 1, k])
+            + (anchor[3] * rot[c + 2, k] - anchor[4] * rot[c + 3, k]))
 
 
 @njit(cache=True, fastmath=FLAGS)
-def map_run(y, i0, i1, n0, ph, dyn, tab, out):
+def map_run(y, i0, i1, n0, ph, dyn, tab, out, rot):
     """Steps n0 + i0 .. n0 + i1 - 1 (absolute) without impact force, each as its
     interpolated linear map: the hot loop of the fast path. Per block, a first pass finds
     every step's row j and weight w (independent, vectorizable); the vector block
     (simd.advance_block) then moves the state to M y + g, M and g interpolated between rows
     j and j + 1, and writes the outputs. A shaft force (forcing.*) enters as its value at the
     step's middle times the tabulated unit response (the RK4 stages would differ by
-    O((omega_s dt)^2), 1e-9 of it at 2 MHz)."""
+    O((omega_s dt)^2), 1e-9 of it at 2 MHz); ``rot`` the turns of its phasors
+    (:func:`_rotations`, once per chunk)."""
     mp, n_map = tab.maps, tab.n_map
     scale = n_map / tab.spacing
     inv = 1.0 / n_map
@@ -161,14 +213,14 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out):
     rows = np.empty(MAP_BLOCK, dtype=np.int64)
     weights = np.empty(MAP_BLOCK)
     angs = np.empty(MAP_BLOCK)
-    fb = np.zeros((MAP_BLOCK, 2))  # the shaft force at the step start and at its middle
+    ramp = np.arange(MAP_BLOCK).astype(np.float64)
+    fb = np.zeros((2, MAP_BLOCK))  # the shaft force at the steps' start and at their middle
     kc = np.array((dyn.static_s, dyn.static_h, dyn.ks, dyn.cs, dyn.kh, dyn.ch, dyn.inv_ms,
                    dyn.inv_mh))
-    rot = _rotations(ph.ws_dt) if forced else np.zeros((1, 2))
     i = i0
     while i < i1:
         nb = min(MAP_BLOCK, i1 - i)
-        block_angles(ph, n0 + i, nb, angs)
+        block_angles(ph, n0 + i, nb, angs, ramp)
         for b in range(nb):
             u = angs[b] * scale
             u -= n_map * math.floor(u * inv)
@@ -216,6 +268,9 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
     w_dt = ph.w_dt
     p_t0, p_dur = ev.busy.t0, ev.busy.duration
     n_p = p_t0.shape[0]
+    forced = dyn.forced != 0
+    rot = _rotations(ph.ws_dt) if forced else np.zeros((8, 1))
+    anchor = np.full(5, -1.0)  # the explicit steps' shaft force (anchored_force)
     w0 = 0
     p = 0
     pf = 0  # first impact pulse not yet over
@@ -233,7 +288,7 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
                 first -= 1
             stop = min(n_steps, max(i, first + 1))
         if stop > i:
-            map_run(state, i, stop, n0, ph, dyn, tab, out)
+            map_run(state, i, stop, n0, ph, dyn, tab, out, rot)
             i = stop
             continue
         # step i overlaps an event: explicit RK4
@@ -247,7 +302,12 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
             a0, a1, a2, nlz1 = window_row(t, w_t0, w_t1, w_tab, w)
         else:  # the step start's coefficients are columns 20-23 of the map table
             a0, a1, a2, nlz1 = interpolate(maps, n_map, spacing, psi, 20)
-        r1 = equations.rows(dyn, a0, a1, a2, f1, shaft_force(ph, dyn, float(n0 + i)))
+        fs1, fsm, fse = 0.0, 0.0, 0.0
+        if forced:
+            fs1 = anchored_force(ph, dyn, rot, n0 + i, 0, anchor)
+            fsm = anchored_force(ph, dyn, rot, n0 + i, 1, anchor)
+            fse = anchored_force(ph, dyn, rot, n0 + i + 1, 0, anchor)
+        r1 = equations.rows(dyn, a0, a1, a2, f1, fs1)
         a1s, a1h = equations.accel(r1, xs, vs, xh, vh)
         o_as[i] = a1s
         o_ah[i] = a1h
@@ -266,8 +326,8 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
         fe, pf = pulse_at(t_next, pf, i_t0, i_dur, i_peak)
         xs, vs, xh, vh = step_linear(
             xs, vs, xh, vh, r1,
-            equations.rows(dyn, cm0, cm1, cm2, fm, shaft_force(ph, dyn, n0 + i + 0.5)),
-            equations.rows(dyn, ce0, ce1, ce2, fe, shaft_force(ph, dyn, float(n0 + i + 1))),
+            equations.rows(dyn, cm0, cm1, cm2, fm, fsm),
+            equations.rows(dyn, ce0, ce1, ce2, fe, fse),
             dt)
         state[0], state[1], state[2], state[3] = xs, vs, xh, vh
         i += 1

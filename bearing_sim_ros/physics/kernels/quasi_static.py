@@ -44,7 +44,9 @@ def solve_approach(cosv, offv, knv, n, fr, x_guess):
     upper bound from the most favourably placed ball carrying the whole load (and, with a
     negative clearance, the approach at which the balls across the load line unload). A
     preload (o_i < 0) loads balls with cos psi_i <= 0 too and the balance is no longer
-    convex: the iterates then stay in a bracket, halving it when a Newton step leaves it.
+    convex: the iterates then stay in a bracket, halving it when a Newton step leaves it,
+    and start from the warm guess wherever it lies in the bracket (a guess near the root
+    takes 2-3 steps; from the upper bound it took 10-15).
     """
     best = -1
     for i in range(n):
@@ -78,6 +80,8 @@ def solve_approach(cosv, offv, knv, n, fr, x_guess):
     lo = 0.0
     if _balance(lo, cosv, offv, knv, n, fr)[0] > 0.0:
         lo = -x_hi
+    if lo < x_guess < hi:  # a warm start on either side: the bracket keeps it safe
+        x = x_guess
     for _ in range(200):
         g, dg = _balance(x, cosv, offv, knv, n, fr)
         if g > 0.0:
@@ -206,11 +210,24 @@ def window_row(t, t0s, t1s, tables, w):
     return xq, kb, ce, np.int64(nlz)
 
 
+#: the solved points of a window's table lie at most this many steps apart (a 1 mm defect's
+#: windows of 1,700 steps have 3.3 between their 513 points: 2.3e-4 relative RMS against Eq.
+#: 22 at every stage, docs/validation.md)
+WINDOW_STEPS_PER_POINT = 2.0
+
+
 @njit(cache=True, nogil=True)
 def fill_window_tables(win, first, ph, k, dyn):
     """Fill the tables of windows first.. (kernels/types.Windows.table): Eq. 22 solved
     with the sinks of every window active at each grid time, at the cage angle of that time
-    (``ph`` must cover the windows' steps)."""
+    (``ph`` must cover the windows' steps). A short window is solved at every ``stride``-th
+    point of its grid (WINDOW_GRID intervals), the largest power of 2 that leaves its solved
+    points at most WINDOW_STEPS_PER_POINT steps apart (a CWRU window of 225 steps: every
+    4th), and the rows
+    in between are the straight line between the solved ones (the values the linear
+    interpolation of window_row reads there anyway; N_LZ the nearer solved row's): what
+    the steps read changes by the curvature of the coefficients over a step, and windows of
+    WINDOW_GRID steps or more are solved at every point as before."""
     n = k.n_balls
     cosv = np.empty(n)
     offv = np.empty(n)
@@ -219,8 +236,12 @@ def fill_window_tables(win, first, ph, k, dyn):
     for w in range(first, win.t0.shape[0]):
         tab = win.table[w]
         g = tab.shape[0] - 1
+        steps = (win.t1[w] - win.t0[w]) / dt
+        stride = 1
+        while g % (2 * stride) == 0 and 2 * stride * steps <= WINDOW_STEPS_PER_POINT * g:
+            stride *= 2
         xg = -1.0
-        for j in range(g + 1):
+        for j in range(0, g + 1, stride):
             t = win.t0[w] + (win.t1[w] - win.t0[w]) * j / g
             if j == g:
                 t = win.t1[w] - 1e-3 * (win.t1[w] - win.t0[w]) / g  # inside, not at the exit
@@ -231,6 +252,13 @@ def fill_window_tables(win, first, ph, k, dyn):
             tab[j, 1] = c1
             tab[j, 2] = c2
             tab[j, 3] = nlz
+            if j > 0 and stride > 1:  # the rows since the last solved one
+                j0 = j - stride
+                for q in range(1, stride):
+                    x = q / stride
+                    for c in range(3):
+                        tab[j0 + q, c] = tab[j0, c] + x * (tab[j, c] - tab[j0, c])
+                    tab[j0 + q, 3] = tab[j0, 3] if 2 * q < stride else tab[j, 3]
 
 
 @njit(cache=True)
@@ -268,6 +296,36 @@ def force_at(dyn, c, s):
     """Re(f1 e^(i theta)) + Re(f2 e^(2 i theta)) for cos theta = c, sin theta = s."""
     return (dyn.f1_re * c - dyn.f1_im * s) + (dyn.f2_re * (c * c - s * s)
                                               - dyn.f2_im * (2.0 * c * s))
+
+
+@njit(cache=True)
+def ball_force(psi, k, deltas, ball, load):
+    """Quasi-static load (N) of ball ``ball`` (0-based) standing at angle psi, the bearing's
+    balls at psi + (j - ball) phi_s, under the radial load ``load`` (Eq. 22). With the balls'
+    diameter deviations ``deltas`` (any non-zero: bearing.ball_size_spread) ball j's offset
+    is smaller by deltas[j] / 2 (a larger ball closes the clearance) and a stationary
+    defect's sink is left out (the ball is at a defect's entry); without, the balls are
+    placed as the phase table places them (:func:`place_balls`)."""
+    if load <= 0.0:
+        return 0.0
+    n = k.n_balls
+    cosv, offv, knv = np.empty(n), np.empty(n), np.empty(n)
+    sized = False
+    for j in range(n):
+        if deltas[j] != 0.0:
+            sized = True
+    if sized:
+        for j in range(n):
+            cosv[j] = math.cos(psi + (j - ball) * k.spacing)
+            offv[j] = k.offset - 0.5 * deltas[j]
+            knv[j] = k.kn
+        i = ball
+    else:
+        place_balls(psi, k, cosv, offv, knv)
+        i = 0
+    x = solve_approach(cosv, offv, knv, n, load, -1.0)
+    d = x * cosv[i] - offv[i]
+    return knv[i] * d * math.sqrt(d) if d > 0.0 else 0.0
 
 
 @njit(cache=True)

@@ -33,6 +33,9 @@ from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
+#: steps whose rows and weights are found together before the vector block applies them
+#: (linear_map.map_run); the forces of a block are fb[0, b] (step start), fb[1, b] (middle)
+MAP_BLOCK = 256
 #: the map-table row: columns 4 k + r hold d_k[r] = M[r, (r + k) % 4] (k, r = 0..3), 16-19
 #: g, 20-23 c0, c1, c2, N_LZ at the step start
 MAP_COLUMNS = 24
@@ -122,9 +125,9 @@ def _codegen(forced: bool):
             m = [e.lerp(row, _i64(4 * q), _i64(MAP_COLUMNS + 4 * q), w) for q in range(6)]
             fsh = ir.Constant(_F64, 0.0)
             if forced:
-                fsh = e.load(fb, b.mul(k, _i64(2)))
+                fsh = e.load(fb, k)
                 unit = e.lerp(fm, b.mul(j, _i64(4)), b.mul(b.add(j, _i64(1)), _i64(4)), w)
-                m[4] = e.fma(e.splat(e.load(fb, b.add(b.mul(k, _i64(2)), _i64(1)))), unit, m[4])
+                m[4] = e.fma(e.splat(e.load(fb, b.add(k, _i64(MAP_BLOCK)))), unit, m[4])
             rot = [yv] + [b.shuffle_vector(yv, _UNDEF, _mask((r + q) % 4 for r in range(4)))
                           for q in (1, 2, 3)]
             lead = e.fma(m[1], rot[1], e.fma(m[0], rot[0], m[4]))
@@ -170,6 +173,7 @@ def _block(forced: bool):
 #: state at the step start and C_e too when out.full) at off + b; kc the constants
 #: (static_s, static_h, k_s, c_s, k_h, c_h, 1/m_s, 1/m_h). All arrays C-contiguous float64
 #: (rows int64, n_lz int8). The forced variant also reads the unit responses fm
-#: (n_map + 1, 4) and the forces fb[b] = (step start, step middle).
+#: (n_map + 1, 4) and the forces fb (2, MAP_BLOCK): fb[0, b] at the step start, fb[1, b]
+#: at its middle.
 advance_block = _block(False)
 advance_block_forced = _block(True)
