@@ -346,15 +346,37 @@ class Resampler:
             return 0
         return ((last + 1) * self.up - 1) // self.down + 1
 
-    def process(self, x: np.ndarray) -> np.ndarray:
-        """Feed the next input samples; return every output that became complete."""
+    def tap_stages(self, min_rate: float) -> int:
+        """How many integer stages run before a tap whose rate is at least ``min_rate``:
+        the most that keep it (0: the input)."""
+        k, rate = 0, float(self.input_rate)
+        for i, stage in enumerate(self._stages):
+            rate /= stage.factor
+            if rate < min_rate:
+                break
+            k = i + 1
+        return k
+
+    def tap_decimation(self, stages: int) -> int:
+        """Input samples per sample at the tap after ``stages`` integer stages: sample j
+        there is the filtered input at index j times it (the stages are centred)."""
+        return math.prod(st.factor for st in self._stages[:stages])
+
+    def process(self, x: np.ndarray, tap=None, stages: int = 0) -> np.ndarray:
+        """Feed the next input samples; return every output that became complete. With
+        ``tap`` (a function of an array of samples to as many), it transforms the samples
+        between the first ``stages`` integer stages and the rest, in order."""
         x = np.asarray(x, dtype=np.float64)
         self._n_in += x.size
         if self.identity:
             self.n_out += x.size
-            return x.copy()
-        for stage in self._stages:
+            return x.copy() if tap is None else tap(x)
+        for i, stage in enumerate(self._stages):
+            if tap is not None and i == stages:
+                x = tap(x)
             x = stage.process(x)
+        if tap is not None and stages == len(self._stages):
+            x = tap(x)
         out = self._final.process(x, self.outputs_available(self._n_in) - self.n_out)
         self.n_out += out.size
         return out

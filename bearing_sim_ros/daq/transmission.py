@@ -18,17 +18,28 @@ default with every p_k = 0). A running machine adds broadband vibration at the h
 (motor, fan, coupling, other bearings): white Gaussian noise of ``machine_noise``
 ((m/s^2)/sqrt(Hz), seeded; optionally modulated once per revolution by
 ``noise_modulation``, rotor-borne sources), which goes through the same path, so it shows
-the structure's
-resonances as a real record's floor does (McFadden & Smith 1984; Randall & Antoni 2011,
-Sec. 1: the signal "is modified by the transmission path"). Applied at the simulation's
-rate (1/dt, 2 MHz by default) before the
-anti-aliasing filter, where the bilinear transform (prewarped at f_k) is exact to 1e-5 at
-every frequency the DAQ keeps; the noise is white over that rate's band (the filter keeps
-its density below 0.45 fs). Vibration that reaches the sensor through its own path
-(``band_noise``: another component ringing in a band) is white noise through the band-pass
-2 zeta_n w_n s / (s^2 + 2 zeta_n w_n s + w_n^2), added after the modes from its own
-stream. Each mode is a compiled biquad whose state carries across chunks,
-and the noise is drawn sample by sample in order: any chunking gives the same samples.
+the structure's resonances as a real record's floor does (McFadden & Smith 1984; Randall &
+Antoni 2011, Sec. 1: the signal "is modified by the transmission path"). Vibration that
+reaches the sensor through its own path (``band_noise``: another component ringing in a
+band) is white noise through the band-pass 2 zeta_n w_n s / (s^2 + 2 zeta_n w_n s + w_n^2),
+added after the modes from its own stream.
+
+**Where it runs** (issue 27). The path is linear and time-invariant, so it commutes with the
+DAQ's anti-aliasing decimators: the virtual DAQ applies it after the integer stages of its
+cascade whose output rate stays above TAP_MARGIN times the band it must be exact in
+(:func:`exact_band`: what the DAQ keeps, 0.55 fs, and every mode and the noise band), e.g.
+at 125 kHz for a 12 kHz DAQ instead of the simulation's 2 MHz. There each section is the
+mode's exact poles (z = e^(s_k T)) over a numerator of FIT_TAPS taps fitted by least squares
+to the continuous R_k (or band-pass) over 0 .. the DAQ's band: within FIT_TOLERANCE of the
+response's peak there (measured and checked at construction; a mode that cannot be fitted
+keeps the simulation's rate). Where no stage qualifies (a 2 MHz DAQ) it runs at the
+simulation's rate with the bilinear transform prewarped at f_k, as before (exact to 1e-5 at
+every frequency a DAQ below 1 MHz keeps). The noises are white over the rate they are drawn
+at (its band reaches the DAQ's, whose filter keeps the density below 0.45 fs): drawn at the
+path's rate they have the same density, spectrum and statistics as drawn at 2 MHz, in
+another realisation (docs/daq.md). Compiled, states carried across chunks, the noise drawn
+sample by sample in order (physics/noise.py) and the modulation's phase from the shaft angle
+of each sample (absolute anchors): any chunking gives the same samples.
 """
 
 from __future__ import annotations
@@ -38,14 +49,28 @@ import math
 import numpy as np
 from numba import njit
 
+from ..physics.noise import NormalStream
 from .parameters import Transmission
 
 #: modes of transmission.* (mode1..mode3)
 N_MODES = 3
+#: the path runs at a rate of the DAQ's cascade at least this many times its exact band
+TAP_MARGIN = 11.0
+#: numerator taps of a section fitted at such a rate
+FIT_TAPS = 10
+#: the largest deviation of a fitted section from the continuous response over the band it
+#: is fitted in, relative to the response's peak there (the DAQ filter's own pass-band
+#: ripple is 1e-4 dB, 1.2e-5)
+FIT_TOLERANCE = 1e-5
+#: the shaft's largest angle step between exact evaluations of the modulation's phase
+#: (rad; between them the phase is turned by a Taylor series exact to 1e-16 there), at the
+#: fastest shaft the parameters allow
+ANCHOR_ANGLE = 0.3
+_MAX_SHAFT = 2.0 * math.pi * 20000.0 / 60.0  # speed_rpm's upper bound (rad/s)
 
 
-def _biquad(f0: float, zeta: float, rate: float, band: bool = False
-            ) -> tuple[np.ndarray, np.ndarray]:
+def _bilinear(f0: float, zeta: float, rate: float, band: bool = False
+              ) -> tuple[np.ndarray, np.ndarray]:
     """(b, a) of R(s) = s^2 / (s^2 + 2 zeta w0 s + w0^2), or with ``band`` of the band-pass
     2 zeta w0 s / (s^2 + 2 zeta w0 s + w0^2) (1 at f0), by the bilinear transform prewarped
     at f0."""
@@ -58,46 +83,151 @@ def _biquad(f0: float, zeta: float, rate: float, band: bool = False
     return b / a[0], a / a[0]
 
 
+def continuous(f0: float, zeta: float, f_hz: np.ndarray, band: bool = False) -> np.ndarray:
+    """R(2 pi i f) of a mode (or the band-pass with ``band``), complex."""
+    w0 = 2.0 * math.pi * f0
+    s = 2j * math.pi * np.asarray(f_hz, dtype=np.float64)
+    return (2.0 * zeta * w0 * s if band else s * s) / (s * s + 2.0 * zeta * w0 * s + w0 * w0)
+
+
+def digital(b: np.ndarray, a: np.ndarray, rate: float, f_hz: np.ndarray) -> np.ndarray:
+    """The response of sum b_j z^-j / sum a_j z^-j at f_hz, complex."""
+    z = np.exp(-2j * math.pi * np.asarray(f_hz, dtype=np.float64) / rate)
+    return np.polyval(b[::-1], z) / np.polyval(a[::-1], z)
+
+
+def fitted(f0: float, zeta: float, rate: float, band_hz: float, band: bool = False
+           ) -> tuple[np.ndarray, np.ndarray, float]:
+    """(b, a, deviation): the section at ``rate`` with the mode's exact poles and FIT_TAPS
+    numerator taps, least squares on 0 .. band_hz, and its largest deviation there from the
+    continuous response relative to that response's peak."""
+    w0 = 2.0 * math.pi * f0
+    pole = np.exp((-zeta * w0 + 1j * w0 * math.sqrt(max(1.0 - zeta * zeta, 0.0))) / rate)
+    a = np.array([1.0, -2.0 * pole.real, abs(pole) ** 2])
+    f = np.linspace(0.0, band_hz, 4000)
+    target = continuous(f0, zeta, f, band)
+    z = np.exp(-2j * math.pi * f / rate)
+    rhs = target * (a[0] + a[1] * z + a[2] * z * z)
+    basis = np.column_stack([z ** k for k in range(FIT_TAPS)])
+    b, *_ = np.linalg.lstsq(np.vstack([basis.real, basis.imag]),
+                            np.concatenate([rhs.real, rhs.imag]), rcond=None)
+    dev = float(np.max(np.abs(digital(b, a, rate, f) - target)) / np.max(np.abs(target)))
+    return b, a, dev
+
+
+def exact_band(config: Transmission, daq_rate: float) -> float:
+    """The band (Hz) a path running at a DAQ's tap must be exact in: what the DAQ keeps
+    (its filter passes 0.45 fs and folds nothing onto 0 .. 0.55 fs), every active mode and
+    the noise band."""
+    f = [0.55 * daq_rate] + [getattr(config, f"mode{k}_hz") for k in range(1, N_MODES + 1)
+                             if getattr(config, f"mode{k}_participation") != 0.0]
+    if config.band_noise > 0.0:
+        f.append(config.band_noise_hz)
+    return max(f)
+
+
 @njit(cache=True, nogil=True)
-def _cascade(x, direct, gains, b, a, state, out):
-    """out = direct x + sum_k gains[k] biquad_k(x), each biquad in transposed direct form II
-    with its state (2 values) carried in ``state[k]``."""
-    n_modes = gains.shape[0]
+def _sections(x, direct, gains, b, a, state, out):
+    """out = direct x + sum_k gains[k] H_k(x), each H_k = sum_j b[k, j] z^-j over
+    sum_j a[k, j] z^-j (a[k, 0] = 1; a padded with zeros to b's length) in transposed
+    direct form II with its state (len - 1 values) carried in ``state[k]``. With three taps
+    these are the operations of the biquads before issue 27, one for one."""
+    n_modes, taps = b.shape
+    last = taps - 1
     for i in range(x.shape[0]):
         xi = x[i]
         acc = direct * xi
         for k in range(n_modes):
             y = b[k, 0] * xi + state[k, 0]
-            state[k, 0] = b[k, 1] * xi - a[k, 1] * y + state[k, 1]
-            state[k, 1] = b[k, 2] * xi - a[k, 2] * y
+            for j in range(last - 1):
+                state[k, j] = b[k, j + 1] * xi - a[k, j + 1] * y + state[k, j + 1]
+            state[k, last - 1] = b[k, last] * xi - a[k, last] * y
             acc += gains[k] * y
         out[i] = acc
 
 
-class TransmissionPath:
-    """Stateful: the housing acceleration at the simulation's rate, chunk by chunk."""
+@njit(cache=True, nogil=True)
+def _phase_factors(angles, j0, spacing, depth, phase, anchor, out):
+    """out[i] = 1 + depth cos(angles[i] - phase) for the path's samples j0 + i: exact at
+    every absolute multiple of ``spacing`` (kept in ``anchor``: its angle, cos and sin), in
+    between turned from there by the angle's step d (|d| <= ANCHOR_ANGLE) with cos d, sin d
+    to the 14th and 13th power (their next terms are below 1e-16), so the values depend on
+    the sample's index only, not on the chunk it comes in."""
+    for i in range(angles.shape[0]):
+        th = angles[i]
+        if (j0 + i) % spacing == 0:
+            anchor[0] = th
+            anchor[1] = math.cos(th - phase)
+            anchor[2] = math.sin(th - phase)
+        d = th - anchor[0]
+        d2 = d * d
+        cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (
+            1.0 - d2 / 90.0 * (1.0 - d2 / 132.0 * (1.0 - d2 / 182.0))))))
+        sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0 * (
+            1.0 - d2 / 110.0 * (1.0 - d2 / 156.0))))))
+        out[i] = 1.0 + depth * (anchor[1] * cd - anchor[2] * sd)
 
-    def __init__(self, config: Transmission, rate: float) -> None:
-        self.config, self.rate = config, float(rate)
+
+@njit(cache=True, nogil=True)
+def _add_noise(x, noise, scale, factors, out):
+    """out = x + scale * factors * noise (factors empty: 1)."""
+    if factors.shape[0]:
+        for i in range(x.shape[0]):
+            out[i] = x[i] + scale * factors[i] * noise[i]
+    else:
+        for i in range(x.shape[0]):
+            out[i] = x[i] + scale * noise[i]
+
+
+class TransmissionPath:
+    """Stateful: the housing acceleration at ``rate`` (the simulation's, or a tap of the
+    DAQ's cascade), chunk by chunk. ``fit_hz``: None, the bilinear sections of the
+    simulation's rate; else the band (Hz) the DAQ keeps from here, in which the fitted
+    sections are exact (:func:`fitted`; ValueError if one is not within FIT_TOLERANCE)."""
+
+    def __init__(self, config: Transmission, rate: float, fit_hz: float | None = None) -> None:
+        self.config, self.rate, self.fit_hz = config, float(rate), fit_hz
         modes = [(getattr(config, f"mode{k}_hz"), getattr(config, f"mode{k}_damping"),
                   getattr(config, f"mode{k}_participation")) for k in range(1, N_MODES + 1)]
         self.modes = [(f, z, p) for f, z, p in modes if p != 0.0 and f < 0.45 * self.rate]
         self.direct = config.direct
-        coef = [_biquad(f, z, self.rate) for f, z, _ in self.modes]
         self._gains = np.array([p for _, _, p in self.modes], dtype=np.float64)
-        self._b = np.array([c[0] for c in coef]).reshape(-1, 3)
-        self._a = np.array([c[1] for c in coef]).reshape(-1, 3)
-        self._state = np.zeros((len(self.modes), 2))
+        self._b, self._a, self.deviation = self._design([(f, z) for f, z, _ in self.modes])
+        self._state = np.zeros((len(self.modes), self._b.shape[1] - 1))
         self.noise_rms = config.machine_noise * math.sqrt(self.rate / 2.0)
-        self._rng = np.random.Generator(np.random.PCG64([config.seed, 7]))
+        self._noise = NormalStream(config.seed, 7)
         # the band's own source and path (an independent stream: machine_noise unchanged)
         self.band_rms = (config.band_noise * math.sqrt(self.rate / 2.0)
                          if config.band_noise_hz < 0.45 * self.rate else 0.0)
         if self.band_rms > 0.0:
-            bb, ba = _biquad(config.band_noise_hz, config.band_noise_damping, self.rate, True)
-            self._band_b, self._band_a = bb.reshape(1, 3), ba.reshape(1, 3)
-            self._band_state = np.zeros((1, 2))
-            self._band_rng = np.random.Generator(np.random.PCG64([config.seed, 8]))
+            bb, ba, dev = self._design([(config.band_noise_hz, config.band_noise_damping)],
+                                       band=True)
+            self.deviation = max(self.deviation, dev)
+            self._band_b, self._band_a = bb, ba
+            self._band_state = np.zeros((1, bb.shape[1] - 1))
+            self._band_noise = NormalStream(config.seed, 8)
+        if self.deviation > FIT_TOLERANCE:
+            raise ValueError(f"the path's sections deviate by {self.deviation:.2g} at "
+                             f"{self.rate:g} Hz (more than {FIT_TOLERANCE:g})")
+        spacing = int(ANCHOR_ANGLE * self.rate / _MAX_SHAFT)
+        self._spacing = min(max(spacing, 1), 4096)
+        self._anchor = np.zeros(3)
+        self.n_in = 0
+
+    def _design(self, modes: list[tuple[float, float]], band: bool = False
+                ) -> tuple[np.ndarray, np.ndarray, float]:
+        """(b, a) of each mode's section, stacked (a padded to b's taps), and the fitted
+        ones' largest deviation (0 for the bilinear ones)."""
+        taps = 3 if self.fit_hz is None else FIT_TAPS
+        b, a, dev = np.zeros((len(modes), taps)), np.zeros((len(modes), taps)), 0.0
+        for k, (f, z) in enumerate(modes):
+            if self.fit_hz is None:
+                bk, ak = _bilinear(f, z, self.rate, band)
+            else:
+                bk, ak, d = fitted(f, z, self.rate, self.fit_hz, band)
+                dev = max(dev, d)
+            b[k, :bk.size], a[k, :ak.size] = bk, ak
+        return b, a, dev
 
     @property
     def enabled(self) -> bool:
@@ -109,40 +239,50 @@ class TransmissionPath:
         return (self.noise_rms > 0.0 or self.band_rms > 0.0) and (
             self.config.noise_modulation > 0.0)
 
-    def _modulation(self, shaft_angle: np.ndarray | None) -> np.ndarray | float:
+    def _factors(self, shaft_angle: np.ndarray | None, n: int) -> np.ndarray:
+        """1 + m cos(theta_s - phase) per sample, or empty (unmodulated)."""
         if not self.needs_shaft_angle:
-            return 1.0
-        if shaft_angle is None:
-            raise ValueError("transmission.noise_modulation needs the shaft angle")
-        phase = math.radians(self.config.noise_modulation_phase_deg)
-        return 1.0 + self.config.noise_modulation * np.cos(shaft_angle - phase)
+            return np.zeros(0)
+        if shaft_angle is None or np.asarray(shaft_angle).shape[0] != n:
+            raise ValueError("transmission.noise_modulation needs the shaft angle of every "
+                             "sample")
+        out = np.empty(n)
+        _phase_factors(np.asarray(shaft_angle, dtype=np.float64), self.n_in, self._spacing,
+                       self.config.noise_modulation,
+                       math.radians(self.config.noise_modulation_phase_deg), self._anchor, out)
+        return out
 
     def apply(self, x: np.ndarray, shaft_angle: np.ndarray | None = None) -> np.ndarray:
-        """The sensor's reading of the housing acceleration ``x`` (one chunk, in order);
-        ``shaft_angle`` (rad per sample) when the machine's vibration is modulated."""
+        """The sensor's reading of the housing acceleration ``x`` (one chunk at the path's
+        rate, in order); ``shaft_angle`` (rad, per sample) when the machine's vibration is
+        modulated."""
         if not self.enabled:
             return x
         a_in = np.asarray(x, dtype=np.float64)
-        mod = self._modulation(shaft_angle)
+        n = a_in.shape[0]
+        factors = self._factors(shaft_angle, n)
         if self.noise_rms > 0.0:
-            a_in = a_in + self._rng.standard_normal(a_in.shape[0]) * self.noise_rms * mod
-        out = np.empty(a_in.shape[0])
-        _cascade(a_in, self.direct, self._gains, self._b, self._a, self._state, out)
+            noisy = np.empty(n)
+            _add_noise(a_in, self._noise.normal(n), self.noise_rms, factors, noisy)
+            a_in = noisy
+        out = np.empty(n)
+        _sections(a_in, self.direct, self._gains, self._b, self._a, self._state, out)
         if self.band_rms > 0.0:
-            n = self._band_rng.standard_normal(a_in.shape[0]) * self.band_rms * mod
-            band = np.empty(a_in.shape[0])
-            _cascade(n, 0.0, np.ones(1), self._band_b, self._band_a, self._band_state, band)
+            src = np.empty(n)
+            _add_noise(np.zeros(n), self._band_noise.normal(n), self.band_rms, factors, src)
+            band = np.empty(n)
+            _sections(src, 0.0, np.ones(1), self._band_b, self._band_a, self._band_state, band)
             out += band
+        self.n_in += n
         return out
 
     def response(self, f_hz: np.ndarray) -> np.ndarray:
         """|a_sensor / a| at f_hz (the continuous-time transmissibility)."""
-        s = 2j * np.pi * np.asarray(f_hz, dtype=np.float64)
-        h = np.full(s.shape, self.direct, dtype=complex)
+        h = np.full(np.shape(f_hz), self.direct, dtype=complex)
         for f, z, p in self.modes:
-            w = 2 * np.pi * f
-            h += p * s * s / (s * s + 2 * z * w * s + w * w)
+            h += p * continuous(f, z, f_hz)
         return np.abs(h)
 
 
-__all__ = ["N_MODES", "TransmissionPath"]
+__all__ = ["FIT_TAPS", "FIT_TOLERANCE", "N_MODES", "TAP_MARGIN", "TransmissionPath",
+           "continuous", "digital", "exact_band", "fitted"]

@@ -1,10 +1,11 @@
 """The virtual DAQ: simulator chunks in, DAQ-rate blocks out.
 
-Channels: housing acceleration (the accelerometer: through the transmission path and the
-machine's vibration of ``transmission.*`` at the simulation's rate, anti-aliased by
-:class:`Resampler`, then the sensor model), shaft acceleration (a second channel,
-anti-aliased, the sensor model); N_LZ sampled (not filtered: it is a count) at the same
-instants, so every block of the three is sample-aligned. Sample k
+Channels: housing acceleration (the accelerometer: anti-aliased by :class:`Resampler`,
+through the transmission path and the machine's vibration of ``transmission.*`` where the
+cascade's rate is still TAP_MARGIN times the band it must be exact in (daq/transmission.py;
+the simulation's rate when no stage is), then the sensor model), shaft acceleration (a
+second channel, anti-aliased, the sensor model); N_LZ sampled (not filtered: it is a count)
+at the same instants, so every block of the three is sample-aligned. Sample k
 of every channel is the acquisition at t_k = k / daq_rate.
 """
 
@@ -18,7 +19,7 @@ import numpy as np
 from .parameters import DaqParameters
 from .resampler import Resampler
 from .sensor import SensorModel
-from .transmission import TransmissionPath
+from .transmission import TAP_MARGIN, TransmissionPath, exact_band
 
 
 @dataclass(frozen=True)
@@ -53,12 +54,36 @@ class VirtualDaq:
         self.rate = Fraction(str(params.daq_rate))
         self._housing = Resampler(fin, self.rate)
         self._shaft = Resampler(fin, self.rate)
-        self._path = TransmissionPath(params.transmission, float(fin))
+        self._path, self._tap_stages = self._transmission(params, fin)
+        #: simulator steps per sample of the path (the shaft angles it reads are those of
+        #: the steps that are multiples of it: Simulator.shaft_angle_output)
+        self.shaft_angle_stride = self._housing.tap_decimation(self._tap_stages)
+        self._angles = np.zeros(0)
         self._sensor_h = SensorModel(params.sensor, float(self.rate), stream=0)
         self._sensor_s = SensorModel(params.sensor, float(self.rate), stream=1)
         self._nlz_buf = np.zeros(0, dtype=np.int8)
         self._nlz_start = 0
         self.n_out = 0
+
+    def _transmission(self, params: DaqParameters, fin: Fraction
+                      ) -> tuple[TransmissionPath, int]:
+        """The path at the deepest stage of the housing's cascade whose rate is TAP_MARGIN
+        times its exact band, fitted there; at the simulation's rate if there is none (or
+        a section cannot be fitted within its tolerance)."""
+        config = params.transmission
+        stages = self._housing.tap_stages(TAP_MARGIN * exact_band(config, params.daq_rate))
+        if stages > 0 and TransmissionPath(config, float(fin)).enabled:
+            rate = float(fin) / self._housing.tap_decimation(stages)
+            try:
+                return TransmissionPath(config, rate, 0.55 * params.daq_rate), stages
+            except ValueError:
+                pass
+        return TransmissionPath(config, float(fin)), 0
+
+    @property
+    def tap_rate(self) -> float:
+        """The rate (Hz) at which the transmission path runs."""
+        return self._path.rate
 
     @property
     def lookahead_steps(self) -> int:
@@ -77,8 +102,13 @@ class VirtualDaq:
                 n_lz: np.ndarray, shaft_angle: np.ndarray | None = None) -> DaqBlock:
         """One simulator chunk (the next steps of the run) -> the samples it completes."""
         k0 = self.n_out
-        # the structure between the ring and the sensor, at the simulation's rate
-        h = self._housing.process(self._path.apply(housing_accel, shaft_angle))
+        # the structure between the ring and the sensor, at its tap of the cascade
+        if self._path.enabled:
+            if shaft_angle is not None:
+                self._angles = np.concatenate([self._angles, shaft_angle])
+            h = self._housing.process(housing_accel, self._through_path, self._tap_stages)
+        else:
+            h = self._housing.process(housing_accel)
         s = self._shaft.process(shaft_accel)
         n = h.shape[0]
         nlz = self._nlz_at_samples(k0, n, n_lz)
@@ -86,6 +116,15 @@ class VirtualDaq:
         s, _ = self._sensor_s.apply(s)
         self.n_out += n
         return DaqBlock(k0, self.rate, h, s, nlz, clipped)
+
+    def _through_path(self, x: np.ndarray) -> np.ndarray:
+        """The path over the tap's next samples, with their shaft angles (the ones the
+        simulator gave for those steps, kept until the cascade's stages release them)."""
+        if not self._path.needs_shaft_angle:
+            return self._path.apply(x)
+        n = x.shape[0]
+        angles, self._angles = self._angles[:n], self._angles[n:]
+        return self._path.apply(x, angles)
 
     def warm(self) -> None:
         """Load the compiled filters and the transmission path's biquads (numba: at their

@@ -32,7 +32,8 @@ class SampleStream:
         self.max_block_samples = max_block_samples
         self.sim = Simulator(model, record="accel")
         self.virtual_daq = VirtualDaq(daq, model.dt)
-        self.sim.shaft_angle_output = self.virtual_daq.needs_shaft_angle
+        self.sim.shaft_angle_output = (self.virtual_daq.shaft_angle_stride
+                                       if self.virtual_daq.needs_shaft_angle else 0)
         self.sim.cage_angle_output = False  # the DAQ and the tables do not read it
         self.rate: Fraction = self.virtual_daq.rate
         #: the plottable preview (stream/preview.py), None when off; the tables of the last

@@ -120,3 +120,104 @@ def test_band_noise_density_at_its_centre_and_independent_of_machine_noise():
     assert f[np.argmax(p)] == pytest.approx(f_n, abs=30.0)
     y2 = _path({**band, "transmission.band_noise": 0.0}, rate).apply(zeros)
     assert np.allclose(y2, x, rtol=0, atol=1e-12)
+
+
+# -- where the path runs (issue 27): a tap of the DAQ's cascade ---------------------------
+
+CWRU = "config/cwru_6205_outer_race.yaml"
+
+
+@pytest.mark.parametrize("daq_rate,tap", [(12000.0, 125000.0), (51200.0, 2e6 / 6),
+                                          (25600.0, 2e6 / 12), (2e6, 2e6)])
+def test_the_path_runs_at_a_tap_of_the_cascade(daq_rate, tap):
+    """The CWRU scenario's path runs after the integer stages that keep TAP_MARGIN times
+    its exact band (the DAQ's 0.55 fs, the modes, the noise band): 125 kHz for a 12 kHz
+    DAQ, 333 kHz at 51.2 kHz; at 2 MHz there is none (the simulation's rate, its bilinear
+    sections); the simulator hands the shaft angle of every stride-th step."""
+    from bearing_sim_ros.config.scenario import load_scenario
+    from bearing_sim_ros.stream.sample_stream import SampleStream
+
+    sc = load_scenario([CWRU], [f"daq_rate={daq_rate}"])
+    st = SampleStream(sc.model, sc.daq)
+    assert st.virtual_daq.tap_rate == pytest.approx(tap)
+    assert st.sim.shaft_angle_output == round(2e6 / tap)
+
+
+@pytest.mark.parametrize("daq_rate", [640.0, 12000.0, 51200.0, 102400.0])
+@pytest.mark.parametrize("band", [False, True])
+def test_fitted_sections_equal_the_continuous_response(daq_rate, band):
+    """A section at the tap (the mode's exact poles, FIT_TAPS fitted numerator taps) is
+    within FIT_TOLERANCE (1e-5) of R(s) (or the band-pass) over what the DAQ keeps, relative
+    to the response's peak, for modes of 1.2-8 kHz: measured 2e-7 for the CWRU mode at
+    125 kHz."""
+    from bearing_sim_ros.daq.resampler import Resampler
+    from bearing_sim_ros.daq.transmission import (
+        FIT_TOLERANCE,
+        TAP_MARGIN,
+        continuous,
+        digital,
+        fitted,
+    )
+
+    res = Resampler(2e6, daq_rate)
+    for f0, zeta in ((3251.0, 0.0127), (1200.0, 0.05), (8000.0, 0.03)):
+        need = max(0.55 * daq_rate, f0)
+        k = res.tap_stages(TAP_MARGIN * need)
+        rate = 2e6 / res.tap_decimation(k)
+        b, a, dev = fitted(f0, zeta, rate, 0.55 * daq_rate, band)
+        f = np.linspace(0.0, 0.55 * daq_rate, 3001)
+        ref = continuous(f0, zeta, f, band)
+        got = np.max(np.abs(digital(b, a, rate, f) - ref)) / np.max(np.abs(ref))
+        assert got == pytest.approx(dev, rel=0.05, abs=1e-9)
+        if k > 0:  # a tap below the simulation's rate: fitted, within the tolerance
+            assert dev <= FIT_TOLERANCE, (f0, rate, dev)
+
+
+def _housing(files, assignments, seconds=1.0, margin=None, monkeypatch=None):
+    from bearing_sim_ros.config.scenario import load_scenario
+    from bearing_sim_ros.daq import virtual_daq
+    from bearing_sim_ros.stream.sample_stream import SampleStream
+
+    if margin is not None:
+        monkeypatch.setattr(virtual_daq, "TAP_MARGIN", margin)
+    sc = load_scenario(files, assignments)
+    st = SampleStream(sc.model, sc.daq)
+    return np.concatenate([b.rows["housing_accel"].astype(np.float64)
+                           for blocks, _ in st.run(seconds, 40000) for b in blocks])
+
+
+@pytest.mark.parametrize("daq_rate", [12000.0, 51200.0])
+def test_samples_at_the_tap_equal_those_of_the_simulation_rate(daq_rate, monkeypatch):
+    """The CWRU outer race with its noises off, the path at the tap against the path at
+    2 MHz (bilinear, before issue 27): after the first 200 samples within 3e-5 of the peak
+    (measured 1.5-1.7e-5, of which 8.8e-6 is the bilinear sections' own deviation from
+    R(s) at 2 MHz); the first 200 (16 ms at 12 kHz) differ by up to 6e-4, the start-up of a
+    signal that begins at t = 0: the decimator before the tap drops its outputs before
+    t = 0, which the path at 2 MHz sees as zeros."""
+    quiet = [f"daq_rate={daq_rate}", "transmission.machine_noise=0",
+             "transmission.band_noise=0", "sensor.enabled=false"]
+    tap = _housing([CWRU], quiet)
+    ref = _housing([CWRU], quiet, margin=1e12, monkeypatch=monkeypatch)
+    assert tap.shape == ref.shape
+    d = np.abs(tap - ref)[200:]
+    assert d.max() <= 3e-5 * np.abs(ref).max(), d.max() / np.abs(ref).max()
+
+
+def test_noise_at_the_tap_has_the_density_it_had_at_2_mhz(monkeypatch):
+    """The machine's vibration and the band noise drawn at the tap (125 kHz for 12 kHz) are
+    a new realisation of the same process: the housing channel's power spectrum (the
+    outer race with its impacts off, Welch over 4 s) within 10 % of the one drawn at 2 MHz
+    in every 500 Hz band from 1 to 5 kHz, and the same kurtosis (+-0.1; 3.3 in both: the
+    once-per-revolution modulation and the shaft's lines)."""
+    from scipy.signal import welch
+    from scipy.stats import kurtosis
+
+    noisy = ["daq_rate=12000", "defect.enabled=false", "sensor.enabled=false"]
+    tap = _housing([CWRU], noisy, seconds=4.0)
+    ref = _housing([CWRU], noisy, seconds=4.0, margin=1e12, monkeypatch=monkeypatch)
+    f, p_tap = welch(tap, 12000.0, nperseg=4096)
+    _, p_ref = welch(ref, 12000.0, nperseg=4096)
+    for lo in range(1000, 5000, 500):
+        sel = (f >= lo) & (f < lo + 500)
+        assert np.mean(p_tap[sel]) == pytest.approx(np.mean(p_ref[sel]), rel=0.1), lo
+    assert kurtosis(tap, fisher=False) == pytest.approx(kurtosis(ref, fisher=False), abs=0.1)
