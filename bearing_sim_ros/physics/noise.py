@@ -43,12 +43,12 @@ def _tables() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 _X, _FX, _RATIO = _tables()
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _rotl(x, k):
     return (x << np.uint64(k)) | (x >> np.uint64(64 - k))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _next(s):
     """xoshiro256**: the next 64 bits of state s (4 uint64, advanced in place)."""
     result = _rotl(s[1] * np.uint64(5), 7) * np.uint64(9)
@@ -62,7 +62,7 @@ def _next(s):
     return result
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _uniform(s):
     """A uniform deviate in (0, 1) (53 bits, never 0)."""
     return ((_next(s) >> np.uint64(11)) + np.uint64(1)) * (1.0 / 9007199254740993.0)

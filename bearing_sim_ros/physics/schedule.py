@@ -33,7 +33,7 @@ SLIP_BLOCK = 4096
 SLIP_CLIP = 4.0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _slip_u(ph, s):
     """The slip clock U (steps) at absolute step position ``s`` (a float)."""
     k = int(math.floor(s / ph.knot_steps))
@@ -41,7 +41,7 @@ def _slip_u(ph, s):
     return ph.cum[i] + ph.xi[i] * (s - k * ph.knot_steps)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def cage_angle(ph, n):
     """Cage angle (rad) at the start of absolute step ``n`` (compiled)."""
     psi = ph.psi_ref + ph.w_dt * (n - ph.n_ref)
@@ -53,7 +53,7 @@ def cage_angle(ph, n):
     return psi
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def half_step_angle(ph, h):
     """Cage angle (rad) at absolute half step ``h`` (t = h dt / 2), the RK4 stage times."""
     psi = ph.psi_ref + (0.5 * ph.w_dt) * (h - 2 * ph.n_ref)
@@ -65,7 +65,7 @@ def half_step_angle(ph, h):
     return psi
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def shaft_angle(ph, s):
     """Shaft angle (rad) at absolute step position ``s`` (a float: n, or n + 1/2)."""
     m = s - ph.n_ref

@@ -361,15 +361,17 @@ class Simulator:
             integrate_explicit(self._state, n_a, n_steps, ph, d.dynamics, d.bearing,
                                self._table or _NO_TABLES, ev, out, self._method == DIRECT)
 
-    def warm(self) -> None:
+    def warm(self, step: bool = True) -> None:
         """Load the step kernel now: numba reads it from its cache (or compiles it) at its
         first call, 10-40 ms, which a stream on a clock would otherwise spend in its first
         chunk; and the faults' (their events, the moving defects' windows). Calls with the
-        arguments of real ones for no step and no window: nothing changes."""
+        arguments of real ones for no step and no window: nothing changes. ``step=False``:
+        all but the step kernel (``bearing-sim warmup`` compiles that in another process)."""
         n, d = self._step, self._derived
-        ev = Events(self._pending, self._pending_windows,
-                    _busy(self._pending, self._pending_windows))
-        self._integrate(n, 0, ev, self._outputs(0))
+        if step:
+            ev = Events(self._pending, self._pending_windows,
+                        _busy(self._pending, self._pending_windows))
+            self._integrate(n, 0, ev, self._outputs(0))
         block_angles(self._schedule.phase(n, n), n, 0, np.empty(0), np.empty(0))
         if self.shaft_angle_output:
             shaft_angles(self._schedule.phase(n, n), n, 1, np.empty(0))

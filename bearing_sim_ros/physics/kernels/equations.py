@@ -34,7 +34,7 @@ def coefficients(dyn, x, kb, ce, nlz, s_cos):
     return rig.coefficients(dyn, x, kb, ce, nlz, s_cos)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def rows(dyn, c0, c1, c2, fimp, fsh):
     """(s0..s4, h0..h4): a_s = s . y + s0, a_h = h . y + h0 for y = (x_s, v_s, x_h, v_h);
     ``fimp`` the impact force, ``fsh`` the rotor's force on the shaft (forcing.*), N.
@@ -56,7 +56,7 @@ def rows(dyn, c0, c1, c2, fimp, fsh):
     return s0, s1, s2, s3, s4, h0, h1, h2, h3, h4
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def accel(r, xs, vs, xh, vh):
     """(a_s, a_h) of the state from the rows of :func:`rows`."""
     a_s = (r[1] * xs + r[2] * vs) + (r[3] * xh + r[4] * vh) + r[0]

@@ -147,7 +147,7 @@ def _rotations(ws_dt):
     return r
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _phasors(ph, dyn, a):
     """f1 e^(i theta_a) and f2 e^(2 i theta_a) (re, im each) at the anchor step a."""
     th = shaft_angle(ph, float(a))
@@ -182,7 +182,7 @@ def block_forces(ph, dyn, n_first, nb, rot, fb):
         b += run
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def anchored_force(ph, dyn, rot, n, half, anchor):
     """The shaft force at step n (half = 0) or n + 1/2 (half = 1), the value block_forces
     gives the map steps, for the explicit steps between them; ``anchor`` holds the last
@@ -235,7 +235,7 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out, rot):
         i += nb
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def stage_coefficients(psi, t, table, n_grid, spacing, w_t0, w_t1, w_tab, w0):
     """c0, c1, c2, N_LZ at a stage of an explicit step: from the phase table, or from the
     window's table when a moving defect holds a ball at time t; and the window pointer."""

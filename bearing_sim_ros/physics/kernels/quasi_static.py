@@ -17,7 +17,7 @@ from ..schedule import half_step_angle, shaft_angle
 from . import equations
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _balance(x, cosv, offv, knv, n, fr):
     """(g, dg/dx) of Eq. 22's balance g(x) = sum_i K_n,i [x cos psi_i - o_i]_+^1.5 cos psi_i
     - F_r."""
@@ -32,7 +32,7 @@ def _balance(x, cosv, offv, knv, n, fr):
     return g, dg
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def solve_approach(cosv, offv, knv, n, fr, x_guess):
     """Solve Eq. 22 for the relative approach x (m) of the rings.
 
@@ -103,7 +103,7 @@ def solve_approach(cosv, offv, knv, n, fr, x_guess):
     return x
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def place_balls(psi, k, cosv, offv, knv):
     """Every ball's cos psi_i, offset (Eq. 21, with the sink of a stationary defect) and
     K_n at cage angle ``psi``; returns (index of the ball in a defect or -1, its sink)."""
@@ -126,7 +126,7 @@ def place_balls(psi, k, cosv, offv, knv):
     return in_defect, hs
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def solve_loads(k, x_guess, cosv, offv, knv, in_defect, hs):
     """Eq. 22 for the balls placed by :func:`place_balls` (and the moving defects'
     windows); the 8 values of :func:`quasi_static`."""
@@ -152,7 +152,7 @@ def solve_loads(k, x_guess, cosv, offv, knv, in_defect, hs):
     return x, kb, ce, nlz, hs, f_def, in_defect, s_cos
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def quasi_static(psi, k, x_guess, cosv, offv, knv):
     """Quasi-static state at cage angle ``psi`` (rad, ball 1 from the load line).
 
@@ -167,7 +167,7 @@ def quasi_static(psi, k, x_guess, cosv, offv, knv):
     return solve_loads(k, x_guess, cosv, offv, knv, in_defect, hs)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def window_at(t, t0s, t1s, w0):
     """(index of a window holding a ball at time t or -1, the first window not yet over),
     for windows starting at t0s and ending at t1s (the arrays of a Windows: a loop that
@@ -184,7 +184,7 @@ def window_at(t, t0s, t1s, w0):
     return -1, w0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def cell(n_grid, u):
     """(row j, weight u - j) of fractional row u in [0, n_grid] on a grid of n_grid
     intervals (u rounded up to n_grid: the last interval)."""
@@ -196,7 +196,7 @@ def cell(n_grid, u):
     return j, u - j
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def window_row(t, t0s, t1s, tables, w):
     """c0, c1, c2 (linear interpolation) and N_LZ (nearest) at time t from the table of
     window w (its first window if several overlap: its table holds them all); ``tables``
@@ -281,7 +281,7 @@ def window_coefficients(psi, t, k, dyn, x_guess, cosv, offv, knv, win, w0):
     return c0, c1, c2, np.int64(nlz), x
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def shaft_force(ph, dyn, s):
     """The rotor's force on the shaft (N, along the load line) at absolute step position s:
     Re(f1 e^(i theta)) + Re(f2 e^(2 i theta)), theta the shaft angle (forcing.*)."""
@@ -291,7 +291,7 @@ def shaft_force(ph, dyn, s):
     return force_at(dyn, math.cos(th), math.sin(th))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def force_at(dyn, c, s):
     """Re(f1 e^(i theta)) + Re(f2 e^(2 i theta)) for cos theta = c, sin theta = s."""
     return (dyn.f1_re * c - dyn.f1_im * s) + (dyn.f2_re * (c * c - s * s)
@@ -338,7 +338,7 @@ def ball_loads(psi, k, cosv, offv, knv, out_force):
     return x
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def coefficients(psi, k, dyn, x_guess, cosv, offv, knv):
     """The formulation's coefficients (c0, c1, c2 = C_e) and N_LZ at cage angle ``psi``,
     from Eq. 22 solved there (kernels/equations.py picks them from the solution)."""
@@ -375,7 +375,7 @@ def build_table(k, dyn, n_grid, table, j0, j1):
         table[j, 3] = nlz
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def interpolate(table, n_grid, spacing, psi, col):
     """Columns col, col + 1, col + 2 (linear interpolation) and col + 3 (nearest: N_LZ) of
     a table over one ball spacing at cage angle ``psi``."""
@@ -384,7 +384,7 @@ def interpolate(table, n_grid, spacing, psi, col):
     return row_at(table, n_grid, u, col)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def row_at(table, n_grid, u, col):
     """Columns col .. col + 2 of ``table`` interpolated at fractional row u in [0, n_grid]
     and column col + 3 at the nearest row."""

@@ -29,7 +29,7 @@ from .quasi_static import (
 BLOCK = 2048
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def pulse_at(t, p, p_t0, p_dur, p_peak):
     """Half-sine impact force (N) at time t of the pulses starting at p_t0 (duration p_dur,
     peak p_peak: a Pulses' arrays, out of the tuple once per loop); p is the first pulse not
@@ -44,7 +44,7 @@ def pulse_at(t, p, p_t0, p_dur, p_peak):
     return 0.0, p
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def step_linear(xs, vs, xh, vh, r1, rm, re, dt):
     """One classical RK4 step of the linear equations with rows r1 (t), rm (t + dt/2), re
     (t + dt); returns the next (x_s, v_s, x_h, v_h)."""
