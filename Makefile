@@ -5,6 +5,9 @@ PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
 PIP    := $(VENV)/bin/pip --disable-pip-version-check -q
+# uv installs the pinned requirements (about 17 s here, pip 57 s; with their bytecode, as
+# pip writes it); pip installs uv itself, at its version in requirements.txt
+UV     := $(VENV)/bin/uv pip install -q --python $(PY) --compile-bytecode
 STAMP  := $(VENV)/.installed
 DURATION ?= 5
 SCENARIO ?= config/default.yaml
@@ -15,9 +18,10 @@ venv: $(STAMP)
 
 $(STAMP): requirements.txt setup.py
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PIP) install -r requirements.txt 2>&1 | { grep -v "^WARNING: Location" || true; }
+	$(PIP) install $$(grep -o "^uv==[^ ]*" requirements.txt) 2>&1 | { grep -v "^WARNING: Location" || true; }
+	$(UV) -r requirements.txt
 	$(PY) -c "import numpy, scipy, numba, yaml, mcap, pytest, rclpy" && test -x $(VENV)/bin/ruff
-	$(PIP) install --no-deps -e . 2>&1 | { grep -v "^WARNING: Location" || true; }
+	$(UV) --no-deps -e .
 	cd / && $(abspath $(PY)) -c "import bearing_sim_ros" && test -x $(abspath $(VENV))/bin/bearing-sim
 	$(VENV)/bin/bearing-sim warmup
 	touch $(STAMP)
