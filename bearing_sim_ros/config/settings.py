@@ -27,6 +27,9 @@ def check_scenario_name(value: str) -> None:
                              "'.' (it names the default bag directory bags/<scenario>_<time>)")
 
 
+#: what a real-time node does behind the clock (NodeSettings.lag_policy, ros/channel.py)
+LAG_POLICIES = ("catch_up", "skip")
+
 #: the rclpy executors a simulator node can spin in (ros/runner.py)
 EXECUTORS = ("events", "waitset")
 
@@ -60,6 +63,14 @@ class NodeSettings:
                              "0: off", "Hz", 0.0, 5000.0)
     scenario: str = _p("default", "Scenario name, reported in /diagnostics and stream_info", "")
     executor: str = _executor_field()
+    lag_policy: str = _p("catch_up", "What the node does behind the clock (a machine too slow "
+                         "for the scenario, a stall): 'catch_up' simulates every step it owes "
+                         "as fast as it can (no sample dropped, stamps continuous, the lag "
+                         "unbounded, on /diagnostics); 'skip' once the lag passes max_lag "
+                         "starts a new segment at now (the gap in ~/stream_info and on "
+                         "/diagnostics; docs/interfaces.md)", "", choices=LAG_POLICIES)
+    max_lag: float = _p(0.5, "With lag_policy 'skip': the lag behind the clock beyond which "
+                        "the stream skips ahead", "s", 0.01, 60.0)
 
     def __post_init__(self) -> None:
         specs.validate_ranges(self)
@@ -74,7 +85,8 @@ READ_ONLY = {"dt": "the time step is fixed while running",
              "time_mode": "fixed while running", "reliable": "QoS is fixed while running",
              "qos_depth": "QoS is fixed while running", "frame_id": "fixed while running",
              "preview_rate": "fixed while running",
-             "executor": "the executor is chosen at start-up"}
+             "executor": "the executor is chosen at start-up",
+             "lag_policy": "fixed while running", "max_lag": "fixed while running"}
 
 
 @dataclass(frozen=True)

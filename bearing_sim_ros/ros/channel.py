@@ -60,7 +60,8 @@ class StreamChannel:
         #: the parameters with the pending changes, as propose validated them
         self._pending_params = self.model_params
         self.stats = {"samples": 0, "blocks": 0, "impacts": 0, "overruns": 0,
-                      "max_lag": 0.0, "lag": 0.0, "busy": 0.0, "simulated": 0.0}
+                      "max_lag": 0.0, "lag": 0.0, "busy": 0.0, "simulated": 0.0,
+                      "skipped": 0.0}
 
         depth = np_.qos_depth or history_depth(self.rate, np_.chunk_period,
                                                np_.max_block_samples)
@@ -111,6 +112,7 @@ class StreamChannel:
         origin = int(round(self.stream.sim.time * 1e9)) if self.fast else self._now_ns()
         if reset:
             self.stream.reset(0 if self.fast else origin)
+            self.stats["skipped"] = 0.0
         else:
             self.stream.start_segment(origin)
         self.publish_info()
@@ -142,6 +144,11 @@ class StreamChannel:
         if self.fast:
             due = st.sim.step_index + self.chunk_steps
         else:
+            if self.node_params.lag_policy == "skip":
+                now = self._now_ns()
+                lag = self.lag(now)
+                if lag > self.node_params.max_lag:
+                    self.skip_ahead(now, lag)
             elapsed = (self._now_ns() - st.origin_ns) * 1e-9
             due = st.seg_step0 + int(elapsed / self.model_params.dt) + st.lookahead_steps
         todo = due - st.sim.step_index
@@ -155,16 +162,32 @@ class StreamChannel:
             todo -= n
         self.stats["busy"] += time.perf_counter() - t0
         if not self.fast:
-            published = st.published_time()
-            now_sim = st.seg_t_sim + (self._now_ns() - st.origin_ns) * 1e-9
-            lag = max(0.0, now_sim - published)
+            lag = self.lag(self._now_ns())
             self.stats["lag"] = lag
             if lag > self.stats["max_lag"]:
                 self.stats["max_lag"] = lag
                 if lag > 2 * self.node_params.chunk_period:
+                    then = ("catching up, no sample dropped"
+                            if self.node_params.lag_policy == "catch_up" else
+                            f"skipping ahead past {self.node_params.max_lag:g} s")
                     self.node.get_logger().warn(
-                        f"{self.label}: behind the clock by {lag * 1e3:.1f} ms; catching up, "
-                        "no sample dropped")
+                        f"{self.label}: behind the clock by {lag * 1e3:.1f} ms; {then}")
+
+    def lag(self, now_ns: int) -> float:
+        """How far the published samples are behind the clock at ``now_ns`` (s)."""
+        st = self.stream
+        return max(0.0, st.seg_t_sim + (now_ns - st.origin_ns) * 1e-9 - st.published_time())
+
+    def skip_ahead(self, now_ns: int, lag: float) -> None:
+        """lag_policy 'skip', behind by more than max_lag: a new segment at now, announced
+        (stream_info, a warning, /diagnostics until the node is reset)."""
+        self.stream.skip_ahead(now_ns, lag)
+        self.stats["skipped"] += self.stream.last_gap["gap_s"]
+        self.publish_info()
+        self.node.get_logger().warn(
+            f"{self.label}: {lag:.3f} s behind the clock (max_lag {self.node_params.max_lag:g}"
+            f" s): skipped ahead, segment {self.stream.segment} starts now; "
+            f"{self.stream.last_gap['gap_s']:.3f} s of stamps never published")
 
     def run_chunk(self, n: int, apply: bool = True) -> None:
         if apply:
@@ -265,6 +288,12 @@ class StreamChannel:
             level, message = DiagnosticStatus.ERROR, f"{s['lag']:.2f} s behind the clock"
         elif s["lag"] > 2 * self.node_params.chunk_period:
             level, message = DiagnosticStatus.WARN, f"{s['lag'] * 1e3:.0f} ms behind the clock"
+        gap = self.stream.last_gap
+        if gap is not None and level < DiagnosticStatus.WARN:
+            level = DiagnosticStatus.WARN
+            message = (f"skipped ahead {self.stream.gaps} times behind the clock "
+                       f"({s['skipped']:.3f} s of stamps in all; the last at segment "
+                       f"{gap['segment']}, {gap['gap_s']:.3f} s)")
         nonfinite = self.stream.sim.nonfinite_steps
         now = self.stream.sim.current_params
         if nonfinite and level < DiagnosticStatus.ERROR:
@@ -274,6 +303,8 @@ class StreamChannel:
         values = {"nonfinite_steps": str(nonfinite), "real_time_factor": f"{rtf:.2f}",
                   "lag_s": f"{s['lag']:.6f}",
                   "max_lag_s": f"{s['max_lag']:.6f}", "overruns": str(s["overruns"]),
+                  "lag_policy": self.node_params.lag_policy,
+                  "gaps": str(self.stream.gaps), "skipped_s": f"{s['skipped']:.6f}",
                   "samples_published": str(s["samples"]), "blocks_published": str(s["blocks"]),
                   "impacts_published": str(s["impacts"]), "daq_rate_hz": f"{float(self.rate):g}",
                   "simulated_s": f"{self.stream.sim.time:.6f}",

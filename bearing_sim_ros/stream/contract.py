@@ -76,9 +76,9 @@ IMPACT_DTYPE = np.dtype([(n, c) for n, c, _ in IMPACT_FIELDS])
 STAMP_RULE = "stamp of sample k of a segment = segment_origin_ns + round(k / rate * 1e9)"
 #: keys every stream_info holds (docs/interfaces.md); readers may rely on them
 INFO_KEYS = ("sample_rate_hz", "sample_rate_exact", "segment", "segment_origin_ns",
-             "segment_first_sample", "stamp_rule", "max_block_samples", "frame_id", "channels",
-             "impact_fields", "parameters", "parameters_since_ns", "daq", "scenario",
-             "time_mode")
+             "segment_first_sample", "gaps", "last_gap", "stamp_rule", "max_block_samples",
+             "frame_id", "channels", "impact_fields", "parameters", "parameters_since_ns",
+             "daq", "scenario", "time_mode")
 
 
 def info_text(fields: dict) -> str:

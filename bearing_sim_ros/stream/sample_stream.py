@@ -41,6 +41,10 @@ class SampleStream:
         self.preview = Preview(self.rate, preview_rate) if preview_rate > 0 else None
         self.last_preview = PreviewTables([], [], [])
         self.segment = 0
+        #: segments a real-time node started by skipping ahead (NodeSettings.lag_policy
+        #: 'skip'), and the last one's gap: {segment, from_ns, to_ns, gap_s, lag_s}
+        self.gaps = 0
+        self.last_gap: dict | None = None
         self.start_segment(origin_ns)
 
     @property
@@ -58,7 +62,20 @@ class SampleStream:
         self.origin_ns = origin_ns
         self.params_since_t = self.sim.time  # the parameters in force since (simulated s)
 
+    def skip_ahead(self, origin_ns: int, lag_s: float) -> None:
+        """A new segment whose next sample is stamped ``origin_ns`` (now), the stamps of the
+        samples owed meanwhile never published: the gap, counted and described for
+        stream_info. The physics carries on from its state (no step skipped: a jump of
+        the state would ring the structure as a false impact)."""
+        from_ns = self.stamp_ns(self.virtual_daq.n_out)
+        self.start_segment(origin_ns)
+        self.gaps += 1
+        self.last_gap = {"segment": self.segment, "from_ns": from_ns, "to_ns": origin_ns,
+                         "gap_s": (origin_ns - from_ns) * 1e-9, "lag_s": lag_s}
+
     def reset(self, origin_ns: int) -> None:
+        """t = 0, the DAQ empty, the gaps forgotten: a new segment at ``origin_ns``."""
+        self.gaps, self.last_gap = 0, None
         self.sim.reset()
         self.virtual_daq = VirtualDaq(self.daq_params, self.model_params.dt)
         self.start_segment(origin_ns)
@@ -132,6 +149,8 @@ class SampleStream:
             "segment": self.segment,
             "segment_origin_ns": self.origin_ns,
             "segment_first_sample": self.seg_k0,
+            "gaps": self.gaps,
+            "last_gap": self.last_gap,
             "stamp_rule": contract.STAMP_RULE,
             "max_block_samples": self.max_block_samples,
             "frame_id": frame_id,

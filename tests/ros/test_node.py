@@ -163,6 +163,8 @@ BAD_FILES = {"typo.yaml": "bearing_sim:\n  ros__parameters:\n    defect:\n      
     (("-p", "defect.depth:=0.00001"), "critical depth"),
     (("-p", "daq_rate:=100.0"), "daq_rate"),
     (("-p", "contact.calibration:=magic"), "contact.calibration"),
+    (("-p", "lag_policy:=drop"), "lag_policy"),
+    (("-p", "max_lag:=0.0"), "max_lag"),
     # names the node does not declare: refused with the closest valid one
     (("-p", "radial_lod:=500.0"), "did you mean radial_load"),
     (("--params-file", "{tmp}/typo.yaml"), "did you mean defect.length"),
