@@ -3,9 +3,11 @@ item 2; docs/benchmarks.md).
 
     .venv/bin/python benchmarks/bench_record.py [--seconds 5] [--rounds 3]
                                                 [--rates 51200,2000000]
+                                                [--params config/cwru_6205_outer_race.yaml]
 
-For each DAQ rate, alternating rounds of: the physics alone (Simulator.step in the node's
-20 ms chunks, the default scenario; with every output, and accelerations only as the stream
+For each DAQ rate and scenario (the default one, then each --params file at that rate),
+alternating rounds of: the physics alone (Simulator.step in the node's
+20 ms chunks; with every output, and accelerations only as the stream
 runs it), ``bearing-sim record``'s generator with its pipeline
 (the stream in its own thread) and without it. Prints the best of the rounds in x real
 time and the ratio of record to physics, then where a sequential record spends its time
@@ -29,9 +31,11 @@ import time
 from pathlib import Path
 
 from bearing_sim_ros.bag.options import BagOptions
-from bearing_sim_ros.config.scenario import scenario_from_flat
 from bearing_sim_ros.offline.record import generate
 from bearing_sim_ros.physics.simulator import Simulator
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from scenarios import add_params_argument, measured, scenario  # noqa: E402
 
 #: (label, file suffix, function) of the profile's rows
 PARTS = (("physics (Simulator.step)", "physics/simulator.py", "step"),
@@ -104,12 +108,15 @@ def main() -> None:
     ap.add_argument("--compression", default="zstd", help="of the recorded bags (zstd, the "
                     "default of bearing-sim record; lz4; none)")
     ap.add_argument("--compression-level", type=int, default=BagOptions.compression_level)
+    ap.add_argument("--no-profile", action="store_true", help="skip the cProfile breakdown")
+    add_params_argument(ap)
     a = ap.parse_args()
     print(f"# bench_record  {time.strftime('%Y-%m-%d %H:%M')}  {platform.processor() or ''} "
           f"{platform.machine()}, {a.seconds:g} s per run, best of {a.rounds}, "
           f"compression {a.compression} (level {a.compression_level})")
-    for rate in (float(r) for r in a.rates.split(",")):
-        sc = scenario_from_flat({"daq_rate": rate})
+    for rate, (label, files) in ((float(r), m) for r in a.rates.split(",")
+                                 for m in measured(a)):
+        sc = scenario(files, f"daq_rate={rate}")
         # compile and warm every path (the first physics with every output loads its
         # kernels: 0.4 s, which made the first round's physics slow)
         record(sc, 0.1, True, a.compression, a.compression_level)
@@ -127,7 +134,7 @@ def main() -> None:
             for k, run in runs.items():
                 rounds[k].append(run())
         best = {k: max(v) for k, v in rounds.items()}
-        print(f"{rate:g} Hz: " + ", ".join(f"{k} {v:.1f}x" for k, v in best.items())
+        print(f"{label}, {rate:g} Hz: " + ", ".join(f"{k} {v:.1f}x" for k, v in best.items())
               + f"; record / physics {best['record'] / best['physics']:.2f} (against the "
               f"accelerations only {best['record'] / best['physics, accelerations only']:.2f}),"
               f" without the pipeline {best['record, no pipeline'] / best['physics']:.2f};"
@@ -135,8 +142,9 @@ def main() -> None:
               f"{best['physics beside a busy core'] / best['physics']:.2f}", flush=True)
         print("  each round: " + "; ".join(
             f"{k} " + " ".join(f"{x:.1f}" for x in v) for k, v in rounds.items()))
-        profile(sc, a.seconds, BagOptions(compression=a.compression,
-                                          compression_level=a.compression_level))
+        if not a.no_profile:
+            profile(sc, a.seconds, BagOptions(compression=a.compression,
+                                              compression_level=a.compression_level))
 
 
 if __name__ == "__main__":
