@@ -134,6 +134,21 @@ def _sections(x, direct, gains, b, a, state, out):
     these are the operations of the biquads before issue 27, one for one."""
     n_modes, taps = b.shape
     last = taps - 1
+    if taps == 3:  # biquads: mode by mode, the state in registers (the same sums in the
+        # same order: direct x first, then each mode's gain y in turn)
+        for i in range(x.shape[0]):
+            out[i] = direct * x[i]
+        for k in range(n_modes):
+            b0, b1, b2, a1, a2, g = b[k, 0], b[k, 1], b[k, 2], a[k, 1], a[k, 2], gains[k]
+            s0, s1 = state[k, 0], state[k, 1]
+            for i in range(x.shape[0]):
+                xi = x[i]
+                y = b0 * xi + s0
+                s0 = b1 * xi - a1 * y + s1
+                s1 = b2 * xi - a2 * y
+                out[i] += g * y
+            state[k, 0], state[k, 1] = s0, s1
+        return
     for i in range(x.shape[0]):
         xi = x[i]
         acc = direct * xi
@@ -146,26 +161,41 @@ def _sections(x, direct, gains, b, a, state, out):
         out[i] = acc
 
 
+#: 1 / (k (k + 1)) for the Taylor factors of cos d (k odd) and sin d (k even), multiplied
+#: rather than divided (a division costs four multiplications' time in this loop)
+_INV = tuple(1.0 / (k * (k + 1)) for k in range(1, 15))
+
+
 @njit(cache=True, nogil=True)
 def _phase_factors(angles, j0, spacing, depth, phase, anchor, out):
     """out[i] = 1 + depth cos(angles[i] - phase) for the path's samples j0 + i: exact at
     every absolute multiple of ``spacing`` (kept in ``anchor``: its angle, cos and sin), in
     between turned from there by the angle's step d (|d| <= ANCHOR_ANGLE) with cos d, sin d
     to the 14th and 13th power (their next terms are below 1e-16), so the values depend on
-    the sample's index only, not on the chunk it comes in."""
+    the sample's index only, not on the chunk it comes in. The index's place between two
+    anchors is counted, not divided for at every sample."""
+    c2, c4, c6, c8, c10, c12, c14 = (_INV[0], _INV[2], _INV[4], _INV[6], _INV[8], _INV[10],
+                                     _INV[12])
+    s3, s5, s7, s9, s11, s13 = _INV[1], _INV[3], _INV[5], _INV[7], _INV[9], _INV[11]
+    r = j0 % spacing
+    th0, c0, s0 = anchor[0], anchor[1], anchor[2]  # in registers, stored back at the end
     for i in range(angles.shape[0]):
         th = angles[i]
-        if (j0 + i) % spacing == 0:
-            anchor[0] = th
-            anchor[1] = math.cos(th - phase)
-            anchor[2] = math.sin(th - phase)
-        d = th - anchor[0]
+        if r == 0:
+            th0 = th
+            c0 = math.cos(th - phase)
+            s0 = math.sin(th - phase)
+        r += 1
+        if r == spacing:
+            r = 0
+        d = th - th0
         d2 = d * d
-        cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (
-            1.0 - d2 / 90.0 * (1.0 - d2 / 132.0 * (1.0 - d2 / 182.0))))))
-        sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0 * (
-            1.0 - d2 / 110.0 * (1.0 - d2 / 156.0))))))
-        out[i] = 1.0 + depth * (anchor[1] * cd - anchor[2] * sd)
+        cd = 1.0 - d2 * c2 * (1.0 - d2 * c4 * (1.0 - d2 * c6 * (1.0 - d2 * c8 * (
+            1.0 - d2 * c10 * (1.0 - d2 * c12 * (1.0 - d2 * c14))))))
+        sd = d * (1.0 - d2 * s3 * (1.0 - d2 * s5 * (1.0 - d2 * s7 * (1.0 - d2 * s9 * (
+            1.0 - d2 * s11 * (1.0 - d2 * s13))))))
+        out[i] = 1.0 + depth * (c0 * cd - s0 * sd)
+    anchor[0], anchor[1], anchor[2] = th0, c0, s0
 
 
 @njit(cache=True, nogil=True)
