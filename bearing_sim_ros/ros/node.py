@@ -10,7 +10,8 @@ Publishes (relative to the node's namespace and name, /bearing_sim/...):
                                           duration s)
   ~/stream_info  std_msgs/String (latched) JSON: exact sample rate, channels, units, the
                                           stamp rule of the current segment
-  /diagnostics   diagnostic_msgs/DiagnosticArray, 1 Hz: real-time factor, lag, overruns, ...
+  /diagnostics   diagnostic_msgs/DiagnosticArray, 1 Hz: real-time factor, lag, overruns,
+                                          the gaps of lag_policy 'skip', ...
   /clock         rosgraph_msgs/Clock     only in time_mode 'fast'
 Subscribes: ~/speed_rpm_cmd, ~/radial_load_cmd (std_msgs/Float64) for hardware in the loop.
 Services: ~/pause (std_srvs/SetBool: true pauses, false resumes), ~/reset (std_srvs/Trigger).
