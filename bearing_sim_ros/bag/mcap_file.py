@@ -179,6 +179,20 @@ class McapFile:
         self._finish_chunk()
         self._fh.flush()
 
+    def flush_definitions(self) -> None:
+        """Everything registered so far onto the stream now: with no message waiting, the
+        schema and channel records of the chunk in progress go out as they are, outside a
+        chunk (MCAP allows them anywhere in the data section; the summary lists them
+        again); with messages, the chunk is finished. Then the stream is flushed. A file
+        cut short after this still names its topics (issue 29)."""
+        if self._chunk_messages == 0:
+            if self._chunk:
+                self._fh.write(self._chunk)
+                self._chunk = bytearray()
+        else:
+            self._finish_chunk()
+        self._fh.flush()
+
     def finish(self) -> None:
         self._finish_chunk()
         self._fh.write(_record(DATA_END, struct.pack("<I", 0)))

@@ -5,7 +5,10 @@
 A recorder killed hard leaves its last MCAP file without a summary and with a partial
 chunk at the end. Such a file is read record by record up to its last complete
 chunk and rewritten as a complete MCAP (the damaged original is kept as
-``*.mcap.truncated``); then metadata.yaml is rebuilt from every file's statistics.
+``*.mcap.truncated``); then metadata.yaml is rebuilt from every file's statistics. A file
+left empty (or holding part of the magic alone) by a kill before its head was written is
+rewritten as an MCAP file of no message, with a message saying what was lost; a file
+that is not MCAP is refused.
 """
 
 from __future__ import annotations
@@ -45,15 +48,38 @@ def _summary(path: Path):
 MAGIC = b"\x89MCAP0\r\n"
 
 
-def _check_mcap(path: Path) -> None:
+def _check_mcap(path: Path) -> bool:
+    """True: an MCAP file (complete or cut short); False: a file left empty (or with part
+    of the magic alone) by a writer killed before its head reached the disk. Anything else
+    is refused."""
     try:
         with open(path, "rb") as fh:
             head = fh.read(len(MAGIC))
     except OSError as e:
         raise BagError(f"cannot read {path}: {e.strerror}") from None
-    if head != MAGIC:
-        raise BagError(f"{path} is not an MCAP file (it starts with {head[:8]!r}, not the MCAP "
-                       "magic): nothing to repair; move it out of the bag")
+    if head == MAGIC:
+        return True
+    if MAGIC.startswith(head):
+        return False
+    raise BagError(f"{path} is not an MCAP file (it starts with {head[:8]!r}, not the MCAP "
+                   "magic): nothing to repair; move it out of the bag")
+
+
+def _empty_file(path: Path) -> None:
+    """Rewrite an empty file as an MCAP file of no message (the original, as it was, kept
+    as ``*.mcap.truncated``); a write error changes nothing."""
+    fixed = path.with_suffix(".mcap.repairing")
+    try:
+        with open(fixed, "wb") as out:
+            w = McapFile(out, BagOptions().chunk_size)
+            w.start(profile="ros2", library="bearing_sim_ros (repaired)")
+            w.finish()
+        path.rename(path.with_suffix(".mcap.truncated"))
+        fixed.rename(path)
+    except OSError as e:
+        fixed.unlink(missing_ok=True)
+        raise WriteError(f"repairing {path} failed: {e.strerror}; the file is unchanged "
+                         "(free some space and run `bearing-sim bag reindex` again)") from None
 
 
 def repair(path: Path) -> int:
@@ -135,14 +161,24 @@ def reindex(bag: str | Path, log=print) -> dict:
     files = _files(bag)
     if not files:
         raise BagError(f"{bag} holds no <name>_<n>.mcap file")
-    for path in files:
-        _check_mcap(path)
+    empty = [path for path in files if not _check_mcap(path)]
     topics: dict[str, TopicInfo] = {}
     counts: dict[str, int] = {}
     stats = []
     compression = "unknown"
     custom: dict[str, str] = {}
     for path in files:
+        if path in empty:
+            _empty_file(path)
+            ends = [(name, end) for name, _, end, _ in stats if end is not None]
+            starts = [start for _, start, _, _ in stats if start is not None]
+            since = (f"after the first {(ends[-1][1] - starts[0]) * 1e-9:.3f} s of the "
+                     f"recording (the end of {ends[-1][0]})" if ends and starts else
+                     "from the start of the recording")
+            log(f"{path.name}: empty: its writer was killed before the file's head reached "
+                f"the disk, so nothing it received for this file was kept (lost: all it "
+                f"recorded {since}, up to the kill); rewrote it as an MCAP file of no "
+                f"message (original kept as {path.with_suffix('.mcap.truncated').name})")
         summary = _summary(path)
         if summary is None or summary.statistics is None:
             kept = repair(path)

@@ -130,7 +130,12 @@ class BagWriter:
         self._flushed_at: int | None = None   # log time (ns) of the last flush
         self._safe_until: int | None = None   # log time up to which messages are on disk
         self._syncer: _Syncer | None = None
-        self._open_file()
+        try:
+            self._open_file()
+        except BagError:
+            if self._fh is not None:
+                _close_quietly(self._fh)
+            raise
         self._syncer = _Syncer() if self.options.fsync else None
 
     # -- files ----------------------------------------------------------------
@@ -157,6 +162,16 @@ class BagWriter:
             self._guard(lambda: self._writer.add_message(self._channels[topic], log_time, data,
                                                          publish_time, seq))
             self._count(topic, log_time)
+        # the file's head on disk before any message is accepted: a kill from here on
+        # leaves a file that starts as MCAP and names its topics (issue 29)
+        self._sync_definitions()
+
+    def _sync_definitions(self) -> None:
+        """What is registered (and the latched messages of a new file) written and, with
+        ``fsync``, synced now, in this thread: once per file and per new topic."""
+        self._guard(self._writer.flush_definitions)
+        if self.options.fsync:
+            self._guard(lambda: os.fsync(self._fh.fileno()))
 
     def _finish_file(self) -> None:
         if self._writer is None:
@@ -229,6 +244,7 @@ class BagWriter:
             return
         self._topics[info.name] = _TopicStats(info)
         self._register(info)
+        self._sync_definitions()
 
     def write(self, topic: str, data: bytes, log_time: int, publish_time: int,
               sequence: int = 0) -> None:

@@ -298,9 +298,16 @@ def test_failed_background_fsync_is_a_write_error(tmp_path, monkeypatch):
     """fsync runs in its own thread (bag/writer.py _Syncer); when it fails, the next write
     raises the writer's error naming the bag and the repair, and the bag keeps what was
     flushed before; an fsync failing after the last write is raised by close."""
+    import threading
+
     calls = []
+    real = bag_module.os.fsync
 
     def failing_fsync(fd):
+        # the background thread's fsync fails; the head's, synced in the writing thread
+        # when a file opens or a topic is added (issue 29), succeeds
+        if threading.current_thread().name != "bag-fsync":
+            return real(fd)
         calls.append(fd)
         raise OSError(5, "Input/output error")
 

@@ -1,0 +1,119 @@
+"""A crash at any instant leaves a bag that opens (issue 29, item 1): a file the project
+writes starts as MCAP on disk, with its head, its metadata record and the schemas and
+channels known, before any message is accepted; a file left empty by a kill before that
+is repaired into a bag of no message; a file that is not MCAP is still refused."""
+
+
+import pytest
+import yaml
+from mcap.records import Channel, Header, Metadata, Schema
+from mcap.stream_reader import StreamReader
+from rosbags.rosbag2 import Reader as RosbagsReader
+
+from bearing_sim_ros.bag.options import BagOptions
+from bearing_sim_ros.bag.reindex import MAGIC, reindex
+from bearing_sim_ros.bag.writer import EARLY_METADATA, BagWriter, TopicInfo
+from bearing_sim_ros.errors import BagError
+
+
+def _on_disk(path):
+    """The records of a file as a second process would read them now (the writer still
+    open, nothing closed: what a SIGKILL would leave)."""
+    data = path.read_bytes()
+    found = []
+    reader = StreamReader(__import__("io").BytesIO(data), skip_magic=False)
+    try:
+        for rec in reader.records:
+            found.append(rec)
+    except Exception:  # noqa: BLE001 - the file ends where the writer stands
+        pass
+    return data, found
+
+
+_EMPTY_STRING = b"\x00\x01\x00\x00\x01\x00\x00\x00\x00"  # std_msgs/String "" in CDR
+
+
+def _split_bag(path, times_ns):
+    """A writer of one topic splitting every second, a message at each log time."""
+    w = BagWriter(path, BagOptions(split_duration=1.0))
+    w.add_topic(TopicInfo("/t", "std_msgs/msg/String"))
+    for t in times_ns:
+        w.write("/t", _EMPTY_STRING, t, t)
+    return w
+
+
+@pytest.mark.parametrize("fsync", [True, False])
+def test_the_head_and_the_topics_are_on_disk_before_the_first_message(tmp_path, fsync):
+    w = BagWriter(tmp_path / "b", BagOptions(fsync=fsync, custom_data={"scenario": "x"}))
+    data, recs = _on_disk(tmp_path / "b" / "b_0.mcap")
+    assert data.startswith(MAGIC)
+    assert any(isinstance(r, Header) and r.profile == "ros2" for r in recs)
+    assert any(isinstance(r, Metadata) and r.name == EARLY_METADATA for r in recs)
+    w.add_topic(TopicInfo("/bearing_sim/stream_info", "std_msgs/msg/String"))
+    w.add_topic(TopicInfo("/bearing_sim/accel", "sensor_msgs/msg/PointCloud2"))
+    _, recs = _on_disk(tmp_path / "b" / "b_0.mcap")
+    assert {r.topic for r in recs if isinstance(r, Channel)} == {
+        "/bearing_sim/stream_info", "/bearing_sim/accel"}
+    assert {r.name for r in recs if isinstance(r, Schema)} == {
+        "std_msgs/msg/String", "sensor_msgs/msg/PointCloud2"}
+    w.close()
+
+
+def test_every_split_file_starts_as_mcap_with_its_topics(tmp_path):
+    w = _split_bag(tmp_path / "s", [k * 1_100_000_000 for k in range(3)])
+    # the third file has just been opened for the third message: its head and topic are
+    # on disk although its message is still in the chunk in progress
+    _, recs = _on_disk(tmp_path / "s" / "s_2.mcap")
+    assert any(isinstance(r, Channel) and r.topic == "/t" for r in recs)
+    w.close()
+
+
+@pytest.mark.parametrize("left", [b"", MAGIC[:3]])
+def test_an_empty_file_is_repaired_into_a_bag_of_no_message(tmp_path, left):
+    bag = tmp_path / "live"
+    bag.mkdir()
+    (bag / "live_0.mcap").write_bytes(left)  # killed before its head reached the disk
+    said = []
+    meta = reindex(bag, log=said.append)["rosbag2_bagfile_information"]
+    assert meta["message_count"] == 0
+    assert (bag / "live_0.mcap.truncated").read_bytes() == left  # the original, kept
+    assert "empty" in said[0] and "killed before" in said[0] and "lost" in said[0]
+    assert "from the start of the recording" in said[0]
+    assert yaml.safe_load((bag / "metadata.yaml").read_text())  # a bag that opens
+    with RosbagsReader(bag) as r:  # and opens in an independent reader
+        assert r.message_count == 0
+    # idempotent: a second reindex finds nothing to repair and says nothing
+    again = []
+    assert reindex(bag, log=again.append)["rosbag2_bagfile_information"][
+        "message_count"] == 0
+    assert again == []
+
+
+def test_an_empty_split_file_says_from_when_the_recording_was_lost(tmp_path):
+    _split_bag(tmp_path / "r", [0, 1_500_000_000]).close()
+    (tmp_path / "r" / "metadata.yaml").unlink()
+    (tmp_path / "r" / "r_1.mcap").write_bytes(b"")  # the second file never got its head
+    said = []
+    meta = reindex(tmp_path / "r", log=said.append)["rosbag2_bagfile_information"]
+    assert meta["message_count"] == 1
+    assert "after the first 0.000 s of the recording (the end of r_0.mcap)" in said[0]
+
+
+def test_a_file_that_is_not_mcap_is_still_refused(tmp_path):
+    bag = tmp_path / "foreign"
+    bag.mkdir()
+    (bag / "foreign_0.mcap").write_bytes(b"\x89PNG\r\n\x1a\n")
+    with pytest.raises(BagError, match="not an MCAP file"):
+        reindex(bag, log=lambda *_: None)
+    assert not (bag / "metadata.yaml").exists()
+
+
+def test_a_failing_sync_of_the_head_is_a_write_error(tmp_path, monkeypatch):
+    from bearing_sim_ros.bag import writer as bag_module
+
+    def failing_fsync(fd):
+        raise OSError(5, "Input/output error")
+
+    monkeypatch.setattr(bag_module.os, "fsync", failing_fsync)
+    with pytest.raises(BagError, match="Input/output error.*bag reindex"):
+        BagWriter(tmp_path / "h")
