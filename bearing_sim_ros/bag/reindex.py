@@ -153,11 +153,30 @@ def _recorded_custom_data(path: Path) -> dict[str, str]:
     return found.get("rosbag2", found.get("early", {}))
 
 
+def _finish_interrupted(bag: Path, log) -> None:
+    """A reindex killed while it rewrote a file leaves ``X.mcap.repairing``: written in
+    full and renamed last, so with ``X.mcap`` gone (the original already moved to
+    ``X.mcap.truncated``) it is the result and takes the name; with ``X.mcap`` still there
+    it may be partial and is removed (the original is untouched and repaired again)."""
+    for part in sorted(bag.glob("*.mcap.repairing")):
+        target = part.with_suffix("")  # X.mcap
+        if target.exists() or not target.with_suffix(".mcap.truncated").exists():
+            part.unlink()
+            log(f"{part.name}: left by an interrupted reindex before it was complete; "
+                "removed (the original is unchanged)")
+        else:
+            part.rename(target)
+            log(f"{target.name}: its repair was complete when an earlier reindex stopped; "
+                f"kept (the original is {target.with_suffix('.mcap.truncated').name})")
+
+
 def reindex(bag: str | Path, log=print) -> dict:
-    """Repair what needs it and write metadata.yaml; returns the metadata."""
+    """Repair what needs it and write metadata.yaml; returns the metadata. Safe to run
+    again, on a bag that needs nothing, or after a reindex that was itself killed."""
     bag = Path(bag)
     if not bag.is_dir():
         raise BagError(f"{bag} is not a bag directory")
+    _finish_interrupted(bag, log)
     files = _files(bag)
     if not files:
         raise BagError(f"{bag} holds no <name>_<n>.mcap file")

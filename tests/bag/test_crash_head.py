@@ -4,6 +4,8 @@ channels known, before any message is accepted; a file left empty by a kill befo
 is repaired into a bag of no message; a file that is not MCAP is still refused."""
 
 
+import shutil
+
 import pytest
 import yaml
 from mcap.records import Channel, Header, Metadata, Schema
@@ -117,3 +119,78 @@ def test_a_failing_sync_of_the_head_is_a_write_error(tmp_path, monkeypatch):
     monkeypatch.setattr(bag_module.os, "fsync", failing_fsync)
     with pytest.raises(BagError, match="Input/output error.*bag reindex"):
         BagWriter(tmp_path / "h")
+
+
+def test_reindex_killed_while_it_rewrites_leaves_the_original_or_the_result(tmp_path):
+    """Issue 29, item 3: a reindex killed (SIGKILL) before, and at instants spread over,
+    its rewrite of a truncated file (from the moment its *.repairing copy appears), and the
+    state between its two renames; the next reindex ends with the same messages as an
+    undisturbed one, the original kept, whatever the instant."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from bearing_sim_ros.config.scenario import scenario_from_flat
+    from bearing_sim_ros.offline.record import generate
+
+    src = tmp_path / "src"
+    generate(src, scenario_from_flat({"daq_rate": 2e6}), 1.0)
+    f = src / "src_0.mcap"
+    data = f.read_bytes()
+    f.write_bytes(data[: len(data) * 2 // 3])  # cut as a kill leaves it
+    (src / "metadata.yaml").unlink()
+
+    def copy(name):
+        bag = tmp_path / name
+        shutil.copytree(src, bag)
+        (bag / "src_0.mcap").rename(bag / f"{name}_0.mcap")
+        return bag
+
+    want = reindex(copy("clean"), log=lambda *_: None)["rosbag2_bagfile_information"]
+    assert want["message_count"] > 10
+    kinds = []
+    for k, delay in enumerate((None, 0.0, 0.005, 0.01, 0.02, 0.03, 0.045, 0.07)):
+        bag = copy(f"k{k}")
+        part = bag / f"k{k}_0.mcap.repairing"
+        proc = subprocess.Popen([sys.executable, "-m", "bearing_sim_ros.cli", "bag",
+                                 "reindex", str(bag)], stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL)
+        if delay is None:  # before it starts rewriting
+            time.sleep(0.05)
+        else:
+            while not part.exists() and proc.poll() is None:
+                time.sleep(0.001)
+            time.sleep(delay)
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+        kinds.append("repairing" if part.exists() else "done" if (
+            bag / f"k{k}_0.mcap.truncated").exists() else "not started")
+        said = []
+        got = reindex(bag, log=said.append)["rosbag2_bagfile_information"]
+        assert got["message_count"] == want["message_count"], (delay, said)
+        _repaired_once(bag, f"k{k}", want)
+    assert "repairing" in kinds, kinds  # some kills did land inside the rewrite
+    # between the two renames: the original moved aside, the complete copy not yet renamed
+    bag = copy("between")
+    reindex(bag, log=lambda *_: None)
+    (bag / "between_0.mcap").rename(bag / "between_0.mcap.repairing")
+    (bag / "metadata.yaml").unlink()
+    said = []
+    got = reindex(bag, log=said.append)["rosbag2_bagfile_information"]
+    assert got["message_count"] == want["message_count"] and "was complete" in said[0]
+    _repaired_once(bag, "between", want)
+
+
+def _repaired_once(bag, name, want):
+    """The repaired bag: its original kept, no partial copy, both readers agree, and a
+    further reindex has nothing to do."""
+    assert (bag / f"{name}_0.mcap.truncated").exists()
+    assert not list(bag.glob("*.repairing"))
+    with RosbagsReader(bag) as r:
+        assert r.message_count == want["message_count"]
+    before = {p.name: p.read_bytes() for p in bag.iterdir()}
+    again = []
+    assert reindex(bag, log=again.append)["rosbag2_bagfile_information"][
+        "message_count"] == want["message_count"] and again == []
+    assert {p.name: p.read_bytes() for p in bag.iterdir()} == before  # byte for byte
