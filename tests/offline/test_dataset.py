@@ -233,3 +233,77 @@ def test_an_existing_scheduler(tmp_path, capsys):
     assert main(["dataset", str(spec), "--out", str(tmp_path / "out2"), "--scheduler",
                  "tcp://127.0.0.1:1", "--quiet"]) == 2
     assert "cannot reach the Dask scheduler" in capsys.readouterr().err
+
+
+SMALL = """
+set: {daq_rate: 12000.0, sensor.enabled: true}
+format: FORMAT
+duration: 0.3
+seed: 9
+sweep:
+  fault: [healthy, outer_race, inner_race, rolling_element]
+  radial_load: [100.0, 300.0]
+"""
+
+
+def _tree(root):
+    """Every data file of the runs (a bag's files too) and its checksum, temporaries
+    aside; the sidecars without their "seconds" (the run's own timing)."""
+    import json
+
+    runs = root / "runs"
+    out = {}
+    for p in sorted(runs.rglob("*")):
+        rel = p.relative_to(runs)
+        if not p.is_file() or any(part.startswith(".") for part in rel.parts):
+            continue
+        if p.suffix == ".json" and len(rel.parts) == 1:
+            doc = json.loads(p.read_text())
+            doc.pop("seconds")
+            out[str(rel)] = doc
+        else:
+            out[str(rel)] = checksum(p)
+    return out
+
+
+@pytest.mark.parametrize("fmt", ["parquet", "mcap"])
+def test_killed_while_a_run_is_written_then_rerun(tmp_path, fmt):
+    """Issue 29, item 4: `bearing-sim dataset` (one worker) SIGKILLed, process group and
+    all, while a run's file is being written (its temporary exists), at a few instants; no
+    file left counts as done unless it checks out, the rerun redoes exactly the runs not
+    verified after the kill, and the final files equal an undisturbed sweep's."""
+    from bearing_sim_ros.offline.dataset.run import verified
+
+    spec_path = _spec(tmp_path, SMALL.replace("FORMAT", fmt))
+    spec = load_spec(spec_path)
+    ref = tmp_path / "ref"
+    assert run_sweep(spec, ref, workers=1).done == len(spec.runs) == 8
+    want = _tree(ref)
+    cut = []
+    for k, (after_done, delay) in enumerate(((0, 0.0), (2, 0.03), (5, 0.08))):
+        out = tmp_path / f"out{k}"
+        cmd = [sys.executable, "-m", "bearing_sim_ros.cli", "dataset", str(spec_path),
+               "--out", str(out), "--workers", "1", "--quiet"]
+        proc = subprocess.Popen(cmd, cwd=ROOT, start_new_session=True,
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        end = time.monotonic() + 120
+        runs = out / "runs"
+        # wait until after_done runs are complete and the next one's temporary exists
+        while time.monotonic() < end and not (
+                len(list(runs.glob("*.json"))) >= after_done and list(runs.glob(".*tmp*"))):
+            time.sleep(0.002)
+        time.sleep(delay)
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=30)
+        time.sleep(0.5)  # the killed workers gone
+        cut.append(bool(list(runs.glob(".*tmp*"))))  # a run's file was being written
+        good = [r for r in spec.runs if verified(out, r) is not None]
+        assert len(good) < len(spec.runs)
+        done = subprocess.run(cmd[:-1], cwd=ROOT, capture_output=True, text=True,
+                              timeout=600)
+        assert done.returncode == 0, done.stderr
+        assert (f"{len(good)} already done, {len(spec.runs) - len(good)} done now"
+                in done.stdout), done.stdout
+        assert _tree(out) == want
+        assert not list(runs.glob(".*tmp*"))
+    assert any(cut), cut  # at least one kill landed inside a run's file
