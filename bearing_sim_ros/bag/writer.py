@@ -128,6 +128,7 @@ class BagWriter:
         self._failed: WriteError | None = None
         self._latched: dict[str, tuple[bytes, int, int, int]] = {}
         self._flushed_at: int | None = None   # log time (ns) of the last flush
+        self._last_log = 0                    # log time (ns) of the last message
         self._safe_until: int | None = None   # log time up to which messages are on disk
         self._syncer: _Syncer | None = None
         try:
@@ -227,9 +228,16 @@ class BagWriter:
         that much of the stream and a power cut that and one fsync's time, whatever the
         rate and the chunk size."""
         o = self.options
-        if self._flushed_at is None:
-            self._flushed_at = log_time
-        if o.flush_interval and log_time - self._flushed_at >= o.flush_interval * 1e9:
+        first = self._flushed_at is None  # the bag's first message: on disk at once, so
+        # that a kill within the first interval keeps where the recording began (issue 29)
+        if first:
+            self._flushed_at = self._last_log = log_time
+        # flush when the next message, as far after this one as this one after the last,
+        # would leave more than flush_interval unflushed: what a kill loses stays below it
+        gap = max(0, log_time - self._last_log)
+        self._last_log = log_time
+        if o.flush_interval and (
+                first or log_time - self._flushed_at + gap >= o.flush_interval * 1e9):
             self._guard(self._writer.flush)
             if self._syncer is not None:
                 self._syncer.request(self._fh.fileno())

@@ -302,21 +302,29 @@ def test_failed_background_fsync_is_a_write_error(tmp_path, monkeypatch):
 
     calls = []
     real = bag_module.os.fsync
+    armed = {"on": False}
 
     def failing_fsync(fd):
-        # the background thread's fsync fails; the head's, synced in the writing thread
-        # when a file opens or a topic is added (issue 29), succeeds
-        if threading.current_thread().name != "bag-fsync":
+        # the background thread's fsync fails once armed; the head's, synced in the writing
+        # thread when a file opens or a topic is added (issue 29), and the first message's
+        # flush succeed
+        if threading.current_thread().name != "bag-fsync" or not armed["on"]:
             return real(fd)
         calls.append(fd)
         raise OSError(5, "Input/output error")
+
+    def first_message(w):
+        w.write("/t", cdr.encode_string("x"), 0, 0)  # on disk at once (issue 29)
+        w._syncer.wait()
+        armed["on"] = True
 
     monkeypatch.setattr(bag_module.os, "fsync", failing_fsync)
     info = TopicInfo("/t", "std_msgs/msg/String")
     w = BagWriter(tmp_path / "b", BagOptions(flush_interval=0.1))
     w.add_topic(info)
-    for i in range(3):
-        w.write("/t", cdr.encode_string("x"), i * 60_000_000, 0)  # the third flushes
+    first_message(w)
+    for t in (30_000_000, 70_000_000):  # the second of them flushes (70 + 40 >= 100 ms)
+        w.write("/t", cdr.encode_string("x"), t, 0)
     w._syncer.wait()
     assert calls
     with pytest.raises(BagError, match="Input/output error.*bag reindex"):
@@ -325,9 +333,11 @@ def test_failed_background_fsync_is_a_write_error(tmp_path, monkeypatch):
     assert reindex(tmp_path / "b", log=lambda *_: None)["rosbag2_bagfile_information"][
         "message_count"] >= 3
 
+    armed["on"] = False
     w = BagWriter(tmp_path / "c", BagOptions(flush_interval=0.1))
     w.add_topic(info)
-    for i in range(3):
-        w.write("/t", cdr.encode_string("x"), i * 60_000_000, 0)
+    first_message(w)
+    for t in (20_000_000, 100_000_000):  # the last write flushes; its fsync fails later
+        w.write("/t", cdr.encode_string("x"), t, 0)
     with pytest.raises(BagError, match="Input/output error"):
         w.close()

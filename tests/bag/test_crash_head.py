@@ -194,3 +194,20 @@ def _repaired_once(bag, name, want):
     assert reindex(bag, log=again.append)["rosbag2_bagfile_information"][
         "message_count"] == want["message_count"] and again == []
     assert {p.name: p.read_bytes() for p in bag.iterdir()} == before  # byte for byte
+
+
+def test_what_a_kill_can_lose_stays_below_the_flush_interval(tmp_path):
+    """The first message is on disk at once; after it a chunk is finished as soon as the
+    next message, as far away as the last, would leave more than flush_interval unflushed,
+    so the messages a kill can lose span less than flush_interval."""
+    w = BagWriter(tmp_path / "f", BagOptions(flush_interval=1.0))
+    w.add_topic(TopicInfo("/t", "std_msgs/msg/String"))
+    step = 20_000_000
+    for k in range(200):
+        t = 5_000_000_000 + k * step
+        w.write("/t", _EMPTY_STRING, t, t)
+        if k == 0:
+            _, recs = _on_disk(tmp_path / "f" / "f_0.mcap")
+            assert any(type(r).__name__ == "Message" for r in recs)  # the first, on disk
+        assert t + step - w._flushed_at < 1_000_000_000
+    w.close()
