@@ -45,6 +45,10 @@ class _FileStats:
     start: int | None = None
     end: int | None = None
     count: int = 0
+    #: log time from which split_duration counts: the message that opened the file (a
+    #: split), else the file's first; not ``start``, which the latched messages a split file
+    #: repeats take back to their own, older, time
+    since: int | None = None
 
 
 @dataclass
@@ -280,11 +284,14 @@ class BagWriter:
         o, f = self.options, self._files[-1]
         if f.count == 0:
             return
+        if f.since is None:
+            f.since = f.start
         by_size = o.split_size and self._fh.tell() >= o.split_size
-        by_time = o.split_duration and log_time - f.start >= o.split_duration * 1e9
+        by_time = o.split_duration and log_time - f.since >= o.split_duration * 1e9
         if by_size or by_time:
             self._finish_file()
             self._open_file()
+            self._files[-1].since = log_time
 
     def close(self) -> None:
         """Finish the last file and write metadata.yaml. After a write error it only closes

@@ -211,3 +211,23 @@ def test_what_a_kill_can_lose_stays_below_the_flush_interval(tmp_path):
             assert any(type(r).__name__ == "Message" for r in recs)  # the first, on disk
         assert t + step - w._flushed_at < 1_000_000_000
     w.close()
+
+
+def test_split_duration_counts_from_the_file_not_from_its_latched_copy(tmp_path):
+    """A split file starts with the latched messages at their own (old) log time; the next
+    split still comes split_duration after the file was opened, not at every message (the
+    bug the crash-point benchmark found: after the first split every message opened a file
+    of its own)."""
+    from bearing_sim_ros.bag.qos import Qos
+
+    latched = (Qos(durability="transient_local"),)
+    w = BagWriter(tmp_path / "l", BagOptions(split_duration=1.0))
+    w.add_topic(TopicInfo("/info", "std_msgs/msg/String", latched))
+    w.add_topic(TopicInfo("/t", "std_msgs/msg/String"))
+    w.write("/info", _EMPTY_STRING, 0, 0)
+    for k in range(1, 160):  # 3.18 s every 20 ms
+        w.write("/t", _EMPTY_STRING, k * 20_000_000, k * 20_000_000)
+    w.close()
+    meta = yaml.safe_load((tmp_path / "l" / "metadata.yaml").read_text())[
+        "rosbag2_bagfile_information"]
+    assert len(meta["relative_file_paths"]) == 4  # 0-1, 1-2, 2-3, 3-3.18 s
