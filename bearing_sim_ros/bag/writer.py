@@ -186,6 +186,9 @@ class BagWriter:
         if self._syncer is not None:
             self._syncer.wait()  # no fsync of a closed file
         try:
+            # the chunk in progress onto the disk first: a kill during the rest of the close
+            # (the metadata, the summary) loses none of the messages (issue 29)
+            writer.flush()
             writer.add_metadata("rosbag2", {"serialized_metadata": yaml.safe_dump(
                 self._metadata()["rosbag2_bagfile_information"], sort_keys=False)})
             writer.finish()
