@@ -65,23 +65,6 @@ def _check_mcap(path: Path) -> bool:
                    "magic): nothing to repair; move it out of the bag")
 
 
-def _empty_file(path: Path) -> None:
-    """Rewrite an empty file as an MCAP file of no message (the original, as it was, kept
-    as ``*.mcap.truncated``); a write error changes nothing."""
-    fixed = path.with_suffix(".mcap.repairing")
-    try:
-        with open(fixed, "wb") as out:
-            w = McapFile(out, BagOptions().chunk_size)
-            w.start(profile="ros2", library="bearing_sim_ros (repaired)")
-            w.finish()
-        path.rename(path.with_suffix(".mcap.truncated"))
-        fixed.rename(path)
-    except OSError as e:
-        fixed.unlink(missing_ok=True)
-        raise WriteError(f"repairing {path} failed: {e.strerror}; the file is unchanged "
-                         "(free some space and run `bearing-sim bag reindex` again)") from None
-
-
 def repair(path: Path) -> int:
     """Rewrite a truncated MCAP from its complete records; returns the messages kept. On a
     write error (a full disk) nothing is changed: the partial copy is removed."""
@@ -187,8 +170,8 @@ def reindex(bag: str | Path, log=print) -> dict:
     compression = "unknown"
     custom: dict[str, str] = {}
     for path in files:
-        if path in empty:
-            _empty_file(path)
+        if path in empty:  # repair reads no record from it and writes an empty file
+            repair(path)
             ends = [(name, end) for name, _, end, _ in stats if end is not None]
             starts = [start for _, start, _, _ in stats if start is not None]
             since = (f"after the first {(ends[-1][1] - starts[0]) * 1e-9:.3f} s of the "

@@ -60,8 +60,7 @@ class StreamChannel:
         #: the parameters with the pending changes, as propose validated them
         self._pending_params = self.model_params
         self.stats = {"samples": 0, "blocks": 0, "impacts": 0, "overruns": 0,
-                      "max_lag": 0.0, "lag": 0.0, "busy": 0.0, "simulated": 0.0,
-                      "skipped": 0.0}
+                      "max_lag": 0.0, "lag": 0.0, "busy": 0.0, "simulated": 0.0}
 
         depth = np_.qos_depth or history_depth(self.rate, np_.chunk_period,
                                                np_.max_block_samples)
@@ -112,7 +111,6 @@ class StreamChannel:
         origin = int(round(self.stream.sim.time * 1e9)) if self.fast else self._now_ns()
         if reset:
             self.stream.reset(0 if self.fast else origin)
-            self.stats["skipped"] = 0.0
         else:
             self.stream.start_segment(origin)
         self.publish_info()
@@ -144,12 +142,12 @@ class StreamChannel:
         if self.fast:
             due = st.sim.step_index + self.chunk_steps
         else:
+            now = self._now_ns()
             if self.node_params.lag_policy == "skip":
-                now = self._now_ns()
                 lag = self.lag(now)
                 if lag > self.node_params.max_lag:
                     self.skip_ahead(now, lag)
-            elapsed = (self._now_ns() - st.origin_ns) * 1e-9
+            elapsed = (now - st.origin_ns) * 1e-9
             due = st.seg_step0 + int(elapsed / self.model_params.dt) + st.lookahead_steps
         todo = due - st.sim.step_index
         if todo > 2 * self.chunk_steps:
@@ -182,7 +180,6 @@ class StreamChannel:
         """lag_policy 'skip', behind by more than max_lag: a new segment at now, announced
         (stream_info, a warning, /diagnostics until the node is reset)."""
         self.stream.skip_ahead(now_ns, lag)
-        self.stats["skipped"] += self.stream.last_gap["gap_s"]
         self.publish_info()
         self.node.get_logger().warn(
             f"{self.label}: {lag:.3f} s behind the clock (max_lag {self.node_params.max_lag:g}"
@@ -292,7 +289,7 @@ class StreamChannel:
         if gap is not None and level < DiagnosticStatus.WARN:
             level = DiagnosticStatus.WARN
             message = (f"skipped ahead {self.stream.gaps} times behind the clock "
-                       f"({s['skipped']:.3f} s of stamps in all; the last at segment "
+                       f"({self.stream.skipped_s:.3f} s of stamps in all; the last at segment "
                        f"{gap['segment']}, {gap['gap_s']:.3f} s)")
         nonfinite = self.stream.sim.nonfinite_steps
         now = self.stream.sim.current_params
@@ -304,7 +301,7 @@ class StreamChannel:
                   "lag_s": f"{s['lag']:.6f}",
                   "max_lag_s": f"{s['max_lag']:.6f}", "overruns": str(s["overruns"]),
                   "lag_policy": self.node_params.lag_policy,
-                  "gaps": str(self.stream.gaps), "skipped_s": f"{s['skipped']:.6f}",
+                  "gaps": str(self.stream.gaps), "skipped_s": f"{self.stream.skipped_s:.6f}",
                   "samples_published": str(s["samples"]), "blocks_published": str(s["blocks"]),
                   "impacts_published": str(s["impacts"]), "daq_rate_hz": f"{float(self.rate):g}",
                   "simulated_s": f"{self.stream.sim.time:.6f}",

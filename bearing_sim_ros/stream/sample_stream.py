@@ -42,8 +42,9 @@ class SampleStream:
         self.last_preview = PreviewTables([], [], [])
         self.segment = 0
         #: segments a real-time node started by skipping ahead (NodeSettings.lag_policy
-        #: 'skip'), and the last one's gap: {segment, from_ns, to_ns, gap_s, lag_s}
-        self.gaps = 0
+        #: 'skip'), the stamps they left out in all (s), and the last one's gap: {segment,
+        #: from_ns, to_ns, gap_s, lag_s}
+        self.gaps, self.skipped_s = 0, 0.0
         self.last_gap: dict | None = None
         self.start_segment(origin_ns)
 
@@ -72,10 +73,11 @@ class SampleStream:
         self.gaps += 1
         self.last_gap = {"segment": self.segment, "from_ns": from_ns, "to_ns": origin_ns,
                          "gap_s": (origin_ns - from_ns) * 1e-9, "lag_s": lag_s}
+        self.skipped_s += self.last_gap["gap_s"]
 
     def reset(self, origin_ns: int) -> None:
         """t = 0, the DAQ empty, the gaps forgotten: a new segment at ``origin_ns``."""
-        self.gaps, self.last_gap = 0, None
+        self.gaps, self.skipped_s, self.last_gap = 0, 0.0, None
         self.sim.reset()
         self.virtual_daq = VirtualDaq(self.daq_params, self.model_params.dt)
         self.start_segment(origin_ns)
