@@ -16,12 +16,16 @@ SCENARIO ?= config/default.yaml
 
 venv: $(STAMP)
 
-$(STAMP): requirements.txt setup.py
+$(STAMP): requirements.txt setup.py tests/live/client/package-lock.json
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PIP) install $$(grep -o "^uv==[^ ]*" requirements.txt) 2>&1 | { grep -v "^WARNING: Location" || true; }
 	$(UV) -r requirements.txt
 	$(PY) -c "import numpy, scipy, numba, yaml, mcap, pytest, rclpy" && test -x $(VENV)/bin/ruff
 	$(UV) --no-deps -e .
+	# the Foxglove protocol client of the live server's tests (tests/live/client), where
+	# Node.js is (the tests say why they skip otherwise)
+	if command -v npm > /dev/null; then npm ci --prefix tests/live/client --no-audit \
+		--no-fund --loglevel=error; fi
 	cd / && $(abspath $(PY)) -c "import bearing_sim_ros" && test -x $(abspath $(VENV))/bin/bearing-sim
 	$(VENV)/bin/bearing-sim warmup
 	touch $(STAMP)

@@ -34,6 +34,8 @@
   <exec_depend>python3-h5py</exec_depend>
   <exec_depend>python3-dask</exec_depend>
   <exec_depend>python3-distributed</exec_depend>
+  <!-- optional: the Foxglove live server (foxglove_port; extra 'live'), rosdep's pip key -->
+  <exec_depend>python3-foxglove-sdk-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-rosbags-pip</test_depend>

@@ -61,6 +61,11 @@ class ConfigFileError(BearingSimError):
     """A parameter file cannot be read or does not have the ROS layout."""
 
 
+class LiveServerError(BearingSimError):
+    """The live (Foxglove) server cannot start: its SDK is not installed, its port is
+    taken."""
+
+
 class StreamError(BearingSimError):
     """A recording does not hold a readable bearing_sim stream."""
 

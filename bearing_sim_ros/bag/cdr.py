@@ -1,8 +1,9 @@
 """CDR (XCDR1, little endian) encoding of the few messages the project writes offline.
 
 The offline bag generator writes the same bytes as the node publishes, without DDS
-or rclpy: sensor_msgs/PointCloud2 (sample blocks and impacts) and std_msgs/String
-(stream_info). tests/ros checks every byte against rclpy's serializer.
+or rclpy: sensor_msgs/PointCloud2 (sample blocks and impacts), std_msgs/String
+(stream_info), geometry_msgs Vector3Stamped (preview) and PolygonStamped (spectra).
+tests/ros checks every byte against rclpy's serializer.
 """
 
 from __future__ import annotations
@@ -106,6 +107,16 @@ def encode_vector3_stamped(sec: int, nanosec: int, frame_id: str, x: float, y: f
     _header(b, sec, nanosec, frame_id)
     b.align(8)
     b.raw(struct.pack("<ddd", x, y, z))
+    return b.bytes()
+
+
+def encode_polygon_stamped(sec: int, nanosec: int, frame_id: str, points) -> bytes:
+    """geometry_msgs/msg/PolygonStamped; ``points``: a contiguous little-endian float32
+    array of n rows (x, y, z), the polygon's geometry_msgs/Point32s."""
+    b = _Buffer()
+    _header(b, sec, nanosec, frame_id)
+    b.u32(len(points))
+    b.raw(memoryview(points).cast("B") if len(points) else b"")
     return b.bytes()
 
 

@@ -23,7 +23,25 @@ def add_parser(sub) -> None:
     add_scenario_options(p)
     p.add_argument("--duration", type=float, default=5.0, help="seconds to record")
     p.add_argument("--out", help="bag directory (default bags/<scenario>_<timestamp>)")
+    p.add_argument("--foxglove", nargs="?", type=_port, const=FOXGLOVE_PORT, metavar="PORT",
+                   help=f"serve the stream live to Foxglove on ws://localhost:PORT (default "
+                        f"{FOXGLOVE_PORT}; the node's foxglove_port; needs the extra 'live'); "
+                        "Ctrl-C ends the run early")
     p.set_defaults(func=main)
+
+
+#: Foxglove's usual port for a live connection
+FOXGLOVE_PORT = 8765
+
+
+def _port(text: str) -> int:
+    try:
+        port = int(text)
+    except ValueError:
+        port = -1
+    if not 1 <= port <= 65535:
+        raise argparse.ArgumentTypeError(f"--foxglove {text!r}: a port number 1..65535")
+    return port
 
 
 def main(args: argparse.Namespace) -> int:
@@ -47,6 +65,11 @@ def main(args: argparse.Namespace) -> int:
     for text in args.set:
         key, value = parse_assignment(text)
         ros_args += ["-p", f"{key}:={value}"]
+    if args.foxglove:
+        from ..live.server import sdk
+
+        sdk()  # installed, or exit 2 saying what to install, before anything starts
+        ros_args += ["-p", f"foxglove_port:={args.foxglove}"]
     py = [sys.executable, "-m"]
     print(f"starting bearing_sim_node and bearing_sim_recorder for {args.duration:g} s "
           f"(ROS_DOMAIN_ID {env['ROS_DOMAIN_ID']}, loopback only) ...", flush=True)
@@ -67,8 +90,14 @@ def main(args: argparse.Namespace) -> int:
                 raise WriteError("no data reached the recorder within 120 s")
             time.sleep(0.1)
         time.sleep(0.5)
+        if args.foxglove:
+            print(f"Foxglove: open Foxglove, connect to ws://localhost:{args.foxglove} and "
+                  "import foxglove/bearing_sim_layout.json (docs/interfaces.md)", flush=True)
         cpu0, t0 = cpu_seconds(node.pid), time.monotonic()
-        time.sleep(args.duration)
+        try:
+            time.sleep(args.duration)
+        except KeyboardInterrupt:  # the terminal's SIGINT reached the node and the recorder
+            print(f"\nstopped after {time.monotonic() - t0:.1f} s", flush=True)
         cpu_share = (cpu_seconds(node.pid) - cpu0) / (time.monotonic() - t0)
     finally:
         rec.send_signal(signal.SIGINT)

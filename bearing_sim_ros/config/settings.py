@@ -61,6 +61,15 @@ class NodeSettings:
     preview_rate: float = _p(0.0, "Rate of the plottable preview topics ~/preview/* "
                              "(geometry_msgs/Vector3Stamped, for Foxglove and PlotJuggler); "
                              "0: off", "Hz", 0.0, 5000.0)
+    spectrum_period: float = _p(0.0, "Period of the spectra topics ~/spectrum and "
+                                "~/envelope_spectrum (geometry_msgs/PolygonStamped: the "
+                                "monitor's window, fault frequencies marked; "
+                                "monitor/live_view.py); 0: off (the Foxglove server draws "
+                                "them every 0.5 s while a client looks)", "s", 0.0, 60.0)
+    foxglove_port: int = _p(0, "Port of the Foxglove WebSocket server (live/; needs the "
+                            "extra 'live': foxglove-sdk); 0: no server", "", 0, 65535)
+    foxglove_host: str = _p("127.0.0.1", "Address the Foxglove server binds to (the "
+                            "loopback unless told otherwise)", "")
     scenario: str = _p("default", "Scenario name, reported in /diagnostics and stream_info", "")
     executor: str = _executor_field()
     lag_policy: str = _p("catch_up", "What the node does behind the clock (a machine too slow "
@@ -86,7 +95,10 @@ READ_ONLY = {"dt": "the time step is fixed while running",
              "qos_depth": "QoS is fixed while running", "frame_id": "fixed while running",
              "preview_rate": "fixed while running",
              "executor": "the executor is chosen at start-up",
-             "lag_policy": "fixed while running", "max_lag": "fixed while running"}
+             "lag_policy": "fixed while running", "max_lag": "fixed while running",
+             "spectrum_period": "fixed while running",
+             "foxglove_port": "the server starts with the node",
+             "foxglove_host": "the server starts with the node"}
 
 
 @dataclass(frozen=True)
@@ -129,6 +141,10 @@ class FleetSettings:
     diagnostics_period: float = _p(1.0, "How often /diagnostics is published", "s", 0.05,
                                    60.0)
     executor: str = _executor_field()
+    foxglove_port: int = _p(0, "Port of the fleet's Foxglove WebSocket server (every "
+                            "bearing's channels and model parameters; needs the extra 'live'); "
+                            "0: no server", "", 0, 65535)
+    foxglove_host: str = _p("127.0.0.1", "Address the Foxglove server binds to", "")
 
     def __post_init__(self) -> None:
         specs.validate_ranges(self)

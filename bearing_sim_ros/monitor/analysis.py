@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -50,6 +51,19 @@ class Gap:
     missing: int        # samples missing (negative: overlap / repeated samples)
 
 
+@dataclass(frozen=True)
+class Spectra:
+    """The spectra a report read its indicators from (monitor/live_view.py draws them):
+    the amplitude spectrum (f, a) of the window, the band the envelope was demodulated in
+    and the envelope's amplitude spectrum (fe, ae); None where not computed."""
+
+    f: np.ndarray
+    a: np.ndarray
+    band: tuple[float, float] | None = None
+    fe: np.ndarray | None = None
+    ae: np.ndarray | None = None
+
+
 @dataclass
 class Report:
     values: dict[str, float]
@@ -58,6 +72,10 @@ class Report:
     window_samples: int = 0
     #: the fault type read from the envelope spectrum (monitor/diagnosis.py), when assessed
     diagnosis: Diagnosis | None = None
+    #: the window's spectra (when the shaft turns)
+    spectra: Spectra | None = None
+    #: stamp of the window's first sample (ns) and its length (samples)
+    window_start_ns: int | None = None
 
 
 def kurtosis(x: np.ndarray) -> float:
@@ -66,8 +84,16 @@ def kurtosis(x: np.ndarray) -> float:
     return float(np.mean(d ** 4) / (v * v)) if v > 0 else 0.0
 
 
+@lru_cache(maxsize=8)
+def hann(n: int) -> np.ndarray:
+    """np.hanning(n), kept (a 1 s window at 2 MHz takes 25 ms to build); read only."""
+    w = np.hanning(n)
+    w.flags.writeable = False
+    return w
+
+
 def amplitude_spectrum(x: np.ndarray, rate: float) -> tuple[np.ndarray, np.ndarray]:
-    w = np.hanning(x.size)
+    w = hann(x.size)
     return (np.fft.rfftfreq(x.size, 1.0 / rate),
             np.abs(np.fft.rfft((x - x.mean()) * w)) * 2.0 / w.sum())
 
@@ -76,7 +102,7 @@ def line_amplitude(x: np.ndarray, rate: float, f0: float) -> float:
     """Amplitude (the signal's units) of the sinusoid at exactly ``f0`` Hz: the Hann-windowed
     Fourier sum at that frequency, not at the nearest bin (a line between two bins reads up
     to 15 % low there)."""
-    w = np.hanning(x.size)
+    w = hann(x.size)
     t = np.arange(x.size) / rate
     return float(2.0 * np.abs(np.sum((x - x.mean()) * w * np.exp(-2j * np.pi * f0 * t)))
                  / w.sum())
@@ -110,7 +136,7 @@ def spectral_kurtosis_band(x: np.ndarray, rate: float, f_min: float, nperseg: in
     if frames < 8:
         return (max(f_min, 0.1 * rate), 0.45 * rate)
     idx = np.arange(nperseg)[None, :] + hop * np.arange(frames)[:, None]
-    X = np.abs(np.fft.rfft(x[idx] * np.hanning(nperseg), axis=1)) ** 2
+    X = np.abs(np.fft.rfft(x[idx] * hann(nperseg), axis=1)) ** 2
     sk = np.mean(X * X, axis=0) / np.maximum(np.mean(X, axis=0) ** 2, 1e-300) - 2.0
     f = np.fft.rfftfreq(nperseg, 1.0 / rate)
     ok = (f >= f_min) & (f <= 0.45 * rate)
@@ -159,14 +185,17 @@ class BlockAnalyzer:
     def __init__(self, rate: float, bpfo: float, window: float = 1.0,
                  band: tuple[float, float] | None = None, spectral_kurtosis: bool = True,
                  thresholds: Thresholds | None = None, attribution_window: float = 2e-3,
-                 defect_lead: float = 5e-4, frequencies: FaultFrequencies | None = None
-                 ) -> None:
+                 defect_lead: float = 5e-4, frequencies: FaultFrequencies | None = None,
+                 exact_window: bool = False) -> None:
         self.rate, self.bpfo = float(rate), float(bpfo)
         #: the bearing's fault frequencies: with them the report names the fault type
         self.frequencies = frequencies
         #: False for a recording without impact and N_LZ channels (impulses not attributed)
         self.attributable = True
         self.window = int(round(window * rate))
+        #: True: the window holds exactly ``window`` samples (the live view's spectra, whose
+        #: bins must not move); False: whole blocks, ``window`` samples or a block more
+        self.exact_window = exact_window
         self.band, self.use_sk = band, spectral_kurtosis
         self.thresholds = thresholds or Thresholds()
         self.attribution_window = attribution_window
@@ -174,6 +203,7 @@ class BlockAnalyzer:
         self.gaps: list[Gap] = []
         self._x: list[np.ndarray] = []
         self._n: list[np.ndarray] = []
+        self._total = 0                  # samples in _x
         self._t0: int | None = None      # stamp of the first sample in the window (ns)
         self._next: int | None = None    # expected stamp of the next block
         self._impacts: list[int] = []
@@ -185,6 +215,7 @@ class BlockAnalyzer:
             missing = int(round((stamp_ns - self._next) * 1e-9 * self.rate))
             self.gaps.append(Gap(self._next, missing))
             self._x, self._n, self._t0 = [], [], None  # never bridge a gap
+            self._total = 0
         if self._t0 is None:
             self._t0 = stamp_ns
         self._x.append(np.asarray(samples, dtype=np.float64))
@@ -196,16 +227,26 @@ class BlockAnalyzer:
         self._impacts.append(stamp_ns)
 
     def _trim(self) -> None:
-        total = sum(a.size for a in self._x)
-        while self._x and total - self._x[0].size >= self.window:
+        self._total += self._x[-1].size if self._x else 0
+        while self._x and self._total - self._x[0].size >= self.window:
             drop = self._x.pop(0)
             self._n.pop(0)
-            total -= drop.size
+            self._total -= drop.size
             self._t0 += round(drop.size * 1e9 / self.rate)
+        if self.exact_window and self._total > self.window:  # cut the first block's head
+            cut = self._total - self.window
+            self._x[0], self._n[0] = self._x[0][cut:], self._n[0][cut:]
+            self._total -= cut
+            self._t0 += round(cut * 1e9 / self.rate)
         if self._t0 is not None:
             self._impacts = [t for t in self._impacts if t >= self._t0 - 10**9]
 
     # -- output -----------------------------------------------------------------
+    @property
+    def full(self) -> bool:
+        """The window holds ``window`` samples."""
+        return self._total >= self.window
+
     def samples(self) -> tuple[np.ndarray, np.ndarray]:
         if not self._x:
             return np.zeros(0), np.zeros(0, np.int16)
@@ -221,21 +262,22 @@ class BlockAnalyzer:
         peak = float(np.max(np.abs(x)))
         v.update(rms=rms, peak=peak, crest_factor=peak / rms if rms > 0 else 0.0,
                  kurtosis=kurtosis(x))
-        diagnosis = None
+        diagnosis = spectra = None
         if self.bpfo > 0.0:  # at standstill no ball passes: no BPFO lines to look at
-            diagnosis = self._spectral(x, v)
+            diagnosis, spectra = self._spectral(x, v)
         counts = self.attribute(x, n)
         v.update(impulses_defect=counts[0], impulses_load_zone=counts[1],
                  impulses_unexplained=counts[2])
         report = self._levels(v, x.size)
-        report.diagnosis = diagnosis
+        report.diagnosis, report.spectra, report.window_start_ns = diagnosis, spectra, self._t0
         if diagnosis is not None:
             report.reasons.append("fault type " + diagnosis.summary())
         return report
 
-    def _spectral(self, x: np.ndarray, v: dict[str, float]) -> Diagnosis | None:
+    def _spectral(self, x: np.ndarray, v: dict[str, float]
+                  ) -> tuple[Diagnosis | None, Spectra]:
         """Spectrum and envelope spectrum at the BPFO harmonics into ``v``; the fault type
-        from the envelope spectrum when the bearing's frequencies are known."""
+        from the envelope spectrum when the bearing's frequencies are known; the spectra."""
         f, spec = amplitude_spectrum(x, self.rate)
         for k, a in enumerate(harmonic_peaks(f, spec, self.bpfo), 1):
             v[f"bpfo_{k}x"] = a
@@ -258,8 +300,9 @@ class BlockAnalyzer:
                 v["fault_type"], v["fault_score"] = float(d.code), d.score
                 v["env_bpfi_1x"] = d.evidence["inner race"][0].amplitude
                 v["env_2bsf_1x"] = d.evidence["rolling element"][0].amplitude
-                return d
-        return None
+                return d, Spectra(f, spec, band, fe, se)
+            return None, Spectra(f, spec, band, fe, se)
+        return None, Spectra(f, spec)
 
     def _levels(self, v: dict[str, float], size: int) -> Report:
         level, reasons = 0, []

@@ -110,10 +110,16 @@ def _candidates(fr: FaultFrequencies) -> dict[str, list[tuple[str, float]]]:
     }
 
 
+def fault_range_top(fr: FaultFrequencies) -> float:
+    """The top of the fault-frequency range of an envelope spectrum (Hz): 2.2x the highest
+    first line of the fault types (or 3 BPFO)."""
+    return 2.2 * max(fr.bpfi, 2 * fr.bsf, 3 * fr.bpfo)
+
+
 def envelope_floor(f: np.ndarray, a: np.ndarray, fr: FaultFrequencies) -> float:
-    """The floor of an envelope spectrum: its median from FTF/2 to 2.2x the highest first
-    line of the fault types (0 if that range is empty)."""
-    top = 2.2 * max(fr.bpfi, 2 * fr.bsf, 3 * fr.bpfo)
+    """The floor of an envelope spectrum: its median from FTF/2 to :func:`fault_range_top`
+    (0 if that range is empty)."""
+    top = fault_range_top(fr)
     band = (f >= 0.5 * fr.ftf) & (f <= top)
     return float(np.median(a[band])) if band.sum() >= 8 else 0.0
 
@@ -135,8 +141,7 @@ def diagnose(f: np.ndarray, a: np.ndarray, fr: FaultFrequencies,
     out = Diagnosis()
     if fr.bpfo <= 0.0 or f.size < 8:
         return out
-    top = 2.2 * max(fr.bpfi, 2 * fr.bsf, 3 * fr.bpfo)
-    band = (f >= 0.5 * fr.ftf) & (f <= top)
+    band = (f >= 0.5 * fr.ftf) & (f <= fault_range_top(fr))
     if band.sum() < 8:
         return out
     floor = envelope_floor(f, a, fr)
@@ -160,4 +165,6 @@ def diagnose(f: np.ndarray, a: np.ndarray, fr: FaultFrequencies,
 
 
 __all__ = ["CONFIRM", "DEPTH", "Diagnosis", "FAULT_TYPES", "FaultFrequencies", "LINE",
-           "LINE_OUTER", "Line", "SEARCH", "STRONG", "diagnose", "envelope_floor", "peak_near"]
+           "LINE_OUTER", "Line", "SEARCH", "STRONG", "diagnose", "envelope_floor",
+           "fault_range_top",
+           "peak_near"]

@@ -11,6 +11,7 @@ before (``pipeline=False``: one after the other). The bag is the same byte for b
 
 from __future__ import annotations
 
+import json
 import queue
 import threading
 import time
@@ -26,6 +27,7 @@ from ..bag.options import BagOptions
 from ..bag.pointfields import point_fields
 from ..bag.writer import BagWriter, TopicInfo
 from ..config.scenario import Scenario
+from ..monitor.live_view import SpectrumView
 from ..stream import contract
 from ..stream.sample_stream import SampleStream
 from ..stream.tables import Table, history_depth
@@ -33,6 +35,7 @@ from ..stream.tables import Table, history_depth
 #: topics of the node with its default name, as recorded
 ACCEL, IMPACTS, INFO = (t.absolute() for t in contract.RECORDED)
 PREVIEW_TOPICS = tuple(t.absolute() for t in contract.PREVIEW)
+SPECTRA_TOPICS = tuple(t.absolute() for t in contract.SPECTRA)
 
 
 def encode_table(table: Table, frame_id: str) -> bytes:
@@ -52,10 +55,19 @@ def encode_vector3(table: Table, frame_id: str) -> bytes:
                                       float(r["y"]), float(r["z"]))
 
 
-def topics(accel_depth: int, preview: bool = False) -> list[TopicInfo]:
+def encode_polygon(table: Table, frame_id: str) -> bytes:
+    """A spectrum table (monitor/live_view.py) as geometry_msgs/PolygonStamped CDR."""
+    sec, nsec = divmod(table.stamp_ns, 1_000_000_000)
+    return cdr.encode_polygon_stamped(int(sec), int(nsec), frame_id,
+                                      np.ascontiguousarray(table.rows))
+
+
+def topics(accel_depth: int, preview: bool = False, spectra: bool = False
+           ) -> list[TopicInfo]:
     """The node's recorded topics with the QoS it offers (docs/interfaces.md)."""
     out = []
-    for spec in contract.RECORDED + (contract.PREVIEW if preview else ()):
+    for spec in (contract.RECORDED + (contract.PREVIEW if preview else ())
+                 + (contract.SPECTRA if spectra else ())):
         qos = spec.qos if spec is not contract.ACCEL else spec.qos.with_depth(accel_depth)
         out.append(TopicInfo(spec.absolute(), spec.type, (qos,), type_hash(spec.type)))
     return out
@@ -186,10 +198,13 @@ def generate(out: Path, scenario: Scenario, duration: float, *,
     writer: BagWriter | _WriterThread = bag
     try:
         for info in topics(history_depth(stream.rate, node.chunk_period, node.max_block_samples),
-                           preview=node.preview_rate > 0):
+                           preview=node.preview_rate > 0, spectra=node.spectrum_period > 0):
             bag.add_topic(info)
         text = stream.info(frame_id, {"scenario": node.scenario, "time_mode": "fast"})
         bag.write(INFO, cdr.encode_string(text), 0, 0)
+        # the node's ~/spectrum and ~/envelope_spectrum: every period, none skipped
+        view = (SpectrumView(json.loads(text), node.spectrum_period)
+                if node.spectrum_period > 0 else None)
         if pipeline and stream.rate >= WRITER_THREAD_RATE:
             writer = _WriterThread(bag)
         target = int(round(duration / model.dt)) + stream.lookahead_steps
@@ -206,6 +221,10 @@ def generate(out: Path, scenario: Scenario, duration: float, *,
                 for topic, tables in zip(PREVIEW_TOPICS, (pv.accel, pv.peak, pv.impacts)):
                     for t in tables:
                         writer.write(topic, encode_vector3(t, frame_id), t.stamp_ns, t.stamp_ns)
+            for v in (view.add(bs, im) if view is not None else ()):
+                for topic, t in zip(SPECTRA_TOPICS, (v.spectrum, v.envelope)):
+                    if t is not None:  # logged at the window's end, when it is known
+                        writer.write(topic, encode_polygon(t, frame_id), v.end_ns, t.stamp_ns)
             done = min(target, done + chunk_steps)
             if progress:
                 progress(done / target)

@@ -6,6 +6,7 @@ the node's clock, its pending parameter changes, its statistics and diagnostics.
 
 from __future__ import annotations
 
+import json
 import time
 from fractions import Fraction
 from typing import Any, Callable
@@ -31,16 +32,19 @@ from ..stream import contract
 from ..stream.sample_stream import SampleStream
 from ..stream.tables import history_depth
 from . import messages
+from .live import StreamViews
 
 
 class StreamChannel:
     """``fqn`` None: the node's own topics (relative names); else the fully qualified name a
     bearing_sim node of that name would have (``/pump/bearing_sim``). ``on_command(name,
-    value)`` receives the ``*_cmd`` topics (default: :meth:`change` at once)."""
+    value)`` receives the ``*_cmd`` topics (default: :meth:`change` at once); ``live``: the
+    bearing's channels on the node's Foxglove server (live/server.py), or None."""
 
     def __init__(self, node: Node, scenario: Scenario, fqn: str | None = None, *,
                  clock: bool = False,
-                 on_command: Callable[[str, float], None] | None = None) -> None:
+                 on_command: Callable[[str, float], None] | None = None,
+                 live=None) -> None:
         self.node, self.fqn = node, fqn
         self.model_params, self.daq_params, self.node_params = (
             scenario.model, scenario.daq, scenario.node)
@@ -93,6 +97,8 @@ class StreamChannel:
         node.create_subscription(Float64, self.topic(c.LOAD_CMD),
                                  lambda m: command("radial_load", m.data),
                                  c.LOAD_CMD.qos.depth)
+        self.live = live
+        self.views = StreamViews(self, live)  # ~/spectrum ..., the live preview and spectra
 
     def topic(self, spec: contract.TopicSpec) -> str:
         return spec.relative if self.fqn is None else spec.absolute(self.fqn)
@@ -123,7 +129,11 @@ class StreamChannel:
 
     def publish_info(self) -> None:
         extra = {"scenario": self.node_params.scenario, "time_mode": self.node_params.time_mode}
-        self._pub_info.publish(String(data=self.stream.info(self.node_params.frame_id, extra)))
+        text = self.stream.info(self.node_params.frame_id, extra)
+        self._pub_info.publish(String(data=text))
+        self.views.describe(json.loads(text))
+        if self.live is not None:
+            self.live.publish_info(text)
 
     # -- the loop -------------------------------------------------------------
     def catch_up(self, apply: bool = True, most: int | None = None) -> None:
@@ -210,6 +220,7 @@ class StreamChannel:
             for pub, tables in zip(self._pub_preview, (pv.accel, pv.peak, pv.impacts)):
                 for t in tables:
                     pub.publish(messages.vector3_message(t.stamp_ns, frame, t.rows[0]))
+        self.views.after_chunk(blocks, impacts)
         if self._pub_clock is not None and blocks:
             end_ns = self.stream.stamp_ns(self.stream.virtual_daq.n_out)
             self._pub_clock.publish(Clock(clock=messages.ns_to_time(end_ns)))

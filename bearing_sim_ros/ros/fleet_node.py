@@ -9,7 +9,10 @@ bearing_sim node's topics under its name: ``/<name>/bearing_sim/accel``, ``.../i
 change takes effect at the sample of its arrival, as in the single node). One timer paces
 every bearing to the node's clock in real time; /diagnostics carries a status per bearing.
 Each bearing's stream is the one the same scenario gives alone (tested). Not offered here:
-the single node's SetParameters, pause and reset (run a bearing_sim node for those).
+the single node's SetParameters, pause and reset (run a bearing_sim node for those). With
+foxglove_port > 0 a Foxglove server (ros/live.py) shows every bearing's channels under its
+name and sets each bearing's model parameters (``/<name>/bearing_sim.<parameter>``, validated
+and brought in as its command topics are); no pause or reset there either.
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ from ..errors import ConfigFileError
 from ..stream import contract
 from . import params
 from .channel import StreamChannel
+from .live import FleetParameters, NodeThreadCalls, start_server, status_dict
 from .runner import run
 
 NODE_NAME = "bearing_fleet"
@@ -40,7 +44,15 @@ class FleetNode(Node):
             raise ConfigFileError("fleet_file is required: -p fleet_file:=FILE (the bearings; "
                                   "config/fleets/example.yaml)")
         self.members = load_fleet(self.settings.fleet_file)
-        self.channels = [StreamChannel(self, m.scenario, m.fqn) for m in self.members]
+        self.live_settings = self.settings
+        self.calls = NodeThreadCalls()  # the Foxglove server's requests, run at each tick
+        self.live = None
+        host = FleetParameters([], self.calls)  # the bearings come in below
+        if self.settings.foxglove_port:
+            self.live = start_server(self, host)
+        self.channels = [StreamChannel(self, m.scenario, m.fqn, live=self.live.bearing(
+            m.fqn, m.scenario.node.frame_id) if self.live else None) for m in self.members]
+        host.channels = {ch.fqn: ch for ch in self.channels}
         c = contract
         self._pub_diag = self.create_publisher(DiagnosticArray, c.DIAGNOSTICS.relative,
                                                c.DIAGNOSTICS.qos.depth)
@@ -59,20 +71,31 @@ class FleetNode(Node):
             ch.publish_info()
 
     def _tick(self) -> None:
+        self.calls.run_pending()
         for ch in self.channels:
             ch.catch_up()
 
     def _publish_diagnostics(self) -> None:
         arr = DiagnosticArray(status=[ch.status(f"{self.get_name()}: {m.name}")
                                       for m, ch in zip(self.members, self.channels)])
-        arr.header.stamp = self.get_clock().now().to_msg()
+        now = self.get_clock().now()
+        arr.header.stamp = now.to_msg()
         self._pub_diag.publish(arr)
+        if self.live is not None:
+            self.live.publish_diagnostics(now.nanoseconds, [status_dict(s) for s in arr.status])
+
+    def close(self) -> None:
+        for ch in self.channels:
+            ch.views.close()
+        if self.live is not None:
+            self.live.stop()
 
 
 def _close(node: FleetNode) -> int:
     total = sum(ch.stats["samples"] for ch in node.channels)
     node.get_logger().info(f"stopping: {total} samples published by {len(node.channels)} "
                            "bearings")
+    node.close()
     return 0
 
 

@@ -15,6 +15,9 @@ Publishes (relative to the node's namespace and name, /bearing_sim/...):
   /clock         rosgraph_msgs/Clock     only in time_mode 'fast'
 Subscribes: ~/speed_rpm_cmd, ~/radial_load_cmd (std_msgs/Float64) for hardware in the loop.
 Services: ~/pause (std_srvs/SetBool: true pauses, false resumes), ~/reset (std_srvs/Trigger).
+With spectrum_period > 0 also ~/spectrum and ~/envelope_spectrum (geometry_msgs/PolygonStamped);
+with foxglove_port > 0 a Foxglove WebSocket server (ros/live.py, live/server.py) shows the
+stream, its spectra and the monitor's report and sets the parameters and pause/reset.
 docs/interfaces.md has the details and a consumer example.
 """
 
@@ -29,11 +32,14 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from std_srvs.srv import SetBool, Trigger
 
+from ..config.scenario import all_entries
 from ..config.settings import READ_ONLY
+from ..live.schemas import SET_BOOL_REQUEST, TRIGGER_REQUEST
 from ..physics.parameters import describe_faults
 from ..stream import contract
 from . import params
 from .channel import StreamChannel
+from .live import NodeParameters, NodeThreadCalls, native, start_server, status_dict
 from .runner import run
 
 NODE_NAME = contract.NODE_NAME
@@ -45,7 +51,17 @@ class BearingSimNode(Node):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(NODE_NAME, **kwargs)
         scenario = params.declare_scenario(self)
-        self.channel = StreamChannel(self, scenario, clock=True, on_command=self._command)
+        self.live_settings = scenario.node
+        self.calls = NodeThreadCalls()  # the Foxglove server's requests, run at each tick
+        self.live = live_bearing = None
+        if scenario.node.foxglove_port:
+            names = [e.name for _, e in all_entries()]
+            self.live = start_server(self, NodeParameters(self, names, self.calls),
+                                     self._live_services())
+            live_bearing = self.live.bearing(self.get_fully_qualified_name(),
+                                             scenario.node.frame_id)
+        self.channel = StreamChannel(self, scenario, clock=True, on_command=self._command,
+                                     live=live_bearing)
         self.stream = self.channel.stream
         self.rate = self.channel.rate
         self.node_params = scenario.node
@@ -84,6 +100,7 @@ class BearingSimNode(Node):
 
     # -- the loop -------------------------------------------------------------
     def _tick(self) -> None:
+        self.calls.run_pending()
         if not self._paused:
             self.channel.catch_up()
 
@@ -107,11 +124,14 @@ class BearingSimNode(Node):
         return SetParametersResult(successful=True)
 
     def _after_parameters(self, changes: list[Parameter]) -> None:
-        """A change is in (a ``*_cmd`` topic or SetParameters): it takes effect at the sample
-        of now (StreamChannel.bring_in) instead of at the next chunk. Paused, it waits for
-        the resume."""
+        """A change is in (a ``*_cmd`` topic, SetParameters or Foxglove): it takes effect at
+        the sample of now (StreamChannel.bring_in) instead of at the next chunk. Paused, it
+        waits for the resume. Foxglove's clients are told."""
         if not self._paused:
             self.channel.bring_in()
+        if self.live is not None:
+            fqn = self.get_fully_qualified_name()
+            self.live.parameters_changed({f"{fqn}.{p.name}": native(p.value) for p in changes})
 
     def _command(self, name: str, value: float) -> None:
         result = self.set_parameters([Parameter(name, Parameter.Type.DOUBLE, float(value))])[0]
@@ -138,16 +158,43 @@ class BearingSimNode(Node):
         res.success, res.message = True, f"reset: t = 0, segment {self.stream.segment}"
         return res
 
+    def _live_services(self) -> list:
+        """pause and reset for Foxglove: the ROS services' own handlers, on this thread."""
+        fqn = self.get_fully_qualified_name()
+
+        def pause(body: dict) -> dict:
+            res = self.calls.call(lambda: self._on_pause(
+                SetBool.Request(data=bool(body.get("data", True))), SetBool.Response()))
+            return {"success": res.success, "message": res.message}
+
+        def reset(body: dict) -> dict:  # noqa: ARG001
+            res = self.calls.call(lambda: self._on_reset(Trigger.Request(),
+                                                         Trigger.Response()))
+            return {"success": res.success, "message": res.message}
+
+        return [(f"{fqn}/pause", "std_srvs/srv/SetBool", SET_BOOL_REQUEST, pause),
+                (f"{fqn}/reset", "std_srvs/srv/Trigger", TRIGGER_REQUEST, reset)]
+
     # -- diagnostics ----------------------------------------------------------
     def _publish_diagnostics(self) -> None:
         arr = DiagnosticArray(status=[self.channel.status(f"{self.get_name()}: simulator",
                                                           self._paused)])
-        arr.header.stamp = self.get_clock().now().to_msg()
+        now = self.get_clock().now()
+        arr.header.stamp = now.to_msg()
         self._pub_diag.publish(arr)
+        if self.live is not None:
+            self.live.publish_diagnostics(now.nanoseconds, [status_dict(s) for s in arr.status])
+
+    def close(self) -> None:
+        """The views' thread and the live server end with the node."""
+        self.channel.views.close()
+        if self.live is not None:
+            self.live.stop()
 
 
 def _close(node: BearingSimNode) -> int:
     node.get_logger().info(f"stopping: {node._stats['samples']} samples published")
+    node.close()
     return 0
 
 

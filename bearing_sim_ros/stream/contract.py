@@ -24,6 +24,7 @@ FLOAT64 = "std_msgs/msg/Float64"
 DIAGNOSTIC_ARRAY = "diagnostic_msgs/msg/DiagnosticArray"
 CLOCK = "rosgraph_msgs/msg/Clock"
 VECTOR3_STAMPED = "geometry_msgs/msg/Vector3Stamped"
+POLYGON_STAMPED = "geometry_msgs/msg/PolygonStamped"
 
 
 @dataclass(frozen=True)
@@ -59,6 +60,11 @@ PREVIEW_ACCEL = TopicSpec("preview/accel", VECTOR3_STAMPED, Qos(depth=1000))
 PREVIEW_PEAK = TopicSpec("preview/peak", VECTOR3_STAMPED, Qos(depth=1000))
 PREVIEW_IMPACTS = TopicSpec("preview/impacts", VECTOR3_STAMPED, Qos(depth=1000))
 PREVIEW = (PREVIEW_ACCEL, PREVIEW_PEAK, PREVIEW_IMPACTS)
+#: the analyser's screen (monitor/live_view.py), published when spectrum_period > 0: the
+#: spectrum and the envelope spectrum of the monitor's window, the fault frequencies marked
+SPECTRUM = TopicSpec("spectrum", POLYGON_STAMPED, Qos(depth=10))
+ENVELOPE_SPECTRUM = TopicSpec("envelope_spectrum", POLYGON_STAMPED, Qos(depth=10))
+SPECTRA = (SPECTRUM, ENVELOPE_SPECTRUM)
 #: services of the node (relative names): std_srvs/SetBool pause, std_srvs/Trigger reset
 PAUSE_SERVICE, RESET_SERVICE = "~/pause", "~/reset"
 #: what a recording of the stream holds (offline bags: these three)

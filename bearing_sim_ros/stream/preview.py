@@ -40,12 +40,13 @@ class Preview:
     """Stateful: feed every block of a segment in order (:meth:`blocks`)."""
 
     def __init__(self, rate: Fraction, preview_rate: float) -> None:
-        self.rate = rate
+        self.rate, self.rate_hz = rate, preview_rate
         self.every = max(1, int(round(float(rate) / preview_rate)))
         # the open interval's samples (kept whole, so that its figures do not depend on where
         # blocks cut it: a running sum would round differently)
         self._h: list[np.ndarray] = []
         self._s: list[np.ndarray] = []
+        self._first_k = 0  # segment index of the open interval's first sample
 
     def blocks(self, tables: list[Table], origin_ns: int,
                first_k: list[int]) -> tuple[list[Table], list[Table]]:
@@ -58,23 +59,35 @@ class Preview:
             h = rows["housing_accel"].astype(np.float64)
             s = rows["shaft_accel"].astype(np.float64)
             k = k0 + np.arange(len(rows))
-            for j in np.flatnonzero(k % m == 0):
-                accel.append(self._row(origin_ns, int(k[j]), h[j], s[j], float(rows["n_lz"][j])))
+            nlz = rows["n_lz"]
+            for j in np.flatnonzero(k % m == 0).tolist():
+                accel.append(self._row(origin_ns, int(k[j]), h[j], s[j], float(nlz[j])))
             # peaks over intervals [i m, (i + 1) m): close each one that ends in this block
             start = 0
-            for j in np.flatnonzero((k + 1) % m == 0):
-                self._h.append(h[start:j + 1])
-                self._s.append(s[start:j + 1])
-                hh, ss = np.concatenate(self._h), np.concatenate(self._s)
-                peak.append(self._row(origin_ns, int(k[j]) + 1 - m, float(np.max(np.abs(hh))),
-                                      float(np.max(np.abs(ss))),
-                                      float(np.sqrt(np.mean(hh * hh)))))
+            for j in np.flatnonzero((k + 1) % m == 0).tolist():
+                self._open(int(k[start]))
+                if self._h:  # the interval began in an earlier block
+                    self._h.append(h[start:j + 1])
+                    self._s.append(s[start:j + 1])
+                    hh, ss = np.concatenate(self._h), np.concatenate(self._s)
+                else:  # within this block: the same samples, no copy
+                    hh, ss = h[start:j + 1], s[start:j + 1]
+                if self._first_k % m == 0:  # a whole interval (a preview started within
+                    # one gives no row for it)
+                    peak.append(self._row(origin_ns, int(k[j]) + 1 - m,
+                                          float(np.max(np.abs(hh))), float(np.max(np.abs(ss))),
+                                          float(np.sqrt(np.mean(hh * hh)))))
                 self._h, self._s = [], []
                 start = j + 1
             if start < len(rows):
+                self._open(int(k[start]))
                 self._h.append(h[start:])
                 self._s.append(s[start:])
         return accel, peak
+
+    def _open(self, k: int) -> None:
+        if not self._h:
+            self._first_k = k
 
     def restart(self) -> None:
         """A new segment: the open interval is dropped."""

@@ -48,6 +48,15 @@ class SampleStream:
         self.last_gap: dict | None = None
         self.start_segment(origin_ns)
 
+    def set_preview(self, preview_rate: float) -> None:
+        """Start (rate > 0: from the next block on, its intervals on the absolute sample
+        index as always) or stop the preview."""
+        if preview_rate <= 0:
+            self.preview = None
+        elif self.preview is None or self.preview.rate_hz != preview_rate:
+            self.preview = Preview(self.rate, preview_rate)
+        self.last_preview = PreviewTables([], [], [])
+
     @property
     def lookahead_steps(self) -> int:
         return self.virtual_daq.lookahead_steps

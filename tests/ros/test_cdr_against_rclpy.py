@@ -43,3 +43,20 @@ def test_vector3_stamped_matches_rclpy():
     ours = deserialize_message(cdr.encode_vector3_stamped(
         stamp // 10**9, stamp % 10**9, "bearing_housing", 1.5, -2.25, 3.0), Vector3Stamped)
     assert ours == vector3_message(stamp, "bearing_housing", row)
+
+
+def test_polygon_stamped_matches_rclpy():
+    """The spectra topics (monitor/live_view.py): our CDR is rclpy's, byte for byte."""
+    from rclpy.serialization import serialize_message
+
+    from bearing_sim_ros.monitor.live_view import POINT_DTYPE
+    from bearing_sim_ros.ros.messages import polygon_message
+
+    rows = np.array([(12.5, 0.25, 0.0), (107.36, 1.5e-3, 3.0), (0.0, -1.0, 5.0)],
+                    dtype=POINT_DTYPE)
+    stamp = 1_797_182_293_384_137_110
+    ours = cdr.encode_polygon_stamped(stamp // 10**9, stamp % 10**9, "bearing_housing", rows)
+    ref = polygon_message(stamp, "bearing_housing", rows)
+    assert ours == serialize_message(ref)
+    empty = cdr.encode_polygon_stamped(1, 2, "f", rows[:0])
+    assert empty == serialize_message(polygon_message(1_000_000_002, "f", rows[:0]))

@@ -43,3 +43,73 @@ def test_a_hung_middleware_shutdown_ends_the_process_with_status_1():
                          timeout=120)
     assert out.returncode == 1, out.stderr
     assert "Timeout" in out.stderr and "destroy_node" in out.stderr
+
+
+def test_run_with_foxglove_serves_the_stream_and_records_the_layouts_topics(tmp_path):
+    """`bearing-sim run --foxglove PORT`: a Foxglove client (tests/live/client) sees the
+    stream while it runs; the recorder's bag holds the preview and spectra topics the
+    layout draws (issue 28, items 1 and 5)."""
+    import json
+    import socket
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    import pytest
+
+    pytest.importorskip("foxglove")
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "live"))
+    from probe import Probe, available
+
+    if available():
+        pytest.skip(available())
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    out = tmp_path / "live"
+    proc = subprocess.Popen([sys.executable, "-m", "bearing_sim_ros.cli", "run", "--duration",
+                             "4", "--out", str(out), "--foxglove", str(port), "--set",
+                             "daq_rate=12000", "--set", "spectrum_period=0.5", "--set",
+                             "preview_rate=200"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    probe = None
+    try:
+        deadline = time.monotonic() + 90
+        while True:
+            try:
+                socket.create_connection(("127.0.0.1", port), timeout=1).close()
+                break
+            except OSError:
+                assert proc.poll() is None and time.monotonic() < deadline
+                time.sleep(0.2)
+        probe = Probe(f"ws://127.0.0.1:{port}")
+        probe.wait(lambda: probe.of("advertise"), 20, "channels")
+        probe.send(cmd="subscribe", topics=["/bearing_sim/stream_info",
+                                            "/bearing_sim/envelope_spectrum"])
+        probe.wait(lambda: probe.messages("/bearing_sim/envelope_spectrum"), 20, "a spectrum")
+        info = probe.messages("/bearing_sim/stream_info")[-1]["data"]["info"]
+        assert info["sample_rate_hz"] == 12000.0
+        stdout, stderr = proc.communicate(timeout=120)
+    finally:
+        if probe is not None:
+            probe.kill()
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 0, stderr
+    assert f"connect to ws://localhost:{port}" in stdout
+    from bearing_sim_ros.bag.reader import iter_messages
+
+    topics = {t for t, _ in iter_messages(out)}
+    assert {"/bearing_sim/spectrum", "/bearing_sim/envelope_spectrum",
+            "/bearing_sim/preview/accel", "/bearing_sim/accel"} <= topics
+    meta = json.dumps(__import__("yaml").safe_load((out / "metadata.yaml").read_text()))
+    assert "geometry_msgs/msg/PolygonStamped" in meta
+
+
+def test_run_refuses_a_bad_foxglove_port(capsys):
+    import pytest
+
+    with pytest.raises(SystemExit) as e:
+        main(["run", "--foxglove", "70000"])
+    assert e.value.code == 2 and "--foxglove '70000'" in capsys.readouterr().err
