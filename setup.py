@@ -23,6 +23,7 @@ setup(
     extras_require={"recorder": ["mcap", "zstandard", "lz4"], "figures": ["matplotlib"],
                     "export": ["pyarrow", "soundfile", "h5py"],
                     "dataset": ["dask", "distributed", "pyarrow"], "live": ["foxglove-sdk"],
+                    "benchmark": ["scikit-learn"],
                     "test": ["pytest"]},
     zip_safe=True,
     maintainer="bearing_sim_ros developers",

@@ -1,0 +1,183 @@
+"""Sim-to-real: a classifier trained on the simulated rig only, tested on the real one
+(issue 26, item 4).
+
+    .venv/bin/python benchmarks/sim_to_real.py [--spec config/datasets/cwru_sim_to_real.yaml]
+        [--out datasets/sim_to_real] [--workers 2] [--window 4096] [--data ../shared/data/cwru]
+
+1. builds the labelled dataset of the calibrated CWRU rig with `bearing-sim dataset` (the
+   spec: fault type x size x location x speed, repeats with their own seeds; a dataset
+   already there is resumed, not redone);
+2. cuts every run and every real record into windows of ``--window`` samples at 12 kHz
+   (the 48 kHz normal baseline decimated by 4 with a zero-phase FIR filter first) and
+   computes the standard feature set of monitor/features.py on each;
+3. trains a scikit-learn random forest (500 trees, balanced class weights, seed 0) on the
+   simulated windows only: first on every repeat but the last and scores the last (the
+   simulator against itself), then on all of them;
+4. classifies every window of the real records in ``--data``: window accuracy, each
+   record's vote (the majority of its windows) and the confusion matrix, printed.
+
+scikit-learn is a benchmark dependency (the extra 'benchmark', pinned in requirements.txt),
+not one of the package's. docs/validation.md records a run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import subprocess
+import sys
+import time
+from collections import Counter
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+CLASSES = ("healthy", "outer race", "inner race", "rolling element")
+#: dataset labels (manifest fault_type) -> class
+LABEL = {"healthy": "healthy", "outer_race": "outer race", "inner_race": "inner race",
+         "rolling_element": "rolling element"}
+#: the real records: file -> class (../shared/data/cwru/README.md)
+RECORDS = {"1797_Normal.npz": "healthy",
+           **{f"1797_OR@{p}_{s}_DE12.npz": "outer race"
+              for p, s in (("6", 7), ("6", 14), ("6", 21), ("3", 7), ("3", 21), ("12", 7),
+                           ("12", 21))},
+           **{f"1797_IR_{s}_DE12.npz": "inner race" for s in (7, 14, 21)},
+           **{f"1797_B_{s}_DE12.npz": "rolling element" for s in (7, 14, 21)}}
+RATE = 12000.0
+G = 9.80665
+
+
+def build_dataset(spec: Path, out: Path, workers: int) -> None:
+    cmd = [sys.executable, "-m", "bearing_sim_ros.cli", "dataset", str(spec), "--out",
+           str(out), "--workers", str(workers)]
+    print("$ " + " ".join(cmd[2:]), flush=True)
+    t0 = time.monotonic()
+    subprocess.run(cmd, check=True, cwd=ROOT)
+    print(f"  dataset ready in {time.monotonic() - t0:.0f} s", flush=True)
+
+
+def frequencies(params: dict):
+    from bearing_sim_ros.monitor.diagnosis import FaultFrequencies
+    from bearing_sim_ros.physics.derived import derive
+    from bearing_sim_ros.physics.parameters import from_flat
+
+    return FaultFrequencies.of(derive(from_flat(params)).kin)
+
+
+def simulated(out: Path, window: int):
+    """(features, class, repeat, run id) of every window of every run."""
+    from bearing_sim_ros.monitor.features import feature_vector, windows
+    from bearing_sim_ros.offline.dataset.reader import open_dataset
+    from bearing_sim_ros.physics.parameters import ModelParameters
+
+    model_names = set(ModelParameters().to_flat())
+    X, y, rep, run = [], [], [], []
+    for r in open_dataset(out).runs():
+        fr = frequencies({k: v for k, v in r.parameters.items() if k in model_names})
+        for w in windows(np.asarray(r.samples["housing_accel"], np.float64), window):
+            X.append(feature_vector(w, r.sample_rate_hz, fr))
+            y.append(LABEL[r.labels["fault_type"]])
+            rep.append(int(r.labels["repeat"]))
+            run.append(r.run_id)
+    return np.array(X), np.array(y), np.array(rep), run
+
+
+def real(data: Path, window: int):
+    """{record: (features of its windows, class)} of the real records."""
+    from scipy.signal import decimate
+
+    from bearing_sim_ros.config.scenario import load_scenario
+    from bearing_sim_ros.monitor.features import feature_vector, windows
+
+    sc = load_scenario([ROOT / "config" / "cwru_6205_normal.yaml"])
+    fr = frequencies(sc.model.to_flat())
+    out = {}
+    for name, cls in RECORDS.items():
+        path = data / name
+        if not path.exists():
+            print(f"  {name}: missing, skipped")
+            continue
+        with np.load(path) as z:
+            key = next(k for k in z.files if k.endswith("DE_time") or k == "DE")
+            x = np.asarray(z[key], np.float64).reshape(-1) * G
+        if "Normal" in name:  # 48 kHz: to the fault records' 12 kHz
+            x = decimate(x, 4, ftype="fir", zero_phase=True)
+        out[name] = (np.array([feature_vector(w, RATE, fr) for w in windows(x, window)]), cls)
+    return out
+
+
+def classifier():
+    from sklearn.ensemble import RandomForestClassifier
+
+    return RandomForestClassifier(n_estimators=500, class_weight="balanced", random_state=0,
+                                  n_jobs=1)
+
+
+def confusion(truth: list[str], pred: list[str]) -> str:
+    head = "true \\ predicted".ljust(18) + "".join(c[:10].rjust(11) for c in CLASSES)
+    rows = [head]
+    for t in CLASSES:
+        rows.append(t.ljust(18) + "".join(str(sum(1 for a, b in zip(truth, pred)
+                                                  if a == t and b == p)).rjust(11)
+                                          for p in CLASSES))
+    return "\n".join(rows)
+
+
+def evaluate(X, y, rep, records, quiet: bool = False) -> dict:
+    """Train, score, classify: the figures (and print them unless ``quiet``)."""
+    say = (lambda *a, **k: None) if quiet else print
+    last = rep.max()
+    clf = classifier().fit(X[rep < last], y[rep < last]) if last > 0 else None
+    sim_acc = float(np.mean(clf.predict(X[rep == last]) == y[rep == last])) if clf else None
+    if sim_acc is not None:
+        say(f"simulated, trained on repeats < {last}, scored on repeat {last}: "
+            f"{sim_acc * 100:.1f} % of {int(np.sum(rep == last))} windows")
+    clf = classifier().fit(X, y)
+    truth, pred, votes = [], [], {}
+    say(f"\nreal records (trained on all {len(y)} simulated windows):")
+    for name, (F, cls) in records.items():
+        p = clf.predict(F)
+        truth += [cls] * len(p)
+        pred += list(p)
+        count = Counter(p)
+        vote = count.most_common(1)[0][0]
+        votes[name] = (cls, vote, count[cls] / len(p))
+        say(f"  {name:<24} {cls:<16} vote {vote:<16} {count[cls]:3d}/{len(p)} windows right"
+            + ("" if vote == cls else "   <- WRONG") + "   "
+            + ", ".join(f"{k} {v}" for k, v in count.most_common()))
+    acc = float(np.mean(np.array(truth) == np.array(pred)))
+    right = sum(1 for c, v, _ in votes.values() if c == v)
+    say(f"\nwindow accuracy on the real records: {acc * 100:.1f} % of {len(truth)}; "
+        f"records voted right: {right} of {len(votes)}")
+    say(confusion(truth, pred))
+    return {"sim_accuracy": sim_acc, "real_accuracy": acc, "votes": votes,
+            "importances": dict(zip(range(X.shape[1]), clf.feature_importances_))}
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--spec", default=str(ROOT / "config/datasets/cwru_sim_to_real.yaml"))
+    p.add_argument("--out", default=str(ROOT / "datasets/sim_to_real"))
+    p.add_argument("--data", default=str(ROOT.parent / "shared/data/cwru"))
+    p.add_argument("--workers", type=int, default=os.cpu_count() or 2)
+    p.add_argument("--window", type=int, default=4096, help="samples per window (12 kHz)")
+    a = p.parse_args()
+    print(f"{time.strftime('%Y-%m-%d %H:%M')}, {platform.node()}, {os.cpu_count()} cores")
+    build_dataset(Path(a.spec), Path(a.out), a.workers)
+    t0 = time.monotonic()
+    X, y, rep, _ = simulated(Path(a.out), a.window)
+    records = real(Path(a.data), a.window)
+    print(f"features: {len(y)} simulated windows ({dict(Counter(y))}), "
+          f"{sum(len(F) for F, _ in records.values())} real windows of {len(records)} "
+          f"records, {a.window} samples each ({time.monotonic() - t0:.0f} s)")
+    res = evaluate(X, y, rep, records)
+    from bearing_sim_ros.monitor.features import FEATURES
+
+    top = sorted(res["importances"].items(), key=lambda kv: -kv[1])[:8]
+    print("most important features: " + ", ".join(f"{FEATURES[i]} {v:.3f}" for i, v in top))
+
+
+if __name__ == "__main__":
+    main()

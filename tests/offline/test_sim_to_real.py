@@ -1,0 +1,50 @@
+"""The sim-to-real benchmark in small (issue 26, item 4; benchmarks/sim_to_real.py): a
+dataset of the calibrated rig built with `bearing-sim dataset`, the standard features, a
+classifier trained on the simulated windows only, every real record of ../shared/data/cwru
+classified. What the small version can check is the pipeline and the simulator against
+itself; the figures on the real records are the benchmark's (docs/validation.md)."""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("sklearn")
+ROOT = Path(__file__).resolve().parents[2]
+DATA = ROOT.parent / "shared" / "data" / "cwru"
+sys.path.insert(0, str(ROOT / "benchmarks"))
+SPEC = """description: sim-to-real, small
+base: {root}/config/cwru_6205_normal.yaml
+set: {{daq_rate: 12000.0, defect.depth: 0.2794e-3, inner_defect.depth: 0.2794e-3,
+      ball_defect.depth: 0.2794e-3, ball_defect.axis_sweep: 1.0, ball_defect.roughness: 0.0175}}
+duration: 1.0
+format: parquet
+seed: 7
+repeats: 2
+sweep:
+  fault: [healthy, outer_race, inner_race, rolling_element]
+  fault_size: [0.5334e-3]
+  speed_rpm: [1797.0]
+"""
+
+
+@pytest.mark.skipif(not DATA.is_dir(), reason=f"{DATA} is not here")
+def test_the_pipeline_trains_on_the_simulator_and_votes_every_real_record(tmp_path):
+    import sim_to_real as s2r
+
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(SPEC.format(root=ROOT))
+    s2r.build_dataset(spec, tmp_path / "ds", workers=1)
+    X, y, rep, runs = s2r.simulated(tmp_path / "ds", 4096)
+    assert set(y) == set(s2r.CLASSES) and len(set(runs)) == 8 and set(rep) == {0, 1}
+    assert np.all(np.isfinite(X))
+    records = s2r.real(DATA, 4096)
+    assert set(records) == set(s2r.RECORDS)
+    # 29 windows of 4096 samples in a 12 kHz record, 14 in the 48 kHz baseline decimated by 4
+    assert all(len(F) >= 14 and np.all(np.isfinite(F)) for F, _ in records.values())
+    res = s2r.evaluate(X, y, rep, records, quiet=True)
+    # the simulator against itself: the second repeat's windows (own seeds) are named right
+    assert res["sim_accuracy"] >= 0.9
+    assert set(res["votes"]) == set(s2r.RECORDS)
+    assert 0.0 <= res["real_accuracy"] <= 1.0
