@@ -35,7 +35,7 @@ run: $(STAMP)
 	$(VENV)/bin/bearing-sim run --params $(SCENARIO) --duration $(DURATION)
 
 test: $(STAMP) lint colcon
-	ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST $(PY) -m pytest -q tests
+	ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST $(PY) -m pytest -q --durations=15 tests
 
 # the package as a ROS user builds it: colcon build + colcon test in a temporary workspace
 # (a smoke subset of the tests there; the whole suite runs right after), and the installed

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import signal
 import subprocess
@@ -21,7 +22,8 @@ def add_parser(sub) -> None:
     p = sub.add_parser("run", help="run the node and the recorder for a while, then "
                                    "summarize the bag (make run)")
     add_scenario_options(p)
-    p.add_argument("--duration", type=float, default=5.0, help="seconds to record")
+    p.add_argument("--duration", type=float, default=None,
+                   help="seconds to record (default 5; with --foxglove: until Ctrl-C)")
     p.add_argument("--out", help="bag directory (default bags/<scenario>_<timestamp>)")
     p.add_argument("--foxglove", nargs="?", type=_port, const=FOXGLOVE_PORT, metavar="PORT",
                    help=f"serve the stream live to Foxglove on ws://localhost:PORT (default "
@@ -53,7 +55,10 @@ def main(args: argparse.Namespace) -> int:
     from ..procstat import cpu_seconds
 
     scenario = scenario_of(args)  # bad input stops us here
-    positive_seconds(args.duration)
+    duration = args.duration if args.duration is not None else (
+        math.inf if args.foxglove else 5.0)
+    if math.isfinite(duration) or args.duration is not None:
+        positive_seconds(duration)
     model, name = scenario.model, scenario.node.scenario
     out = Path(args.out) if args.out else default_bag_path(name)
     if out.exists():
@@ -71,7 +76,8 @@ def main(args: argparse.Namespace) -> int:
         sdk()  # installed, or exit 2 saying what to install, before anything starts
         ros_args += ["-p", f"foxglove_port:={args.foxglove}"]
     py = [sys.executable, "-m"]
-    print(f"starting bearing_sim_node and bearing_sim_recorder for {args.duration:g} s "
+    how_long = f"for {duration:g} s" if math.isfinite(duration) else "until Ctrl-C"
+    print(f"starting bearing_sim_node and bearing_sim_recorder {how_long} "
           f"(ROS_DOMAIN_ID {env['ROS_DOMAIN_ID']}, loopback only) ...", flush=True)
     node = subprocess.Popen(py + ["bearing_sim_ros.ros.node", "--ros-args", *ros_args], env=env,
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
@@ -95,10 +101,16 @@ def main(args: argparse.Namespace) -> int:
                   "import foxglove/bearing_sim_layout.json (docs/interfaces.md)", flush=True)
         cpu0, t0 = cpu_seconds(node.pid), time.monotonic()
         try:
-            time.sleep(args.duration)
+            while time.monotonic() - t0 < duration:
+                time.sleep(min(0.5, max(0.0, duration - (time.monotonic() - t0))))
+                for proc, prog in ((node, "bearing_sim_node"), (rec, "bearing_sim_recorder")):
+                    if proc.poll() is not None:
+                        raise WriteError(f"{prog} exited while running: "
+                                         f"{proc.stderr.read().strip()}")
         except KeyboardInterrupt:  # the terminal's SIGINT reached the node and the recorder
             print(f"\nstopped after {time.monotonic() - t0:.1f} s", flush=True)
-        cpu_share = (cpu_seconds(node.pid) - cpu0) / (time.monotonic() - t0)
+        measured = time.monotonic() - t0
+        cpu_share = (cpu_seconds(node.pid) - cpu0) / max(measured, 1e-9)
     finally:
         rec.send_signal(signal.SIGINT)
         rec_err = rec.communicate(timeout=60)[1]
@@ -117,8 +129,8 @@ def main(args: argparse.Namespace) -> int:
     print(f"DAQ {s.rate:g} Hz: recorded {s.span:.2f} s, {int(s.widths.sum()):,} samples in "
           f"{len(s.widths)} blocks, {s.gaps} gaps; {len(s.impact_stamps)} impacts"
           + (f" (F_imp {s.impact_force.mean():.0f} N)" if len(s.impact_force) else ""))
-    print(f"  ({args.duration:g} s were asked: the node's CPU is measured over them; the bag "
-          f"also holds the {s.span - args.duration:.2f} s the recorder ran before and after, "
+    print(f"  ({measured:.1f} s were measured: the node's CPU over them; the bag "
+          f"also holds the {s.span - measured:.2f} s the recorder ran before and after, "
           "from the node's first sample to the stop)")
     print(f"node: {cpu_share * 100:.0f} % of one core, i.e. {1 / max(cpu_share, 1e-9):.1f}x "
           "faster than real time; housing acceleration rms "

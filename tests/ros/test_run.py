@@ -113,3 +113,47 @@ def test_run_refuses_a_bad_foxglove_port(capsys):
     with pytest.raises(SystemExit) as e:
         main(["run", "--foxglove", "70000"])
     assert e.value.code == 2 and "--foxglove '70000'" in capsys.readouterr().err
+
+
+def test_run_with_foxglove_and_no_duration_runs_until_ctrl_c(tmp_path):
+    """`bearing-sim run --foxglove` without --duration: until Ctrl-C (the terminal's SIGINT
+    to the whole process group), then the bag's summary, exit 0."""
+    import os
+    import signal
+    import socket
+    import subprocess
+    import sys
+    import time
+
+    import pytest
+
+    pytest.importorskip("foxglove")
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    out = tmp_path / "until"
+    proc = subprocess.Popen([sys.executable, "-m", "bearing_sim_ros.cli", "run", "--out",
+                             str(out), "--foxglove", str(port), "--set", "daq_rate=12000"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+    try:
+        deadline = time.monotonic() + 90
+        while True:  # the node listens, the recorder writes
+            try:
+                socket.create_connection(("127.0.0.1", port), timeout=1).close()
+                if (out / f"{out.name}_0.mcap").exists():
+                    break
+            except OSError:
+                pass
+            assert proc.poll() is None and time.monotonic() < deadline
+            time.sleep(0.2)
+        time.sleep(3.0)
+        os.killpg(proc.pid, signal.SIGINT)
+        stdout, stderr = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    assert proc.returncode == 0, stderr
+    assert "until Ctrl-C" in stdout and "stopped after" in stdout and " 0 gaps" in stdout
+    assert (out / "metadata.yaml").is_file()
