@@ -45,11 +45,15 @@ def test_a_hung_middleware_shutdown_ends_the_process_with_status_1():
     assert "Timeout" in out.stderr and "destroy_node" in out.stderr
 
 
-def test_run_with_foxglove_serves_the_stream_and_records_the_layouts_topics(tmp_path):
-    """`bearing-sim run --foxglove PORT`: a Foxglove client (tests/live/client) sees the
-    stream while it runs; the recorder's bag holds the preview and spectra topics the
-    layout draws (issue 28, items 1 and 5)."""
+def test_run_with_foxglove_serves_the_stream_until_ctrl_c_and_records_the_layouts_topics(
+        tmp_path):
+    """`bearing-sim run --foxglove PORT` with no --duration: a Foxglove client (tests/live/
+    client) sees the stream while it runs, until Ctrl-C (the terminal's SIGINT to the whole
+    process group); then the bag's summary, exit 0, and the recorder's bag holds the preview
+    and spectra topics the layout draws (issue 28, items 1 and 5)."""
     import json
+    import os
+    import signal
     import socket
     import subprocess
     import sys
@@ -68,21 +72,27 @@ def test_run_with_foxglove_serves_the_stream_and_records_the_layouts_topics(tmp_
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
     out = tmp_path / "live"
-    proc = subprocess.Popen([sys.executable, "-m", "bearing_sim_ros.cli", "run", "--duration",
-                             "4", "--out", str(out), "--foxglove", str(port), "--set",
-                             "daq_rate=12000", "--set", "spectrum_period=0.5", "--set",
-                             "preview_rate=200"], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen([sys.executable, "-m", "bearing_sim_ros.cli", "run", "--out",
+                             str(out), "--foxglove", str(port), "--set", "daq_rate=12000",
+                             "--set", "spectrum_period=0.5", "--set", "preview_rate=200"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True,
+                            # a terminal's default: Python leaves SIGINT ignored if the
+                            # test runs where it is (a background job of a shell)
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     probe = None
     try:
         deadline = time.monotonic() + 90
-        while True:
+        while True:  # the node listens, samples flow into the recorder's file
             try:
                 socket.create_connection(("127.0.0.1", port), timeout=1).close()
-                break
+                first = out / f"{out.name}_0.mcap"
+                if first.exists() and first.stat().st_size > 200_000:
+                    break
             except OSError:
-                assert proc.poll() is None and time.monotonic() < deadline
-                time.sleep(0.2)
+                pass
+            assert proc.poll() is None and time.monotonic() < deadline
+            time.sleep(0.2)
         probe = Probe(f"ws://127.0.0.1:{port}")
         probe.wait(lambda: probe.of("advertise"), 20, "channels")
         probe.send(cmd="subscribe", topics=["/bearing_sim/stream_info",
@@ -90,14 +100,18 @@ def test_run_with_foxglove_serves_the_stream_and_records_the_layouts_topics(tmp_
         probe.wait(lambda: probe.messages("/bearing_sim/envelope_spectrum"), 20, "a spectrum")
         info = probe.messages("/bearing_sim/stream_info")[-1]["data"]["info"]
         assert info["sample_rate_hz"] == 12000.0
+        time.sleep(1.0)
+        os.killpg(proc.pid, signal.SIGINT)
         stdout, stderr = proc.communicate(timeout=120)
     finally:
         if probe is not None:
             probe.kill()
         if proc.poll() is None:
-            proc.kill()
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
     assert proc.returncode == 0, stderr
     assert f"connect to ws://localhost:{port}" in stdout
+    assert "until Ctrl-C" in stdout and "stopped after" in stdout and " 0 gaps" in stdout
     from bearing_sim_ros.bag.reader import iter_messages
 
     topics = {t for t, _ in iter_messages(out)}
@@ -113,47 +127,3 @@ def test_run_refuses_a_bad_foxglove_port(capsys):
     with pytest.raises(SystemExit) as e:
         main(["run", "--foxglove", "70000"])
     assert e.value.code == 2 and "--foxglove '70000'" in capsys.readouterr().err
-
-
-def test_run_with_foxglove_and_no_duration_runs_until_ctrl_c(tmp_path):
-    """`bearing-sim run --foxglove` without --duration: until Ctrl-C (the terminal's SIGINT
-    to the whole process group), then the bag's summary, exit 0."""
-    import os
-    import signal
-    import socket
-    import subprocess
-    import sys
-    import time
-
-    import pytest
-
-    pytest.importorskip("foxglove")
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    out = tmp_path / "until"
-    proc = subprocess.Popen([sys.executable, "-m", "bearing_sim_ros.cli", "run", "--out",
-                             str(out), "--foxglove", str(port), "--set", "daq_rate=12000"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)
-    try:
-        deadline = time.monotonic() + 90
-        while True:  # the node listens, the recorder writes
-            try:
-                socket.create_connection(("127.0.0.1", port), timeout=1).close()
-                if (out / f"{out.name}_0.mcap").exists():
-                    break
-            except OSError:
-                pass
-            assert proc.poll() is None and time.monotonic() < deadline
-            time.sleep(0.2)
-        time.sleep(3.0)
-        os.killpg(proc.pid, signal.SIGINT)
-        stdout, stderr = proc.communicate(timeout=120)
-    finally:
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait()
-    assert proc.returncode == 0, stderr
-    assert "until Ctrl-C" in stdout and "stopped after" in stdout and " 0 gaps" in stdout
-    assert (out / "metadata.yaml").is_file()
