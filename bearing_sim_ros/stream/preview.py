@@ -51,39 +51,60 @@ class Preview:
     def blocks(self, tables: list[Table], origin_ns: int,
                first_k: list[int]) -> tuple[list[Table], list[Table]]:
         """Preview rows of sample blocks; ``first_k`` is each block's first sample index
-        within the segment."""
+        within the segment. The whole intervals inside a block are reduced at once (a 2-D
+        view of them: numpy's pairwise sum along each row is the 1-D one, so the figures are
+        those of the interval alone, bit for bit, tested against the chunking)."""
         accel, peak = [], []
         m = self.every
         for table, k0 in zip(tables, first_k):
             rows = table.rows
+            n = len(rows)
             h = rows["housing_accel"].astype(np.float64)
             s = rows["shaft_accel"].astype(np.float64)
-            k = k0 + np.arange(len(rows))
-            nlz = rows["n_lz"]
-            for j in np.flatnonzero(k % m == 0).tolist():
-                accel.append(self._row(origin_ns, int(k[j]), h[j], s[j], float(nlz[j])))
+            js = np.arange((-k0) % m, n, m)  # the samples at k % m == 0
+            if js.size:
+                out = np.empty(js.size, dtype=PREVIEW_DTYPE)
+                out["x"], out["y"], out["z"] = h[js], s[js], rows["n_lz"][js]
+                accel += self._tables(origin_ns, k0 + js, out)
             # peaks over intervals [i m, (i + 1) m): close each one that ends in this block
             start = 0
-            for j in np.flatnonzero((k + 1) % m == 0).tolist():
-                self._open(int(k[start]))
+            first_end = (m - 1 - k0) % m  # the first j with (k0 + j + 1) % m == 0
+            if first_end < n:
+                self._open(k0)
                 if self._h:  # the interval began in an earlier block
-                    self._h.append(h[start:j + 1])
-                    self._s.append(s[start:j + 1])
+                    self._h.append(h[:first_end + 1])
+                    self._s.append(s[:first_end + 1])
                     hh, ss = np.concatenate(self._h), np.concatenate(self._s)
-                else:  # within this block: the same samples, no copy
-                    hh, ss = h[start:j + 1], s[start:j + 1]
+                else:
+                    hh, ss = h[:first_end + 1], s[:first_end + 1]
                 if self._first_k % m == 0:  # a whole interval (a preview started within
                     # one gives no row for it)
-                    peak.append(self._row(origin_ns, int(k[j]) + 1 - m,
-                                          float(np.max(np.abs(hh))), float(np.max(np.abs(ss))),
-                                          float(np.sqrt(np.mean(hh * hh)))))
+                    one = np.empty(1, dtype=PREVIEW_DTYPE)
+                    one[0] = (np.max(np.abs(hh)), np.max(np.abs(ss)), np.sqrt(np.mean(hh * hh)))
+                    peak += self._tables(origin_ns, np.array([k0 + first_end + 1 - m]), one)
                 self._h, self._s = [], []
-                start = j + 1
-            if start < len(rows):
-                self._open(int(k[start]))
+                start = first_end + 1
+                whole = (n - start) // m  # the intervals that lie inside this block
+                if whole:
+                    hw = h[start:start + whole * m].reshape(whole, m)
+                    sw = s[start:start + whole * m].reshape(whole, m)
+                    out = np.empty(whole, dtype=PREVIEW_DTYPE)
+                    out["x"] = np.max(np.abs(hw), axis=1)
+                    out["y"] = np.max(np.abs(sw), axis=1)
+                    out["z"] = np.sqrt(np.mean(hw * hw, axis=1))
+                    peak += self._tables(origin_ns, k0 + start + m * np.arange(whole), out)
+                    start += whole * m
+            if start < n:
+                self._open(k0 + start)
                 self._h.append(h[start:])
                 self._s.append(s[start:])
         return accel, peak
+
+    def _tables(self, origin_ns: int, ks: np.ndarray, rows: np.ndarray) -> list[Table]:
+        """One table per row (a view of ``rows``), stamped at its sample index."""
+        rate = self.rate
+        return [Table(origin_ns + sample_offset_ns(k, rate), rows[i:i + 1])
+                for i, k in enumerate(ks.tolist())]
 
     def _open(self, k: int) -> None:
         if not self._h:
@@ -93,10 +114,6 @@ class Preview:
         """A new segment: the open interval is dropped."""
         self._h, self._s = [], []
 
-    def _row(self, origin_ns: int, k: int, x: float, y: float, z: float) -> Table:
-        rows = np.empty(1, dtype=PREVIEW_DTYPE)
-        rows[0] = (x, y, z)
-        return Table(origin_ns + sample_offset_ns(k, self.rate), rows)
 
 
 def impact_preview(impacts: list[Table]) -> list[Table]:
