@@ -18,7 +18,6 @@ import argparse
 import os
 import platform
 import signal
-import socket
 import statistics
 import subprocess
 import sys
@@ -30,19 +29,13 @@ from bearing_sim_ros.procstat import cpu_seconds, tree_cpu_seconds
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, str(ROOT / "tests" / "live"))
-from probe import Probe, available  # noqa: E402
+from probe import Probe, available, free_port  # noqa: E402
 from scenarios import add_params_argument, node_arguments  # noqa: E402
 
 TOPICS = ["/bearing_sim/preview/accel", "/bearing_sim/preview/peak",
           "/bearing_sim/preview/impacts", "/bearing_sim/spectrum",
           "/bearing_sim/envelope_spectrum", "/bearing_sim/monitor", "/bearing_sim/stream_info",
           "/diagnostics"]
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def run(files: list[str], rate: float, mode: str, seconds: float, warmup: float) -> dict:

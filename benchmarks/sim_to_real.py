@@ -46,7 +46,6 @@ RECORDS = {"1797_Normal.npz": "healthy",
            **{f"1797_IR_{s}_DE12.npz": "inner race" for s in (7, 14, 21)},
            **{f"1797_B_{s}_DE12.npz": "rolling element" for s in (7, 14, 21)}}
 RATE = 12000.0
-G = 9.80665
 
 
 def build_dataset(spec: Path, out: Path, workers: int) -> None:
@@ -58,24 +57,15 @@ def build_dataset(spec: Path, out: Path, workers: int) -> None:
     print(f"  dataset ready in {time.monotonic() - t0:.0f} s", flush=True)
 
 
-def frequencies(params: dict):
-    from bearing_sim_ros.monitor.diagnosis import FaultFrequencies
-    from bearing_sim_ros.physics.derived import derive
-    from bearing_sim_ros.physics.parameters import from_flat
-
-    return FaultFrequencies.of(derive(from_flat(params)).kin)
-
-
 def simulated(out: Path, window: int):
     """(features, class, repeat, run id) of every window of every run."""
     from bearing_sim_ros.monitor.features import feature_vector, windows
+    from bearing_sim_ros.offline.cwru import frequencies
     from bearing_sim_ros.offline.dataset.reader import open_dataset
-    from bearing_sim_ros.physics.parameters import ModelParameters
 
-    model_names = set(ModelParameters().to_flat())
     X, y, rep, run = [], [], [], []
     for r in open_dataset(out).runs():
-        fr = frequencies({k: v for k, v in r.parameters.items() if k in model_names})
+        fr = frequencies(r.parameters)[1]
         for w in windows(np.asarray(r.samples["housing_accel"], np.float64), window):
             X.append(feature_vector(w, r.sample_rate_hz, fr))
             y.append(LABEL[r.labels["fault_type"]])
@@ -90,19 +80,20 @@ def real(data: Path, window: int):
 
     from bearing_sim_ros.config.scenario import load_scenario
     from bearing_sim_ros.monitor.features import feature_vector, windows
+    from bearing_sim_ros.offline.cwru import frequencies
+    from bearing_sim_ros.offline.recordings import read_recording
 
     sc = load_scenario([ROOT / "config" / "cwru_6205_normal.yaml"])
-    fr = frequencies(sc.model.to_flat())
+    fr = frequencies(sc.model.to_flat())[1]
     out = {}
     for name, cls in RECORDS.items():
         path = data / name
         if not path.exists():
             print(f"  {name}: missing, skipped")
             continue
-        with np.load(path) as z:
-            key = next(k for k in z.files if k.endswith("DE_time") or k == "DE")
-            x = np.asarray(z[key], np.float64).reshape(-1) * G
-        if "Normal" in name:  # 48 kHz: to the fault records' 12 kHz
+        normal = "Normal" in name  # the baseline is at 48 kHz, the fault records at 12 kHz
+        x = read_recording(path, rate=4 * RATE if normal else RATE).accel  # DE, g -> m/s^2
+        if normal:
             x = decimate(x, 4, ftype="fir", zero_phase=True)
         out[name] = (np.array([feature_vector(w, RATE, fr) for w in windows(x, window)]), cls)
     return out

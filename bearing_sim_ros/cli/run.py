@@ -84,14 +84,17 @@ def main(args: argparse.Namespace) -> int:
     rec = subprocess.Popen(py + ["bearing_sim_ros.ros.recorder_node", "--ros-args", "-p",
                                  f"out:={out}", "-p", f"scenario:={name}"], env=env,
                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    def both_running(when: str) -> None:
+        for proc, prog in ((node, "bearing_sim_node"), (rec, "bearing_sim_recorder")):
+            if proc.poll() is not None:
+                raise WriteError(f"{prog} exited {when}: {proc.stderr.read().strip()}")
+
     try:
         first = out / f"{out.name}_0.mcap"
         deadline = time.monotonic() + 120
         # the file exists as soon as the recorder starts: wait until samples flow into it
         while not (first.exists() and first.stat().st_size > 100_000):
-            for proc, prog in ((node, "bearing_sim_node"), (rec, "bearing_sim_recorder")):
-                if proc.poll() is not None:
-                    raise WriteError(f"{prog} exited: {proc.stderr.read().strip()}")
+            both_running("before samples reached the bag")
             if time.monotonic() > deadline:
                 raise WriteError("no data reached the recorder within 120 s")
             time.sleep(0.1)
@@ -103,10 +106,7 @@ def main(args: argparse.Namespace) -> int:
         try:
             while time.monotonic() - t0 < duration:
                 time.sleep(min(0.5, max(0.0, duration - (time.monotonic() - t0))))
-                for proc, prog in ((node, "bearing_sim_node"), (rec, "bearing_sim_recorder")):
-                    if proc.poll() is not None:
-                        raise WriteError(f"{prog} exited while running: "
-                                         f"{proc.stderr.read().strip()}")
+                both_running("while running")
         except KeyboardInterrupt:  # the terminal's SIGINT reached the node and the recorder
             print(f"\nstopped after {time.monotonic() - t0:.1f} s", flush=True)
         measured = time.monotonic() - t0

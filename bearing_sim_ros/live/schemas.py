@@ -11,8 +11,8 @@ import json
 
 import numpy as np
 
-from ..bag import cdr
 from ..monitor.live_view import View, report_json
+from ..offline.record import encode_polygon
 
 _TIME = {"type": "object", "properties": {"sec": {"type": "integer"},
                                           "nanosec": {"type": "integer"}}}
@@ -72,14 +72,10 @@ def header(stamp_ns: int, frame_id: str) -> dict:
     return {"stamp": {"sec": sec, "nanosec": nsec}, "frame_id": frame_id}
 
 
-def vector3(stamp_ns: int, frame_id: str, row) -> dict:
-    return {"header": header(stamp_ns, frame_id),
-            "vector": {"x": float(row["x"]), "y": float(row["y"]), "z": float(row["z"])}}
-
-
 def vector3_json(stamp_ns: int, frame_id: str, x: float, y: float, z: float) -> str:
-    """:func:`vector3` as JSON text, written directly (2000 a second at 2 MHz: json.dumps
-    of the dict took a sixth of the node's time); finite values only (the preview's)."""
+    """A preview row as geometry_msgs/Vector3Stamped JSON text, written directly (2000 a
+    second at 2 MHz: json.dumps of a dict took a sixth of the node's time); finite values
+    only (the preview's)."""
     sec, nsec = divmod(int(stamp_ns), 1_000_000_000)
     return (f'{{"header": {{"stamp": {{"sec": {sec}, "nanosec": {nsec}}}, "frame_id": '
             f'{json.dumps(frame_id)}}}, "vector": {{"x": {x!r}, "y": {y!r}, "z": {z!r}}}}}')
@@ -100,10 +96,8 @@ def encode_view(view: View, frame_id: str, ros: bool = False) -> dict:
         if t is None:
             continue
         out[key] = json.dumps(polygon(t.stamp_ns, frame_id, t.rows)).encode()
-        if ros:
-            sec, nsec = divmod(t.stamp_ns, 1_000_000_000)
-            out[f"{key}_cdr"] = cdr.encode_polygon_stamped(int(sec), int(nsec), frame_id,
-                                                           np.ascontiguousarray(t.rows))
+        if ros:  # the bytes `bearing-sim record` writes
+            out[f"{key}_cdr"] = encode_polygon(t, frame_id)
     out["monitor"] = json.dumps({"header": header(view.end_ns, frame_id), **report_json(view)},
                                 allow_nan=False).encode()
     return out

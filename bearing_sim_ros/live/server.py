@@ -80,7 +80,7 @@ class LiveBearing:
         self.envelope = channel("envelope_spectrum", poly)
         self.monitor = channel("monitor", "bearing_sim_ros/Monitor")
         self.info = channel("stream_info", "std_msgs/msg/String")
-        self._info_text: str | None = None
+        self._info_msg: str | None = None
 
     @property
     def wants_preview(self) -> bool:
@@ -106,13 +106,13 @@ class LiveBearing:
             if key in enc and ch.has_sinks():
                 ch.log(enc[key], log_time=view.end_ns)
 
-    def publish_info(self, text: str | None = None) -> None:
-        """The stream's description (again, without ``text``: a new subscriber has it)."""
+    def publish_info(self, text: str | None = None, info: dict | None = None) -> None:
+        """The stream's description, its text and the same parsed (again, without
+        ``text``: a new subscriber has it)."""
         if text is not None:
-            self._info_text = text
-        if self._info_text is not None:
-            self.info.log(json.dumps({"data": self._info_text,
-                                      "info": json.loads(self._info_text)}))
+            self._info_msg = json.dumps({"data": text, "info": info})
+        if self._info_msg is not None:
+            self.info.log(self._info_msg)
 
 
 class LiveServer:

@@ -38,7 +38,7 @@ import numpy as np
 from ..stream.tables import Table
 from .analysis import BlockAnalyzer, Report, Spectra
 from .configure import analyzer_for
-from .diagnosis import SEARCH, FaultFrequencies, fault_range_top
+from .diagnosis import FaultFrequencies, fault_range_top, peak_near
 
 #: the marks of a spectrum table: (code z, label, the frequency's name in FaultFrequencies,
 #: its multiple), harmonics 1-3 of each
@@ -73,15 +73,12 @@ def marks(f: np.ndarray, a: np.ndarray, fr: FaultFrequencies, top: float) -> np.
     """The marks of a spectrum (f, a): k x each fault frequency up to ``top``, with the
     largest value within the diagnosis's search (slip) about it."""
     rows = []
-    df = f[1] - f[0] if f.size > 1 else 1.0
     for code, _label, name, mult in MARKS:
         base = getattr(fr, name) * mult
         for k in range(1, HARMONICS + 1):
             f0 = k * base
-            if not 0.0 < f0 <= top:
-                continue
-            sel = np.abs(f - f0) <= SEARCH * f0 + df
-            rows.append((f0, float(a[sel].max()) if sel.any() else 0.0, code))
+            if 0.0 < f0 <= top:
+                rows.append((f0, peak_near(f, a, f0)[1], code))
     out = np.empty(len(rows), dtype=POINT_DTYPE)
     for i, r in enumerate(rows):
         out[i] = r
@@ -159,7 +156,6 @@ class SpectrumView:
 
     def describe(self, info: dict) -> None:
         """A stream_info (parameters, segment): the window starts again with it."""
-        self.info = info
         self.analyzer = analyzer_for(info, window=self.window, exact_window=True,
                                      **self.monitor)
         self.origin_ns = int(info.get("segment_origin_ns", 0))
@@ -353,19 +349,20 @@ def _serve(q_in, q_out, info: dict, period: float, window: float, monitor: dict,
                 break
         blocks: list = []
         impacts: list = []
-        for item in items + ["flush"]:
-            if item is None or item == "flush" or item[0] == "info":
-                if blocks or impacts:
-                    feed(blocks, impacts)
-                    blocks, impacts = [], []
-                if item is None:
-                    q_out.put(None)
-                    return
-                if item != "flush":
-                    view.describe(item[1])
-            else:
+        for item in items:
+            if item is not None and item[0] == "data":
                 blocks += item[1]
                 impacts += item[2]
+                continue
+            if blocks or impacts:  # what came before a stream_info, or the end
+                feed(blocks, impacts)
+                blocks, impacts = [], []
+            if item is None:
+                q_out.put(None)
+                return
+            view.describe(item[1])
+        if blocks or impacts:
+            feed(blocks, impacts)
 
 
 __all__ = ["ViewWorker", "finite", "HARMONICS", "MARKS", "MAX_POINTS", "POINT_DTYPE",

@@ -6,7 +6,6 @@ the node's clock, its pending parameter changes, its statistics and diagnostics.
 
 from __future__ import annotations
 
-import json
 import time
 from fractions import Fraction
 from typing import Any, Callable
@@ -97,7 +96,6 @@ class StreamChannel:
         node.create_subscription(Float64, self.topic(c.LOAD_CMD),
                                  lambda m: command("radial_load", m.data),
                                  c.LOAD_CMD.qos.depth)
-        self.live = live
         self.views = StreamViews(self, live)  # ~/spectrum ..., the live preview and spectra
 
     def topic(self, spec: contract.TopicSpec) -> str:
@@ -131,9 +129,7 @@ class StreamChannel:
         extra = {"scenario": self.node_params.scenario, "time_mode": self.node_params.time_mode}
         text = self.stream.info(self.node_params.frame_id, extra)
         self._pub_info.publish(String(data=text))
-        self.views.describe(json.loads(text))
-        if self.live is not None:
-            self.live.publish_info(text)
+        self.views.describe(text)
 
     # -- the loop -------------------------------------------------------------
     def catch_up(self, apply: bool = True, most: int | None = None) -> None:

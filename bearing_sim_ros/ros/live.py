@@ -10,6 +10,7 @@ validation (StreamChannel.propose), the change at the sample of now (bring_in).
 
 from __future__ import annotations
 
+import json
 import queue
 import threading
 from functools import partial
@@ -85,10 +86,13 @@ class StreamViews:
         self.worker: ViewWorker | None = None
         self._info: dict | None = None
 
-    def describe(self, info: dict) -> None:
-        self._info = info
+    def describe(self, text: str) -> None:
+        """A new stream_info (its JSON text): to the view and the live bearing."""
+        info = self._info = json.loads(text)
         if self.worker is not None:
             self.worker.describe(info)
+        if self.live is not None:
+            self.live.publish_info(text, info)
 
     def after_chunk(self, blocks, impacts) -> None:
         """The chunk's tables were published: the live preview and the views."""

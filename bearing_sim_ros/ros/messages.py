@@ -11,7 +11,7 @@ from functools import lru_cache
 
 import numpy as np
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import Point32, PolygonStamped, Vector3Stamped
+from geometry_msgs.msg import Vector3Stamped
 from sensor_msgs.msg import PointCloud2, PointField
 
 from ..bag.pointfields import point_fields, table_dtype
@@ -63,13 +63,3 @@ def vector3_message(stamp_ns: int, frame_id: str, row) -> Vector3Stamped:
     msg.vector.x, msg.vector.y, msg.vector.z = float(row["x"]), float(row["y"]), float(row["z"])
     return msg
 
-
-def polygon_message(stamp_ns: int, frame_id: str, rows: np.ndarray) -> PolygonStamped:
-    """A spectrum table (monitor/live_view.py: x frequency, y amplitude, z mark code) as
-    geometry_msgs/PolygonStamped."""
-    msg = PolygonStamped()
-    msg.header.stamp = ns_to_time(stamp_ns)
-    msg.header.frame_id = frame_id
-    msg.polygon.points = [Point32(x=float(x), y=float(y), z=float(z))
-                          for x, y, z in rows.tolist()]
-    return msg

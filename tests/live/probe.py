@@ -5,12 +5,20 @@ from __future__ import annotations
 
 import json
 import shutil
+import socket
 import subprocess
 import threading
 import time
 from pathlib import Path
 
 CLIENT = Path(__file__).parent / "client"
+
+
+def free_port() -> int:
+    """A port of 127.0.0.1 free now (for a server the test starts)."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
 
 
 def available() -> str | None:

@@ -47,10 +47,19 @@ def test_vector3_stamped_matches_rclpy():
 
 def test_polygon_stamped_matches_rclpy():
     """The spectra topics (monitor/live_view.py): our CDR is rclpy's, byte for byte."""
+    from geometry_msgs.msg import Point32, PolygonStamped
     from rclpy.serialization import serialize_message
 
     from bearing_sim_ros.monitor.live_view import POINT_DTYPE
-    from bearing_sim_ros.ros.messages import polygon_message
+    from bearing_sim_ros.ros.messages import ns_to_time
+
+    def polygon_message(stamp_ns, frame_id, rows):  # rclpy's own message of the table
+        msg = PolygonStamped()
+        msg.header.stamp = ns_to_time(stamp_ns)
+        msg.header.frame_id = frame_id
+        msg.polygon.points = [Point32(x=float(x), y=float(y), z=float(z))
+                              for x, y, z in rows.tolist()]
+        return msg
 
     rows = np.array([(12.5, 0.25, 0.0), (107.36, 1.5e-3, 3.0), (0.0, -1.0, 5.0)],
                     dtype=POINT_DTYPE)

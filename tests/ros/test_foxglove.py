@@ -17,7 +17,7 @@ import pytest
 
 pytest.importorskip("foxglove")
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "live"))
-from probe import Probe, available  # noqa: E402
+from probe import Probe, available, free_port  # noqa: E402
 
 from bearing_sim_ros.monitor.configure import analyzer_for  # noqa: E402
 from bearing_sim_ros.monitor.diagnosis import fault_range_top  # noqa: E402
@@ -33,12 +33,6 @@ TOPICS = {f"{NODE}/preview/accel": "geometry_msgs/msg/Vector3Stamped",
           f"{NODE}/monitor": "bearing_sim_ros/Monitor",
           f"{NODE}/stream_info": "std_msgs/msg/String",
           "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray"}
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 @pytest.fixture
@@ -106,11 +100,6 @@ def probes():
     yield make
     for p in made:
         p.close()
-
-
-def samples(blocks):
-    """Every published sample: stamps (ns) and rows, in order."""
-    return blocks
 
 
 def sample_at(blocks, rate, stamp_ns):

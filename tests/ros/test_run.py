@@ -64,13 +64,11 @@ def test_run_with_foxglove_serves_the_stream_until_ctrl_c_and_records_the_layout
 
     pytest.importorskip("foxglove")
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "live"))
-    from probe import Probe, available
+    from probe import Probe, available, free_port
 
     if available():
         pytest.skip(available())
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
+    port = free_port()
     out = tmp_path / "live"
     proc = subprocess.Popen([sys.executable, "-m", "bearing_sim_ros.cli", "run", "--out",
                              str(out), "--foxglove", str(port), "--set", "daq_rate=12000",
