@@ -4,7 +4,7 @@ parameter set, each record's fault), with the calibration's tolerances (docs/val
 "A real machine"; bearing_sim_ros/offline/cwru.py).
 
     .venv/bin/python benchmarks/cwru_compare.py [--seconds 0] [--set NAME=VALUE ...]
-                                                [--seeds N] [--figures docs/figures]
+                                                [--seeds N] [--all] [--figures docs/figures]
 
 Figures (bearing_sim_ros/monitor/signature.py): rms, kurtosis, crest factor, the 10/50/90 %
 points of the energy above 1 kHz, and the envelope spectrum's lines over its floor at the
@@ -25,7 +25,9 @@ from pathlib import Path
 
 from bearing_sim_ros.config.files import parse_assignment
 from bearing_sim_ros.offline.cwru import (
+    CASES,
     FIGURES,
+    RECORDS,
     compare,
     process_pool,
     seed_set,
@@ -39,18 +41,18 @@ CONFIG = ROOT / "config"
 
 def print_table(results) -> int:
     header = ("case", "", "rms", "kurt", "crest", "E10/50/90 kHz", "env fault/1X/FTF")
-    print(f"{header[0]:14s} {header[1]:4s} {header[2]:>6s} {header[3]:>6s} {header[4]:>6s} "
+    print(f"{header[0]:18s} {header[1]:4s} {header[2]:>6s} {header[3]:>6s} {header[4]:>6s} "
           f"{header[5]:>16s} {header[6]:>18s}")
     ok = 0
     for c in results:
         for label, g in (("real", c.real), ("sim", c.sim)):
             e = "/".join(f"{v / 1e3:.2f}" for v in g.energy_hz)
             env = f"{g.env_fault:.0f}/{g.env_1x:.0f}/{g.env_ftf:.0f}"
-            print(f"{c.case.name if label == 'real' else '':14s} {label:4s} {g.rms:6.2f} "
+            print(f"{c.case.name if label == 'real' else '':18s} {label:4s} {g.rms:6.2f} "
                   f"{g.kurtosis:6.2f} {g.crest:6.2f} {e:>16s} {env:>18s}")
         marks = "".join("+" if w else "-" for w in c.within)
         ok += sum(c.within)
-        print(f"{'':14s} within tolerance (rms kurt crest E50 env fault 1X FTF): {marks}")
+        print(f"{'':18s} within tolerance (rms kurt crest E50 env fault 1X FTF): {marks}")
     return ok
 
 
@@ -60,7 +62,7 @@ def print_seeds(results_by_seed) -> None:
     print(f"over {n} seed sets (1..{n}): within / deviation in tolerances, "
           "min..max")
     labels = [label for label, _ in FIGURES]
-    print(f"{'case':14s} " + " ".join(f"{lab:>15s}" for lab in labels))
+    print(f"{'case':18s} " + " ".join(f"{lab:>15s}" for lab in labels))
     total = 0
     for i, c in enumerate(results_by_seed[0]):
         errs = [r[i].errors for r in results_by_seed]
@@ -70,7 +72,7 @@ def print_seeds(results_by_seed) -> None:
             inside = sum(abs(e) <= 1.0 for e in col)
             total += inside
             cells.append(f"{inside}/{n} {min(col):+.2f}..{max(col):+.2f}")
-        print(f"{c.case.name:14s} " + " ".join(f"{cell:>15s}" for cell in cells))
+        print(f"{c.case.name:18s} " + " ".join(f"{cell:>15s}" for cell in cells))
     print(f"{total} of {7 * len(results_by_seed[0]) * n} figures within tolerance")
 
 
@@ -84,6 +86,9 @@ def main() -> None:
                     help="then N more runs, every random process seeded 1..N")
     ap.add_argument("--workers", type=int, default=2,
                     help="processes simulating the four cases (the same figures)")
+    ap.add_argument("--all", action="store_true",
+                    help="all fourteen records (each scenario file at the record's fault size "
+                         "and position), not the calibration's four")
     ap.add_argument("--figures", metavar="DIR",
                     help="also draw the overlays of each case into DIR (cwru_6205_*.png)")
     a = ap.parse_args()
@@ -92,12 +97,13 @@ def main() -> None:
     print(f"# cwru_compare  {time.strftime('%Y-%m-%d %H:%M')}  shared: "
           + ", ".join(f"{k}={v}" for k, v in sorted(shared.items())))
     with process_pool(a.workers) as pool:
-        results = compare(DATA, CONFIG, overrides, a.seconds, pool)
+        cases = RECORDS if a.all else CASES
+        results = compare(DATA, CONFIG, overrides, a.seconds, pool, cases)
         ok = print_table(results)
         print(f"{ok} of {7 * len(results)} figures within tolerance", flush=True)
         if a.seeds > 0:
-            print_seeds([compare(DATA, CONFIG, {**overrides, **seed_set(s)}, a.seconds, pool)
-                         for s in range(1, a.seeds + 1)])
+            print_seeds([compare(DATA, CONFIG, {**overrides, **seed_set(s)}, a.seconds, pool,
+                                 cases) for s in range(1, a.seeds + 1)])
     if a.figures:
         from bearing_sim_ros.plots.cwru import make_cwru
 

@@ -41,6 +41,9 @@ class Case:
     rate: float        # its sampling rate (Hz)
     config: str        # the scenario's parameter file in config/
     fault: str         # the line the envelope is read at: bpfo, bpfi or 2bsf
+    #: the record's fault as parameters over its scenario file (size, position): the only
+    #: per-record inputs (issue 26)
+    own: tuple[tuple[str, Any], ...] = ()
 
 
 CASES = (Case("normal", "1797_Normal.npz", 48000.0, "cwru_6205_normal.yaml", "bpfo"),
@@ -49,6 +52,35 @@ CASES = (Case("normal", "1797_Normal.npz", 48000.0, "cwru_6205_normal.yaml", "bp
          Case("inner race", "1797_IR_7_DE12.npz", 12000.0, "cwru_6205_inner_race.yaml",
               "bpfi"),
          Case("ball", "1797_B_7_DE12.npz", 12000.0, "cwru_6205_ball.yaml", "2bsf"))
+
+
+#: inches of the records' fault sizes (the data's README), in m
+INCH = 0.0254
+
+
+def _record(kind: str, size_mils: int, clock: int = 6) -> Case:
+    """A faulty record of the rig at 1797 rpm: ``kind`` OR / IR / B, its size in thousandths
+    of an inch, an outer race's position on the clock (6: the load zone's centre, 3:
+    orthogonal to it, 12: opposite)."""
+    config, fault, group = {"OR": ("cwru_6205_outer_race.yaml", "bpfo", "defect."),
+                            "IR": ("cwru_6205_inner_race.yaml", "bpfi", "inner_defect."),
+                            "B": ("cwru_6205_ball.yaml", "2bsf", "ball_defect.")}[kind]
+    own: list[tuple[str, Any]] = [(group + "length", size_mils * 1e-3 * INCH)]
+    name = {"OR": f"outer race @{clock}", "IR": "inner race", "B": "ball"}[kind]
+    tag = f"OR@{clock}" if kind == "OR" else kind
+    if kind == "OR":
+        own.append(("defect.angle_deg", {6: 0.0, 3: 90.0, 12: 180.0}[clock]))
+    return Case(f"{name} {size_mils:03d}", f"1797_{tag}_{size_mils}_DE12.npz", 12000.0, config,
+                fault, tuple(own))
+
+
+#: all fourteen records of ../shared/data/cwru/ (README), each its scenario file with the
+#: record's fault size and position: the calibration's four (CASES) are among them
+RECORDS = (CASES[0],
+           *(_record("OR", s, 6) for s in (7, 14, 21)),
+           *(_record("OR", s, c) for c in (3, 12) for s in (7, 21)),
+           *(_record("IR", s) for s in (7, 14, 21)),
+           *(_record("B", s) for s in (7, 14, 21)))
 
 #: the parameter groups that make a case's fault, and the names that are the record's own
 #: (everything else is shared by the four)
@@ -92,8 +124,10 @@ class Comparison:
 
 def scenario_parameters(case: Case, config_dir: Path,
                         overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
-    """The case's flat parameters: its file, then ``overrides`` (shared changes)."""
-    return {**read_parameter_file(Path(config_dir) / case.config), **(overrides or {})}
+    """The case's flat parameters: its file, the record's own fault (size, position), then
+    ``overrides`` (shared changes)."""
+    return {**read_parameter_file(Path(config_dir) / case.config), **dict(case.own),
+            **(overrides or {})}
 
 
 def frequencies(flat: Mapping[str, Any]) -> tuple[Kinematics, FaultFrequencies]:
@@ -103,13 +137,21 @@ def frequencies(flat: Mapping[str, Any]) -> tuple[Kinematics, FaultFrequencies]:
     return kin, FaultFrequencies.of(kin)
 
 
-def simulate(flat: Mapping[str, Any], seconds: float) -> np.ndarray:
-    """The housing channel of ``seconds`` of the scenario (m/s^2), as a bag would hold it."""
+#: seconds simulated and dropped before a case's signal: the model starts from the static
+#: equilibrium without the shaft forcing, and its start-up (a ring of the path, up to 20x the
+#: running rms with a strong forcing) is not in a record of a running machine
+SETTLE = 0.1
+
+
+def simulate(flat: Mapping[str, Any], seconds: float, settle: float = SETTLE) -> np.ndarray:
+    """The housing channel of ``seconds`` of the scenario (m/s^2), as a bag would hold it,
+    after ``settle`` seconds of running."""
     sc = scenario_from_flat(dict(flat))
     stream = SampleStream(sc.model, sc.daq, max_block_samples=sc.node.max_block_samples,
                           origin_ns=0)
-    return np.concatenate([b.rows["housing_accel"].astype(np.float64)
-                           for blocks, _ in stream.run(seconds, 40000) for b in blocks])
+    x = np.concatenate([b.rows["housing_accel"].astype(np.float64)
+                        for blocks, _ in stream.run(seconds + settle, 40000) for b in blocks])
+    return x[int(round(settle * sc.daq.daq_rate)):]
 
 
 def compare_case(case: Case, data_dir: Path, config_dir: Path,
@@ -134,13 +176,15 @@ def process_pool(workers: int) -> ProcessPoolExecutor:
 
 
 def compare(data_dir: Path, config_dir: Path, overrides: Mapping[str, Any] | None = None,
-            seconds: float = 0.0, pool: Executor | None = None) -> list[Comparison]:
-    """The four cases, in :data:`CASES`' order; in ``pool``'s processes if given (the same
-    figures: every case is seeded)."""
+            seconds: float = 0.0, pool: Executor | None = None,
+            cases: tuple[Case, ...] = CASES) -> list[Comparison]:
+    """The ``cases`` (the calibration's four by default, :data:`RECORDS` all fourteen), in
+    their order; in ``pool``'s processes if given (the same figures: every case is
+    seeded)."""
     if pool is None:
-        return [compare_case(c, data_dir, config_dir, overrides, seconds) for c in CASES]
+        return [compare_case(c, data_dir, config_dir, overrides, seconds) for c in cases]
     jobs = [pool.submit(compare_case, c, data_dir, config_dir, overrides, seconds)
-            for c in CASES]
+            for c in cases]
     return [j.result() for j in jobs]
 
 
@@ -166,6 +210,6 @@ def shared_parameters(config_dir: Path) -> dict[str, Any]:
     return shared or {}
 
 
-__all__ = ["CASES", "Case", "Comparison", "FAULT_GROUPS", "FIGURES", "OWN", "compare",
+__all__ = ["CASES", "RECORDS", "Case", "Comparison", "FAULT_GROUPS", "FIGURES", "OWN", "compare",
            "compare_case", "error", "figures", "frequencies", "process_pool",
            "scenario_parameters", "seed_set", "shared_parameters", "simulate"]

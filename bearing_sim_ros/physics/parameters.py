@@ -314,6 +314,14 @@ class Contact:
     edge_load_deflection_constant: float = _p(
         0.0, "Override of K_n of the ball on the rounded defect edge (Eq. 10, 16); "
         "0 keeps the calibration's value", "N/m^1.5", 0.0, 1e14)
+    impact_load: str = _p(
+        "paper", "What the trailing-edge impact's force pulse carries (Eq. 16): 'paper', Eq. 16 "
+        "as printed, the ball's static load F_co working through the compression as a dead "
+        "weight (F_imp >= 2.5 F_co however slow the strike) on top of the load the sink's exit "
+        "restores; 'kinetic', the Hertz impact of the striking velocity v_0 alone (Johnson, "
+        "Contact Mechanics, 1985, Sec. 11.4), the static load being the quasi-static solve's "
+        "(docs/model.md, the impact's static term)", "", choices=("paper", "kinetic"),
+        source="docs/model.md")
 
 
 @dataclass(frozen=True)

@@ -178,8 +178,9 @@ def compare_arrays(name: str, key: str, a: np.ndarray, b: np.ndarray, exact: boo
         tol = tol + np.spacing(np.abs(a)).astype(np.float64)
     err = np.abs(a64 - b64)
     if np.any(err > tol):
-        i = int(np.argmax(err - tol))
-        return [f"{name}/{key}: |diff| {err[i]:.3g} at {i} above tolerance (peak {peak:.3g})"]
+        i = int(np.argmax(err - tol))  # a flat index: the arrays may be 2-D
+        return [f"{name}/{key}: |diff| {err.flat[i]:.3g} at {i} above tolerance "
+                f"(peak {peak:.3g})"]
     return []
 
 

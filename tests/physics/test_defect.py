@@ -132,3 +132,38 @@ def test_compiled_strike_root_is_the_root_of_eq16():
                     x = imp.x_cmax
                     for y in (np.nextafter(x, 0.0), np.nextafter(x, 1.0)):
                         assert abs(res(x)) <= abs(res(y)) * (1 + 1e-9) + 1e-30
+
+
+def test_the_kinetic_reading_is_the_hertz_impact_of_the_striking_velocity():
+    """contact.impact_load 'kinetic' (docs/model.md, the impact's static term): Eq. 16
+    without its A x term, the Hertz impact of the striking velocity alone (Johnson 1985,
+    Sec. 11.4): 7/10 m_b v_0^2 = 2/5 k_c x^2.5, so x_cmax = (7 m_b v_0^2 / (4 k_c))^(2/5) (to
+    1e-13), F_imp = k_c x_cmax^1.5, the pulse 2 t_c with t_c = x_cmax / v_0 int_0^1 du /
+    sqrt(1 - u^2.5) = 1.4716 x_cmax / v_0 (to 1e-6), so F grows as v_0^(6/5) while Eq. 16
+    as printed stays above 2.5 F_co cos(eta) at any v_0. The kinematics (v_0, omega_f) are
+    the same in both readings."""
+    from scipy.integrate import quad
+
+    from bearing_sim_ros.physics.faults.impact import impact
+    from bearing_sim_ros.physics.geometry import defect_geometry
+
+    mb, edge = 2.06e-3, 3e10
+    shape = quad(lambda u: 1.0 / math.sqrt(1.0 - u ** 2.5), 0.0, 1.0)[0]
+    assert shape == pytest.approx(1.4716, abs=1e-4)
+    forces = {}
+    for length in (1.778e-4, 3.556e-4, 5.334e-4):
+        g = defect_geometry(OUTER, 0.03904, 0.00794, length, 1e-5)
+        kin = impact(30.0, mb, 0.00397, 0.0235, 1.76, 75.0, g, edge, static_load=False)
+        paper = impact(30.0, mb, 0.00397, 0.0235, 1.76, 75.0, g, edge)
+        assert kin.velocity == paper.velocity and kin.omega_f == paper.omega_f
+        x = (7.0 * mb * kin.velocity ** 2 / (4.0 * edge)) ** 0.4
+        assert kin.x_cmax == pytest.approx(x, rel=1e-13)
+        assert kin.force == pytest.approx(edge * x ** 1.5, rel=1e-13)
+        assert kin.duration == pytest.approx(2.0 * shape * x / kin.velocity, rel=1e-6)
+        assert paper.force > 2.5 * 30.0 * math.cos(g.eta) > kin.force
+        forces[length] = (kin.velocity, kin.force)
+    (v1, f1), (v3, f3) = forces[1.778e-4], forces[5.334e-4]
+    assert f3 / f1 == pytest.approx((v3 / v1) ** 1.2, rel=1e-12)
+    assert v3 / v1 > 2.5
+    p = ModelParameters().with_updates({"contact.impact_load": "kinetic"})
+    assert derive(p).faults[0].impact.force < derive(ModelParameters()).faults[0].impact.force

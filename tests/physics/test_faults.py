@@ -396,11 +396,12 @@ def test_negative_clearance_preloads_the_balls_and_widens_the_load_zone():
 
 
 def test_impacts_meet_the_shaft_forcing_they_share():
-    """forcing.bearing_share s: an outer-race impact meets F_r + s m_u e omega^2 cos(theta)
-    (load line), so its force follows the shaft angle: each impact's force equals the one the
-    same defect gives at that static load (to 1e-3: the film of Eq. 33 stays at F_r's, up to
-    1.2e-4 apart here), spanning F_r -+ s F_u; s = 0 leaves every impact alike (as
-    before)."""
+    """forcing.bearing_share s: an outer-race impact meets the resultant of F_r (load line)
+    and s m_u e omega^2 e^(i theta), both of its components: the load |F_r + s F_u e^(i theta)|
+    about the resultant's line, turned by its angle from the load line. Each impact's force
+    equals the one the same defect, turned back by that angle, gives at that static load (to
+    1e-3: the film of Eq. 33 stays at F_r's, up to 1.2e-4 apart here), spanning about F_r -+
+    s F_u; s = 0 leaves every impact alike (as before)."""
     u, share = 2e-3, 0.5
     p = CWRU.with_updates({"defect.enabled": True, "defect.length": 0.1778e-3,
                            "defect.depth": 0.2794e-3, "forcing.unbalance": u,
@@ -411,13 +412,69 @@ def test_impacts_meet_the_shaft_forcing_they_share():
     kin = sim.derived.kin
     fu = u * (2 * np.pi * kin.shaft_hz) ** 2
     theta = sim.schedule.shaft_angles_at(ev.t / p.dt)
+    turned = 0
     for t, th, force in list(zip(ev.t, theta, ev.force))[::5]:
-        static = derive(p.with_updates({"radial_load": 200.0 + share * fu * math.cos(th),
+        total = 200.0 + share * fu * np.exp(1j * th)
+        turn = math.degrees(np.angle(total))
+        turned += abs(turn) > 5.0
+        static = derive(p.with_updates({"radial_load": float(abs(total)),
+                                        "defect.angle_deg": p.defect.angle_deg - turn,
                                         "forcing.bearing_share": 0.0}))
         assert force == pytest.approx(static.faults[0].impact.force, rel=1e-3), t
+    assert turned >= 2  # the transverse part counted
     assert ev.force.max() - ev.force.min() > 0.2 * ev.force.mean()
     flat, _ = _run(p.with_updates({"forcing.bearing_share": 0.0}), [0.3])
     assert np.ptp(flat.impacts.force) == 0.0
+
+
+def test_a_defect_opposite_the_load_zone_meets_a_rotating_load_once_per_revolution():
+    """The resultant's direction (faults/base.Strike.at): with s F_u above F_r the load zone
+    turns all the way round once per revolution, so a defect at 12:00 (180 deg), where the
+    static load leaves the ball unloaded, is struck by the balls that pass it while the load
+    points at it and by none of the others; in the 1-D reading (the load-line part alone) it
+    would be struck by none. Checked against Eq. 22 about the resultant: a ball's load at
+    the defect is the healthy distribution's at 180 deg - arg(F) under |F|."""
+    from bearing_sim_ros.physics.faults.base import Strike
+
+    strike = Strike(50.0, 1.0, 30.0 + 40.0j)
+
+    class Clock:
+        dt = 1.0
+
+        def shaft_angles_at(self, n):
+            return np.asarray(n, dtype=float)
+
+    load, turn = strike.at(Clock(), np.array([0.0, math.pi / 2, math.pi]))
+    want = [50 + 30 + 40j, 50 + 1j * (30 + 40j), 50 - (30 + 40j)]
+    assert load == pytest.approx(np.abs(want), rel=1e-12)
+    assert turn == pytest.approx(np.angle(want), rel=1e-12)
+    u = 3e-3
+    p = CWRU.with_updates({"defect.enabled": True, "defect.length": 0.5334e-3,
+                           "defect.depth": 0.2794e-3, "defect.angle_deg": 180.0,
+                           "radial_load": 50.0, "forcing.unbalance": u,
+                           "forcing.bearing_share": 1.0})
+    sim = Simulator(p)
+    fault = sim.derived.faults[0]
+    revs = 10
+    n = int(revs / sim.derived.kin.shaft_hz / p.dt)
+    events, _, _ = fault.events(sim.schedule, 0, n)
+    passed = revs * sim.derived.kin.bpfo / sim.derived.kin.shaft_hz  # balls at the defect
+    assert 3 <= len(events.t) <= passed / 2
+    theta = sim.schedule.shaft_angles_at(events.t / p.dt)
+    fu = u * (2 * np.pi * sim.derived.kin.shaft_hz) ** 2
+    total = 50.0 + fu * np.exp(1j * theta)
+    assert np.all(np.cos(np.angle(total) - math.pi) > 0.5)  # the load towards the defect
+    for t, f, ball in zip(events.t, events.force, events.ball):
+        lt = 50.0 + fu * np.exp(1j * sim.schedule.shaft_angles_at(np.array([t / p.dt]))[0])
+        entry = math.pi - fault.geometry.theta_d / 2.0
+        f_co = sim.derived.faults[0]._ball_force(entry - float(np.angle(lt)), int(ball) - 1,
+                                                 float(abs(lt)))
+        assert f == pytest.approx(fault._impact_at(f_co).force, rel=1e-12)
+    static = derive(p.with_updates({"forcing.bearing_share": 0.0}))
+    assert static.faults[0].impact.contact_force == 0.0  # unloaded at 12:00 without it
+    quiet = derive(p.with_updates({"forcing.unbalance": 0.0}))
+    assert quiet.faults[0].events(Simulator(p.with_updates({"forcing.unbalance": 0.0})
+                                            ).schedule, 0, n)[0].t.size == 0
 
 
 def test_cross_axis_transmission_of_impacts_across_the_load_line():

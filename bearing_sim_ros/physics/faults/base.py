@@ -76,10 +76,11 @@ BallForce = Callable[..., float]
 
 @dataclass(frozen=True)
 class Strike:
-    """What an impact meets: the bearing's radial load, F_r + share x the shaft forcing's
-    load-line force Re(f1 e^(i theta)) + Re(f2 e^(2 i theta)) at the shaft angle of the
-    impact (forcing.bearing_share), and the housing's cross-axis transmission kappa of the
-    impact's transverse part (structure.cross_axis; docs/model.md)."""
+    """What an impact meets: the bearing's radial load F_r (along the load line) plus share x
+    the shaft forcing f1 e^(i theta) + f2 e^(2 i theta) at the shaft angle of the impact, as
+    a vector in the bearing's plane (forcing.bearing_share), and the housing's cross-axis
+    transmission kappa of the impact's transverse part (structure.cross_axis;
+    docs/model.md)."""
 
     radial_load: float
     share: float = 0.0
@@ -100,14 +101,20 @@ class Strike:
     def varies(self) -> bool:
         return self.share > 0.0 and (self.f1 != 0 or self.f2 != 0)
 
-    def at(self, schedule: CageSchedule, t: np.ndarray) -> np.ndarray:
-        """The load (N, >= 0) at times ``t`` (s)."""
+    def at(self, schedule: CageSchedule, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(load, direction) at times ``t`` (s): the magnitude (N, >= 0) and the angle (rad
+        from the load line) of the resultant of F_r and share x the shaft forcing, both of
+        its components (the unbalance turns with the shaft: across the load line it turns
+        the load zone, along it it loads or unloads it). A ball's load at angle psi is then
+        the healthy distribution's at psi - direction under the load (Eq. 22 about the
+        resultant's line; docs/model.md, what an impact meets)."""
         t = np.asarray(t, dtype=np.float64)
         if not self.varies:
-            return np.full(t.shape, self.radial_load)
+            return np.full(t.shape, self.radial_load), np.zeros(t.shape)
         e = np.exp(1j * schedule.shaft_angles_at(t / schedule.dt))
-        force = (self.f1 * e).real + (self.f2 * e * e).real
-        return np.maximum(self.radial_load + self.share * force, 0.0)
+        total = self.radial_load + self.share * (self.f1 * e + self.f2 * e * e)
+        return np.abs(total), np.angle(total)
+
 
 def struck(t: np.ndarray, ball: np.ndarray, impacts: list, projection
            ) -> tuple[ImpactEvents, Pulses] | None:

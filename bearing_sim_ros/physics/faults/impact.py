@@ -34,10 +34,12 @@ class Impact:
 
 @njit(cache=True)
 def _strike(contact_force, ball_mass, ball_radius, pivot_radius, v2, omega_b, eta, theta_d,
-            edge_constant, nodes, weights):
+            edge_constant, static, nodes, weights):
     """(rf, omega_f, v0, x_cmax, force, duration) of Eq. 9-16 (compiled: a stream computes
     one per impact when the balls' loads differ, forcing.bearing_share, ball_size_spread).
-    x_cmax is the root of g(x) = v0^2 + A x - B x^2.5, g concave with g(0) > 0: Newton's
+    ``static`` 1: Eq. 16 as printed; 0: without its static term A x (the kinetic reading,
+    contact.impact_load). x_cmax is the root of g(x) = v0^2 + A x - B x^2.5, g concave with
+    g(0) > 0: Newton's
     method from the right of the root (where g < 0) converges monotonically from above;
     a bisection step guards it, and it ends when the bracket is within 4 ulp, at the float
     in it with the smallest residual."""
@@ -50,7 +52,7 @@ def _strike(contact_force, ball_mass, ball_radius, pivot_radius, v2, omega_b, et
     v0 = v_net * math.cos(theta_net + math.pi / 2.0 - 2.0 * eta)
     if v0 <= 0.0:
         return rf, omega_f, v0, 0.0, 0.0, 0.0
-    a = 10.0 * contact_force * math.cos(eta) / (7.0 * ball_mass)
+    a = static * 10.0 * contact_force * math.cos(eta) / (7.0 * ball_mass)
     b = 4.0 * edge_constant / (7.0 * ball_mass)
     v2_0 = v0 * v0
     lo = 0.0
@@ -91,7 +93,8 @@ def _strike(contact_force, ball_mass, ball_radius, pivot_radius, v2, omega_b, et
 
 
 def impact(contact_force: float, ball_mass: float, ball_radius: float, pivot_radius: float,
-           v2: float, omega_b: float, geometry: DefectGeometry, edge_constant: float) -> Impact:
+           v2: float, omega_b: float, geometry: DefectGeometry, edge_constant: float,
+           static_load: bool = True) -> Impact:
     """Impact kinematics and force of a ball arriving at the defect centre.
 
     The outer race (Eq. 5-16 as printed): ``pivot_radius`` = R_o, ``v2`` = omega_c D_p / 2,
@@ -105,18 +108,24 @@ def impact(contact_force: float, ball_mass: float, ball_radius: float, pivot_rad
     v_2 = omega_c D_p / 2. Eq. 16: 0 = v_0^2 + A x - B x^2.5 with
     A = 10 F_co cos(eta) / (7 m_b), B = 4 k_c / (7 m_b); F_imp = k_c x_cmax^1.5.
     The compression time is t_c = int_0^x_cmax dx / xdot(x) from Eq. 15.
+
+    ``static_load`` False (contact.impact_load 'kinetic'): A = 0, the Hertz impact of v_0
+    alone, x_cmax = (7 m_b v_0^2 / (4 k_c))^(2/5), F_imp = k_c x_cmax^1.5, t_c = 1.47 x_cmax
+    / v_0 (Johnson 1985, Eq. 11.24-11.25): the ball's static load comes back through the
+    quasi-static solve as the sink's exit half restores it, not as a dead weight on the
+    ball (docs/model.md).
     """
     nodes, weights = _GAUSS
     rf, omega_f, v0, x_max, force, duration = _strike(
         float(contact_force), float(ball_mass), float(ball_radius), float(pivot_radius),
         float(v2), float(omega_b), geometry.eta, geometry.theta_d, float(edge_constant),
-        nodes, weights)
+        1.0 if static_load else 0.0, nodes, weights)
     return Impact(contact_force, rf, omega_f, v0, x_max, force, duration)
 
 
 def warm() -> None:
     """Load the compiled strike (numba reads it from its cache at its first call)."""
-    _strike(1.0, 1e-3, 1e-3, 1e-2, 1.0, 1.0, 0.1, 0.1, 1e10, *_GAUSS)
+    _strike(1.0, 1e-3, 1e-3, 1e-2, 1.0, 1.0, 0.1, 0.1, 1e10, 1.0, *_GAUSS)
 
 
 __all__ = ["Impact", "impact", "warm"]

@@ -92,16 +92,18 @@ class MovingDefect(Fault):
                 continue
             balls = self.ball_of(js)
             psi = schedule.angles_at(tc / dt)
-            loads = self.strike.at(schedule, tc) if varies else [None] * len(tc)
+            loads, turn = (self.strike.at(schedule, tc) if varies
+                           else ([None] * len(tc), np.zeros(len(tc))))
             rows = []
-            for j, t, i, ps, load in zip(js, tc, balls, psi, loads):
+            for j, t, i, ps, load, a in zip(js, tc, balls, psi, loads, turn):
                 g = track.geometries[int(j) % len(track.geometries)]
                 r = self._rate(schedule, track, int(t / dt))
                 half = g.theta_d / 2.0 / r
                 if not (n_a * dt <= t - half < n_b * dt) or not self.meets(t):
                     continue
                 ang = math.remainder(ps + i * self.spacing, 2.0 * math.pi)
-                f_co = self.ball_force(ang, int(i), None if load is None else float(load))
+                f_co = self.ball_force(ang - float(a), int(i),
+                                       None if load is None else float(load))
                 if f_co <= 0.0:
                     continue
                 imp = self.meeting(int(j), f_co, r)

@@ -68,6 +68,7 @@ class OuterRaceDefect(Fault):
         self.geometry = defect_geometry(OUTER, b.pitch_diameter, b.ball_diameter, d.length,
                                         d.edge_radius)
         g = self.geometry
+        static = params.contact.impact_load == "paper"
         self.impacts_at: list[Impact] = []
         #: per defect, the impact of each ball (0-based) when the balls' sizes differ
         #: (bearing.ball_size_spread), else None: every ball strikes alike
@@ -76,7 +77,8 @@ class OuterRaceDefect(Fault):
 
         def strike(f_co: float) -> Impact:
             return impact(f_co, ball_mass(params), b.ball_diameter / 2.0, r_o,
-                          kin.cage_speed * b.pitch_diameter / 2.0, kin.cage_speed, g, kn_edge)
+                          kin.cage_speed * b.pitch_diameter / 2.0, kin.cage_speed, g, kn_edge,
+                          static)
 
         self._impact_at, self._ball_force = strike, ball_force
         self._entries = entries
@@ -131,9 +133,10 @@ class OuterRaceDefect(Fault):
                 continue
             ball = (-js) % self.n_balls + 1
             if varies:  # each impact meets the load in force at its time
-                loads = self.strike.at(schedule, t)
-                impacts = [self._impact_at(self._ball_force(entry, int(i) - 1, float(f)))
-                           for i, f in zip(ball, loads)]
+                loads, turn = self.strike.at(schedule, t)
+                impacts = [self._impact_at(self._ball_force(entry - float(a), int(i) - 1,
+                                                            float(f)))
+                           for i, f, a in zip(ball, loads, turn)]
             elif per_ball is not None:  # each ball strikes with its own load
                 impacts = [per_ball[i - 1] for i in ball]
             else:
