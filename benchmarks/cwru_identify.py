@@ -10,7 +10,7 @@ data's README).
 
     .venv/bin/python benchmarks/cwru_identify.py [--budget 80] [--seconds 0] [--set N=V ...]
                                                  [--only NAME,...] [--seeds 1] [--workers 2]
-                                                 [--write]
+                                                 [--all] [--write]
 
 Starts from config/cwru_6205_*.yaml (and ``--set``), prints every accepted step and the
 result as ``--set`` arguments; ``--write`` sets the result in the four files in place (their
@@ -36,6 +36,7 @@ from bearing_sim_ros.config.files import (
 from bearing_sim_ros.config.scenario import scenario_from_flat
 from bearing_sim_ros.offline.cwru import (
     CASES,
+    RECORDS,
     compare,
     process_pool,
     seed_set,
@@ -65,6 +66,8 @@ SEARCH = (
     ("transmission.band_noise", 1e-3, 0.2, True, 0.3),
     ("transmission.noise_modulation", 0.0, 1.0, False, 0.15),
     ("forcing.unbalance", 1e-5, 1e-2, True, 0.5),
+    ("forcing.bearing_share", 0.0, 1.0, False, 0.15),
+    ("forcing.misalignment", 0.0, 2e-4, False, 1e-5),
     ("bearing.ball_size_spread", 0.0, 5e-6, False, 0.5e-6),
 )
 
@@ -82,14 +85,14 @@ def figure_loss(e: float) -> float:
     return min(e * e, 9.0) + BAND_WEIGHT * excess * excess
 
 
-def loss(overrides: dict, seconds: float, config: Path, pool: Executor, seeds: int = 1
-         ) -> tuple[float, int]:
+def loss(overrides: dict, seconds: float, config: Path, pool: Executor, seeds: int = 1,
+         cases=CASES) -> tuple[float, int]:
     """The mean over ``seeds`` seed sets (the files' 0, then seed_set 1, 2, ...) of the summed
-    figure losses, and how many figures are outside in all of them."""
+    figure losses over ``cases``, and how many figures are outside in all of them."""
     sets = [overrides] + [{**overrides, **seed_set(s)} for s in range(1, seeds)]
     total, fails = 0.0, 0
     for o in sets:
-        for c in compare(DATA, config, o, seconds, pool):
+        for c in compare(DATA, config, o, seconds, pool, cases):
             for e in c.errors:
                 total += figure_loss(e)
                 fails += abs(e) > 1.0
@@ -113,7 +116,8 @@ def search(x: dict, space, a, pool: Executor) -> tuple[dict, float, int, int]:
     """The coordinate search from ``x`` over ``space``: each parameter up and down by its
     step, the first step that lowers the loss taken; every step halved when none does."""
     steps = {name: step for name, _, _, _, step in space}
-    best, fails = loss(x, a.seconds, a.config, pool, a.seeds)
+    cases = RECORDS if a.all else CASES
+    best, fails = loss(x, a.seconds, a.config, pool, a.seeds, cases)
     used = 1
     print(f"# cwru_identify {time.strftime('%Y-%m-%d %H:%M')}  start: loss {best:.3f}, "
           f"{fails} figures outside", flush=True)
@@ -132,7 +136,7 @@ def search(x: dict, space, a, pool: Executor) -> tuple[dict, float, int, int]:
                 if w == v:
                     continue
                 trial = {**x, name: w}
-                f, n = loss(trial, a.seconds, a.config, pool, a.seeds)
+                f, n = loss(trial, a.seconds, a.config, pool, a.seeds, cases)
                 used += 1
                 if f < best:
                     best, fails, x, improved = f, n, trial, True
@@ -155,6 +159,10 @@ def main() -> None:
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                     help="start from (or fix) a shared parameter")
     ap.add_argument("--only", default="", help="comma-separated names to search (default all)")
+    ap.add_argument("--all", action="store_true",
+                    help="the loss over all fourteen records (offline.cwru.RECORDS: each "
+                         "scenario file at its record's fault size and position), not the "
+                         "calibration's four")
     ap.add_argument("--write", action="store_true",
                     help="write the result into config/cwru_6205_*.yaml")
     ap.add_argument("--seeds", type=int, default=1,

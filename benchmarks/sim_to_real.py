@@ -74,18 +74,13 @@ def simulated(out: Path, window: int):
     return np.array(X), np.array(y), np.array(rep), run
 
 
-def real(data: Path, window: int):
-    """{record: (features of its windows, class)} of the real records."""
+def real_records(data: Path):
+    """(record, class, housing acceleration in m/s^2 at RATE) of each real record there (the
+    48 kHz baseline decimated by 4 with a zero-phase FIR filter first)."""
     from scipy.signal import decimate
 
-    from bearing_sim_ros.config.scenario import load_scenario
-    from bearing_sim_ros.monitor.features import feature_vector, windows
-    from bearing_sim_ros.offline.cwru import frequencies
     from bearing_sim_ros.offline.recordings import read_recording
 
-    sc = load_scenario([ROOT / "config" / "cwru_6205_normal.yaml"])
-    fr = frequencies(sc.model.to_flat())[1]
-    out = {}
     for name, cls in RECORDS.items():
         path = data / name
         if not path.exists():
@@ -93,10 +88,25 @@ def real(data: Path, window: int):
             continue
         normal = "Normal" in name  # the baseline is at 48 kHz, the fault records at 12 kHz
         x = read_recording(path, rate=4 * RATE if normal else RATE).accel  # DE, g -> m/s^2
-        if normal:
-            x = decimate(x, 4, ftype="fir", zero_phase=True)
-        out[name] = (np.array([feature_vector(w, RATE, fr) for w in windows(x, window)]), cls)
-    return out
+        yield name, cls, decimate(x, 4, ftype="fir", zero_phase=True) if normal else x
+
+
+def rig_frequencies():
+    """The monitor's fault frequencies of the CWRU rig (config/cwru_6205_normal.yaml)."""
+    from bearing_sim_ros.config.scenario import load_scenario
+    from bearing_sim_ros.offline.cwru import frequencies
+
+    return frequencies(load_scenario([ROOT / "config" / "cwru_6205_normal.yaml"]
+                                     ).model.to_flat())[1]
+
+
+def real(data: Path, window: int):
+    """{record: (features of its windows, class)} of the real records."""
+    from bearing_sim_ros.monitor.features import feature_vector, windows
+
+    fr = rig_frequencies()
+    return {name: (np.array([feature_vector(w, RATE, fr) for w in windows(x, window)]), cls)
+            for name, cls, x in real_records(data)}
 
 
 def classifier():

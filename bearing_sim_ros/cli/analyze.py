@@ -27,6 +27,10 @@ def add_parser(sub) -> None:
                                                             "bag, all of a recording)")
     p.add_argument("--band", type=float, nargs=2, metavar=("LOW", "HIGH"),
                    help="envelope band in Hz (default: chosen by spectral kurtosis)")
+    p.add_argument("--monitor", metavar="FILE", action="append", default=[],
+                   help="the monitor's parameters (a ROS parameter YAML, its bearing_monitor "
+                        "section: the levels and the fault-type rules, e.g. "
+                        "config/monitor/cwru_6205.yaml); repeatable, later files override")
     p.add_argument("--plot", metavar="FILE.png", help="also draw the recording (never "
                                                       "overwritten)")
     add_quiet_option(p)
@@ -44,14 +48,15 @@ def main(args: argparse.Namespace) -> int:
         raise BearingSimError(f"--band {band[0]:g} {band[1]:g} is invalid: valid is "
                               "0 < LOW < HIGH (Hz), at most half the sample rate")
     from ..offline.recordings import is_recording
+    settings = monitor_settings(args.monitor)
     if is_recording(args.bag):
-        return _recording(args, band)
+        return _recording(args, band, settings)
     if args.rate or args.channel or args.units or args.params or args.set:
         raise BearingSimError("--rate, --channel, --units, --params and --set are for a "
                               "recording file; a bag says all of it in its stream_info")
     with fraction_bar("reading", args.quiet) as show:
         report, analyzer, _ = analyze_bag(args.bag, window=args.window or 1.0, band=band,
-                                          progress=show)
+                                          progress=show, settings=settings)
     print(format_report(report, analyzer))
     if plot:
         from ..plots.recording import plot_recording
@@ -59,7 +64,18 @@ def main(args: argparse.Namespace) -> int:
     return 0
 
 
-def _recording(args: argparse.Namespace, band) -> int:
+def monitor_settings(files: list[str]):
+    """The monitor's settings from ``files`` (their bearing_monitor sections; the defaults
+    where they say nothing); a bad value is refused like the node refuses it."""
+    from .. import specs
+    from ..config.files import read_parameter_files
+    from ..config.settings import MonitorSettings
+
+    return specs.from_flat(read_parameter_files(files, node="bearing_monitor"),
+                           MonitorSettings)
+
+
+def _recording(args: argparse.Namespace, band, settings) -> int:
     """A real rig's recording: the bearing and the speed from --params/--set (or the file's
     RPM), the rate from --rate or the file."""
     from ..config.files import parse_assignment, read_parameter_files
@@ -80,7 +96,8 @@ def _recording(args: argparse.Namespace, band) -> int:
     if band and band[1] > rec.rate / 2:
         raise BearingSimError(f"--band {band[0]:g} {band[1]:g} is invalid: valid is a band "
                               f"below the Nyquist frequency {rec.rate / 2:g} Hz")
-    report, analyzer = analyze_recording(rec, model, window=args.window, band=band)
+    report, analyzer = analyze_recording(rec, model, window=args.window, band=band,
+                                         settings=settings)
     b = model.bearing
     print(f"{rec.source.name}: channel {rec.channel}, {rec.accel.size:,} samples at "
           f"{rec.rate:g} Hz ({rec.accel.size / rec.rate:.2f} s); bearing Z = {b.n_balls}, "

@@ -172,6 +172,24 @@ class MonitorSettings:
                               0.0, 1e9)
     envelope_error: float = _p(0.5, "ERROR at envelope amplitude at 1X BPFO >=", "m/s^2",
                                0.0, 1e9)
+    line_outer: float = _p(100.0, "Fault type: BPFO line over the envelope floor that names an "
+                           "outer-race fault (monitor/diagnosis.py; a machine's own from its "
+                           "simulated dataset: benchmarks/monitor_rules.py)", "", 1.0, 1e6,
+                           source="docs/monitor.md")
+    line_inner: float = _p(6.0, "Fault type: BPFI line over the envelope floor that names an "
+                           "inner-race fault", "", 1.0, 1e6, source="docs/monitor.md")
+    line_ball: float = _p(6.0, "Fault type: 2 x BSF line over the envelope floor that names a "
+                          "rolling-element fault", "", 1.0, 1e6, source="docs/monitor.md")
+    confirm: float = _p(3.0, "Fault type: a harmonic or sideband over the floor that confirms "
+                        "the first line", "", 1.0, 1e6, source="docs/monitor.md")
+    strong_outer: float = _p(30.0, "Fault type: an outer-race call is strong evidence from this "
+                             "BPFO line over the floor (weak below)", "", 1.0, 1e6,
+                             source="docs/monitor.md")
+    strong_inner: float = _p(30.0, "Fault type: an inner-race call is strong evidence from this "
+                             "BPFI line over the floor", "", 1.0, 1e6, source="docs/monitor.md")
+    strong_ball: float = _p(30.0, "Fault type: a rolling-element call is strong evidence from "
+                            "this 2 x BSF line over the floor", "", 1.0, 1e6,
+                            source="docs/monitor.md")
 
     def __post_init__(self) -> None:
         specs.validate_ranges(self)

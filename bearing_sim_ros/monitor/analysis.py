@@ -19,7 +19,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..config.settings import MonitorSettings
-from .diagnosis import Diagnosis, FaultFrequencies, diagnose
+from .diagnosis import DEFAULT_RULES, Diagnosis, FaultFrequencies, Rules, diagnose
 
 #: indicator names in the order of the numeric indicator topic
 INDICATORS = ("rms", "peak", "crest_factor", "kurtosis", "bpfo_1x", "bpfo_2x", "bpfo_3x",
@@ -186,7 +186,7 @@ class BlockAnalyzer:
                  band: tuple[float, float] | None = None, spectral_kurtosis: bool = True,
                  thresholds: Thresholds | None = None, attribution_window: float = 2e-3,
                  defect_lead: float = 5e-4, frequencies: FaultFrequencies | None = None,
-                 exact_window: bool = False) -> None:
+                 exact_window: bool = False, rules: Rules = DEFAULT_RULES) -> None:
         self.rate, self.bpfo = float(rate), float(bpfo)
         #: the bearing's fault frequencies: with them the report names the fault type
         self.frequencies = frequencies
@@ -198,6 +198,8 @@ class BlockAnalyzer:
         self.exact_window = exact_window
         self.band, self.use_sk = band, spectral_kurtosis
         self.thresholds = thresholds or Thresholds()
+        #: the fault-type decision rules (monitor/diagnosis.Rules)
+        self.rules = rules
         self.attribution_window = attribution_window
         self.defect_lead = defect_lead  # the ball's way from the defect entry to the impact
         self.gaps: list[Gap] = []
@@ -296,7 +298,7 @@ class BlockAnalyzer:
             if np.nanmax(env) > 1e-3 * max(v["rms"], 1e-12):
                 v["dominant_hz"] = dominant_line(fe, se, 5.5 * self.bpfo)
             if self.frequencies is not None and v["rms"] >= QUIET:
-                d = diagnose(fe, se, self.frequencies, float(np.mean(e)))
+                d = diagnose(fe, se, self.frequencies, float(np.mean(e)), self.rules)
                 v["fault_type"], v["fault_score"] = float(d.code), d.score
                 v["env_bpfi_1x"] = d.evidence["inner race"][0].amplitude
                 v["env_2bsf_1x"] = d.evidence["rolling element"][0].amplitude

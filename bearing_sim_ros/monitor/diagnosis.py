@@ -12,6 +12,12 @@ bearing's varying compliance also excites), modulates the envelope by at least D
 mean, and one of its confirming lines (a harmonic or a sideband) stands CONFIRM times above
 the floor; of several, the strongest first line wins. Otherwise: healthy. Below STRONG
 times the floor the call is reported as weak evidence.
+
+These are the default :class:`Rules` (set on the paper's bearings, docs/monitor.md). A
+machine's own rules are set from simulated datasets of that machine
+(``benchmarks/monitor_rules.py``: config/monitor/cwru_6205.yaml for the CWRU rig) and given
+to the monitor node and ``bearing-sim analyze`` as the monitor's parameters
+(config/settings.MonitorSettings: line_outer, line_inner, line_ball, confirm, strong_*).
 """
 
 from __future__ import annotations
@@ -38,6 +44,39 @@ SEARCH = 0.015
 #: evidence (the CWRU 0.007 in ball record reaches 12x at BPFI, its own lines 3-13x; the
 #: rig's outer- and inner-race records 190-300x)
 STRONG = 30.0
+
+
+@dataclass(frozen=True)
+class Rules:
+    """The decision rules of :func:`diagnose`: per fault type the first line's ratio to the
+    floor that names it (``line``) and the ratio from which the call is strong evidence
+    (``strong``), both keyed by fault type; the confirming line's ratio; the modulation
+    depth. The defaults are the module's constants."""
+
+    line: tuple[tuple[str, float], ...] = (("outer race", LINE_OUTER), ("inner race", LINE),
+                                           ("rolling element", LINE))
+    strong: tuple[tuple[str, float], ...] = (("outer race", STRONG), ("inner race", STRONG),
+                                             ("rolling element", STRONG))
+    confirm: float = CONFIRM
+    depth: float = DEPTH
+
+    def line_of(self, fault: str) -> float:
+        return dict(self.line)[fault]
+
+    def strong_of(self, fault: str) -> float:
+        return dict(self.strong)[fault]
+
+    @staticmethod
+    def of(line_outer: float, line_inner: float, line_ball: float, confirm: float,
+           strong_outer: float, strong_inner: float, strong_ball: float) -> "Rules":
+        return Rules((("outer race", line_outer), ("inner race", line_inner),
+                      ("rolling element", line_ball)),
+                     (("outer race", strong_outer), ("inner race", strong_inner),
+                      ("rolling element", strong_ball)), confirm)
+
+
+#: the rules of the constants above
+DEFAULT_RULES = Rules()
 
 
 @dataclass(frozen=True)
@@ -77,6 +116,7 @@ class Diagnosis:
     score: float = 0.0                      # the winner's first line / floor
     floor: float = 0.0
     evidence: dict[str, list[Line]] = field(default_factory=dict)
+    rules: Rules = DEFAULT_RULES            # the rules it was made with
 
     @property
     def code(self) -> int:
@@ -89,13 +129,14 @@ class Diagnosis:
             return ("healthy: no fault line above its threshold"
                     + (f" (strongest: {best[1]} {best[0]:.1f}x floor)" if best[1] else ""))
         lines = self.evidence[self.fault]
-        shown = [ln.describe() for ln in lines if ln.ratio >= CONFIRM]
-        weak = "" if self.strong else f" (weak evidence: below {STRONG:g}x the floor)"
+        shown = [ln.describe() for ln in lines if ln.ratio >= self.rules.confirm]
+        weak = ("" if self.strong else
+                f" (weak evidence: below {self.rules.strong_of(self.fault):g}x the floor)")
         return f"{self.fault}{weak}: " + ", ".join(shown)
 
     @property
     def strong(self) -> bool:
-        return self.fault != "healthy" and self.score >= STRONG
+        return self.fault != "healthy" and self.score >= self.rules.strong_of(self.fault)
 
 
 def _candidates(fr: FaultFrequencies) -> dict[str, list[tuple[str, float]]]:
@@ -135,10 +176,10 @@ def peak_near(f: np.ndarray, a: np.ndarray, f0: float) -> tuple[float, float]:
 
 
 def diagnose(f: np.ndarray, a: np.ndarray, fr: FaultFrequencies,
-             mean_envelope: float) -> Diagnosis:
+             mean_envelope: float, rules: Rules = DEFAULT_RULES) -> Diagnosis:
     """The fault type of an envelope spectrum (f in Hz, amplitudes ``a``) whose envelope
-    has mean ``mean_envelope``."""
-    out = Diagnosis()
+    has mean ``mean_envelope``, by ``rules``."""
+    out = Diagnosis(rules=rules)
     if fr.bpfo <= 0.0 or f.size < 8:
         return out
     band = (f >= 0.5 * fr.ftf) & (f <= fault_range_top(fr))
@@ -156,15 +197,14 @@ def diagnose(f: np.ndarray, a: np.ndarray, fr: FaultFrequencies,
             found.append(Line(name, f0, fh, amp, amp / floor))
         out.evidence[fault] = found
         first, rest = found[0], found[1:]
-        line = LINE_OUTER if fault == "outer race" else LINE
-        named = (first.ratio >= line and first.amplitude >= DEPTH * mean_envelope
-                 and any(ln.ratio >= CONFIRM for ln in rest))
+        named = (first.ratio >= rules.line_of(fault)
+                 and first.amplitude >= rules.depth * mean_envelope
+                 and any(ln.ratio >= rules.confirm for ln in rest))
         if named and first.ratio > best:
             best, out.fault, out.score = first.ratio, fault, first.ratio
     return out
 
 
-__all__ = ["CONFIRM", "DEPTH", "Diagnosis", "FAULT_TYPES", "FaultFrequencies", "LINE",
-           "LINE_OUTER", "Line", "SEARCH", "STRONG", "diagnose", "envelope_floor",
-           "fault_range_top",
-           "peak_near"]
+__all__ = ["CONFIRM", "DEFAULT_RULES", "DEPTH", "Diagnosis", "FAULT_TYPES", "FaultFrequencies",
+           "LINE", "LINE_OUTER", "Line", "Rules", "SEARCH", "STRONG", "diagnose",
+           "envelope_floor", "fault_range_top", "peak_near"]

@@ -53,6 +53,8 @@ VIEW_DTYPE = np.dtype([("housing_accel", "<f4"), ("n_lz", "u1")])
 MAX_POINTS = 4096
 #: top of the spectrum relative to the DAQ rate (the anti-alias filter's passband)
 SPECTRUM_TOP = 0.45
+#: how long closing a view process waits for its last views and its end (s)
+CLOSE_WAIT = 30.0
 
 
 def peak_hold(f: np.ndarray, a: np.ndarray, points: int) -> tuple[np.ndarray, np.ndarray]:
@@ -296,12 +298,14 @@ class ViewWorker:
                 self._in.put(None, timeout=2.0)
             except queue.Full:
                 pass
-            self._proc.join(timeout=5.0)
+            # a loaded machine may take a while to start and end a spawned process: its
+            # last views are waited for, not cut off (the node closes it in the background)
+            self._proc.join(timeout=CLOSE_WAIT)
         if self._proc.is_alive() or self._proc.exitcode != 0:
             self._proc.kill()
             self._proc.join()
             self._out.put(None)  # the reader stops even without the process's last word
-        self._reader.join(timeout=5.0)
+        self._reader.join(timeout=CLOSE_WAIT)
 
 
 def _serve(q_in, q_out, info: dict, period: float, window: float, monitor: dict,

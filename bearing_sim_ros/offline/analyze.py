@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Callable
 
+from ..config.settings import MonitorSettings
 from ..errors import ParameterError, StreamError
 from ..monitor.analysis import BlockAnalyzer, Report
 from ..monitor.configure import analyzer_for
@@ -13,9 +14,11 @@ from .readback import BLOCK, INFO, iter_stream
 
 def analyze_bag(bag: str | Path, window: float | None = None,
                 band: tuple[float, float] | None = None,
-                progress: Callable[[float], None] | None = None
+                progress: Callable[[float], None] | None = None,
+                settings: MonitorSettings | None = None
                 ) -> tuple[Report, BlockAnalyzer, dict]:
-    """Feed a bag's blocks and impacts, in file order, to a :class:`BlockAnalyzer`."""
+    """Feed a bag's blocks and impacts, in file order, to a :class:`BlockAnalyzer` with the
+    monitor's ``settings`` (levels, fault-type rules; None: the defaults)."""
     analyzer, info = None, {}
     pending: list = []
     for kind, stamp, payload in iter_stream(bag, progress=progress):
@@ -25,7 +28,7 @@ def analyze_bag(bag: str | Path, window: float | None = None,
                 raise ParameterError("--band", f"{band[0]:g} {band[1]:g}",
                                      f"a band below the Nyquist frequency "
                                      f"{info['sample_rate_hz'] / 2:g} Hz of this bag")
-            analyzer = analyzer_for(info, window=window or 1.0, band=band)
+            analyzer = analyzer_for(info, settings, window=window or 1.0, band=band)
         elif kind != INFO:
             pending.append((kind, stamp, payload))
         if analyzer is not None:

@@ -24,7 +24,7 @@ from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
 from ..config.settings import MonitorSettings
 from ..errors import BearingSimError
 from ..monitor.analysis import INDICATORS, BlockAnalyzer
-from ..monitor.configure import analyzer_for, thresholds_from
+from ..monitor.configure import analyzer_for
 from ..stream import contract
 from . import params
 from .messages import decode_table, time_to_ns
@@ -35,7 +35,6 @@ class MonitorNode(Node):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__("bearing_monitor", **kwargs)
         self.cfg = params.declare_settings(self, MonitorSettings)
-        self.thresholds = thresholds_from(self.cfg)
         self.analyzer: BlockAnalyzer | None = None
         self._key = None
         src = self.cfg.source
@@ -63,9 +62,9 @@ class MonitorNode(Node):
         if key == self._key:
             return
         self._key = key
-        self.analyzer = analyzer_for(info, window=self.cfg.window, band=self.cfg.band,
-                                     spectral_kurtosis=self.cfg.spectral_kurtosis,
-                                     thresholds=self.thresholds)
+        self.analyzer = analyzer_for(info, self.cfg, window=self.cfg.window,
+                                     band=self.cfg.band,
+                                     spectral_kurtosis=self.cfg.spectral_kurtosis)
         self.get_logger().info(f"analysing {info['sample_rate_hz']:g} Hz, BPFO "
                                f"{self.analyzer.bpfo:.2f} Hz")
 

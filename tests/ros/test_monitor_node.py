@@ -10,14 +10,24 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_monitor_publishes_diagnostics_and_indicators():
+    """The monitor node, given the CWRU rig's rules file (config/monitor/cwru_6205.yaml: the
+    parameters `bearing-sim analyze --monitor` reads) and a window on the command line,
+    holds those rules as its parameters and names the default scenario's fault."""
     import rclpy
     from diagnostic_msgs.msg import DiagnosticArray
+    from rcl_interfaces.srv import GetParameters
     from std_msgs.msg import Float64MultiArray
+
+    from bearing_sim_ros.cli.analyze import monitor_settings
+
+    rules = ROOT / "config" / "monitor" / "cwru_6205.yaml"
+    want = monitor_settings([str(rules)])
 
     procs = [subprocess.Popen([sys.executable, "-m", mod, "--ros-args", *args], cwd=ROOT,
                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
              for mod, args in (("bearing_sim_ros.ros.node", ["-p", "daq_rate:=25600.0"]),
-                               ("bearing_sim_ros.ros.monitor_node", ["-p", "window:=0.5"]))]
+                               ("bearing_sim_ros.ros.monitor_node",
+                                ["--params-file", str(rules), "-p", "window:=0.5"]))]
     rclpy.init()
     me = rclpy.create_node("test_monitor_listener")
     statuses, indicators = [], []
@@ -29,6 +39,12 @@ def test_monitor_publishes_diagnostics_and_indicators():
         end = time.monotonic() + 40
         while time.monotonic() < end and not (len(indicators) > 6 and len(statuses) > 6):
             rclpy.spin_once(me, timeout_sec=0.1)
+        client = me.create_client(GetParameters, "/bearing_monitor/get_parameters")
+        assert client.wait_for_service(timeout_sec=10)
+        names = ["line_outer", "line_inner", "line_ball", "strong_outer", "window"]
+        future = client.call_async(GetParameters.Request(names=names))
+        rclpy.spin_until_future_complete(me, future, timeout_sec=10)
+        held = [v.double_value for v in future.result().values]
     finally:
         me.destroy_node()
         rclpy.shutdown()
@@ -42,6 +58,7 @@ def test_monitor_publishes_diagnostics_and_indicators():
                 p.kill()
                 codes.append(f"no exit 30 s after SIGTERM: {p.communicate()[1][-2000:]}")
     assert codes == [0, 0]
+    assert held == [want.line_outer, want.line_inner, want.line_ball, want.strong_outer, 0.5]
     last = statuses[-1]
     text = {kv.key: kv.value for kv in last.values}
     values = {k: float(v) for k, v in text.items() if k != "fault"}
