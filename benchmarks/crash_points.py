@@ -18,8 +18,9 @@ Offline is ``bearing-sim record``'s generator in a child that prints the simulat
 has reached; live is ``bearing_sim_recorder`` beside a node at the rate (one node per rate,
 a new recorder per instant). After each kill ``bag reindex`` runs; the bag must open in the
 project's reader (every message) and in rosbags (an independent reader), with the same
-count. The loss: live, the kill instant back to the receive time of the last message kept
-(with none kept, none had reached the writer, which puts the bag's first message on disk at
+count. The loss: live, the kill instant (in the close, the SIGINT's: the recording was asked
+to end there, and a stopped recorder receives nothing more) back to the receive time of the
+last message kept (with none kept, none had reached the writer, which puts the bag's first message on disk at
 once: 0, and the time since the recorder's subscription to the blocks, from its log, is
 noted); offline, the
 simulated time reached back to the last sample kept. Prints every instant and, per phase
@@ -178,6 +179,7 @@ def live(tmp: Path, rate: float, phase: str, delay: float, k: int, env: dict) ->
                               daemon=True)
     reader.start()
     end = time.monotonic() + 60
+    stop_ns = None
 
     def subscribed() -> int | None:
         for line in list(lines):
@@ -199,6 +201,7 @@ def live(tmp: Path, rate: float, phase: str, delay: float, k: int, env: dict) ->
             wait(lambda: subscribed() is not None)
             if phase == "close":
                 time.sleep(2.0)
+                stop_ns = time.time_ns()  # the recording asked to end: nothing after is kept
                 rec.send_signal(signal.SIGINT)
                 time.sleep(delay)
             else:
@@ -213,7 +216,8 @@ def live(tmp: Path, rate: float, phase: str, delay: float, k: int, env: dict) ->
     # with no message kept, none had reached the writer (it puts the bag's first message on
     # disk at once: tests/bag/test_crash_head.py), so none was lost; the time since the
     # subscription is noted (DDS took that long to deliver the first)
-    loss = 0.0 if last is None else max(0.0, (kill_ns - last) * 1e-9)
+    end_ns = kill_ns if stop_ns is None else min(kill_ns, stop_ns)
+    loss = 0.0 if last is None else max(0.0, (end_ns - last) * 1e-9)
     sub = subscribed()
     if last is None and sub is not None:
         note = (f"nothing had reached the writer; subscribed {(kill_ns - sub) * 1e-9:.3f} s "
