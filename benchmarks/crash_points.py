@@ -20,11 +20,11 @@ a new recorder per instant). After each kill ``bag reindex`` runs; the bag must 
 project's reader (every message) and in rosbags (an independent reader), with the same
 count. The loss: live, the kill instant (in the close, the SIGINT's: the recording was asked
 to end there, and a stopped recorder receives nothing more) back to the receive time of the
-last message kept (with none kept, none had reached the writer, which puts the bag's first message on disk at
-once: 0, and the time since the recorder's subscription to the blocks, from its log, is
-noted); offline, the
-simulated time reached back to the last sample kept. Prints every instant and, per phase
-and rate, the count, min, median and max of the loss; the goal is <= 1 s everywhere.
+last message kept (with none kept, none had reached the writer, which puts the bag's first
+message on disk at once: 0, and the time since the recorder's subscription to the blocks,
+from its log, is noted); offline, the simulated time reached back to the last sample kept.
+Prints every instant and, per phase and rate, the count, min, median and max of the loss;
+the goal is <= 1 s everywhere.
 """
 
 from __future__ import annotations
