@@ -65,14 +65,10 @@ def main(args: argparse.Namespace) -> int:
 
 
 def monitor_settings(files: list[str]):
-    """The monitor's settings from ``files`` (their bearing_monitor sections; the defaults
-    where they say nothing); a bad value is refused like the node refuses it."""
-    from .. import specs
-    from ..config.files import read_parameter_files
-    from ..config.settings import MonitorSettings
+    """The monitor's settings of --monitor FILE ... (config/settings.monitor_settings_of)."""
+    from ..config.settings import monitor_settings_of
 
-    return specs.from_flat(read_parameter_files(files, node="bearing_monitor"),
-                           MonitorSettings)
+    return monitor_settings_of("--monitor", files)
 
 
 def _recording(args: argparse.Namespace, band, settings) -> int:

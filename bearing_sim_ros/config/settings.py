@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 from .. import specs
 from ..bag.options import COMPRESSIONS, BagOptions
-from ..errors import ParameterError
+from ..errors import BearingSimError, ParameterError
 from ..specs import param as _p
 
 _BAG = BagOptions()
@@ -71,6 +71,10 @@ class NodeSettings:
     foxglove_host: str = _p("127.0.0.1", "Address the Foxglove server binds to (the "
                             "loopback unless told otherwise)", "")
     scenario: str = _p("default", "Scenario name, reported in /diagnostics and stream_info", "")
+    monitor_params: str = _p("", "A bearing_monitor parameter file (e.g. config/monitor/"
+                             "cwru_6205.yaml) whose levels and fault-type rules the live "
+                             "monitor of the Foxglove server uses, as the bearing_monitor node "
+                             "and `bearing-sim analyze --monitor` do; '': the defaults", "")
     executor: str = _executor_field()
     lag_policy: str = _p("catch_up", "What the node does behind the clock (a machine too slow "
                          "for the scenario, a stall): 'catch_up' simulates every step it owes "
@@ -84,6 +88,8 @@ class NodeSettings:
     def __post_init__(self) -> None:
         specs.validate_ranges(self)
         check_scenario_name(self.scenario)
+        if self.monitor_params:
+            monitor_settings_of("monitor_params", [self.monitor_params])
 
 
 #: NodeSettings and DAQ names that cannot change while the node runs (reason in the rejection)
@@ -98,7 +104,8 @@ READ_ONLY = {"dt": "the time step is fixed while running",
              "lag_policy": "fixed while running", "max_lag": "fixed while running",
              "spectrum_period": "fixed while running",
              "foxglove_port": "the server starts with the node",
-             "foxglove_host": "the server starts with the node"}
+             "foxglove_host": "the server starts with the node",
+             "monitor_params": "read at start-up"}
 
 
 @dataclass(frozen=True)
@@ -199,3 +206,18 @@ class MonitorSettings:
         """The fixed envelope band, or None (spectral kurtosis chooses)."""
         return ((self.band_low, self.band_high)
                 if self.band_high > self.band_low > 0 else None)
+
+
+def monitor_settings_of(field: str, files: list[str]) -> "MonitorSettings":
+    """The monitor's settings from parameter ``files`` (their bearing_monitor sections; the
+    defaults where they say nothing). A file that cannot be read, or a value the monitor
+    node would refuse, raises ParameterError naming ``field`` (the option or parameter that
+    gave the files)."""
+    from .files import read_parameter_files
+
+    try:
+        return specs.from_flat(read_parameter_files(files, node="bearing_monitor"),
+                               MonitorSettings)
+    except BearingSimError as e:
+        raise ParameterError(field, " ".join(files), "bearing_monitor parameter files the "
+                             "monitor node accepts", str(e)) from e

@@ -21,6 +21,7 @@ from geometry_msgs.msg import PolygonStamped
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
+from ..config.settings import monitor_settings_of
 from ..live.schemas import encode_view
 from ..monitor.live_view import View, ViewWorker
 from ..stream import contract
@@ -85,6 +86,10 @@ class StreamViews:
                        for spec in contract.SPECTRA] if self.period > 0 else [])
         self.worker: ViewWorker | None = None
         self._info: dict | None = None
+        # the live monitor's levels and rules (NodeSettings.monitor_params; the fleet's
+        # bearings: the defaults)
+        path = getattr(np_, "monitor_params", "")
+        self._monitor = monitor_settings_of("monitor_params", [path]) if path else None
 
     def describe(self, text: str) -> None:
         """A new stream_info (its JSON text): to the view and the live bearing."""
@@ -110,7 +115,7 @@ class StreamViews:
             encode = partial(encode_view, frame_id=self.channel.node_params.frame_id,
                              ros=bool(self._pubs))
             self.worker = ViewWorker(self._info, self.period or LIVE_PERIOD, self._on_view,
-                                     encode=encode)
+                                     encode=encode, settings=self._monitor)
         elif not wanted and self.worker is not None:
             self.worker.close(wait=False)  # its last views are for no one
             self.worker = None

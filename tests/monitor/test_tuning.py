@@ -137,3 +137,27 @@ def test_the_rig_rules_file_is_the_monitors_parameters_and_analyze_reads_it(tmp_
                      str(ROOT / "config" / "cwru_6205_normal.yaml"), *monitor,
                      "--quiet"]) == 0
         assert f"fault type: {named}" in capsys.readouterr().out
+
+
+def test_the_live_monitor_takes_the_same_rules(tmp_path):
+    """NodeSettings.monitor_params: the Foxglove server's live monitor (monitor/live_view
+    SpectrumView, built by ros/live.StreamViews with these settings) decides with the rules
+    file's rules, as the monitor node and analyze do; a file the monitor would refuse is
+    refused as the node's parameter, naming it."""
+    from bearing_sim_ros.config.settings import NodeSettings, monitor_settings_of
+    from bearing_sim_ros.errors import ParameterError
+    from bearing_sim_ros.monitor.configure import analyzer_for
+    from bearing_sim_ros.monitor.live_view import SpectrumView
+
+    path = str(ROOT / "config" / "monitor" / "cwru_6205.yaml")
+    assert NodeSettings(monitor_params=path).monitor_params == path
+    settings = monitor_settings_of("monitor_params", [path])
+    info = {"sample_rate_hz": 12000.0, "segment_origin_ns": 0,
+            "parameters": {"speed_rpm": 1797.0}}
+    view = SpectrumView(info, 0.5, settings=settings)
+    assert view.analyzer.rules == rules_from(settings) != DEFAULT_RULES
+    assert analyzer_for(info, settings).rules == view.analyzer.rules
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("bearing_monitor:\n  ros__parameters:\n    strong_ball: 0.0\n")
+    with pytest.raises(ParameterError, match="monitor_params.*strong_ball"):
+        NodeSettings(monitor_params=str(bad))
