@@ -111,7 +111,7 @@ def impact(contact_force: float, ball_mass: float, ball_radius: float, pivot_rad
 
     ``static_load`` False (contact.impact_load 'kinetic'): A = 0, the Hertz impact of v_0
     alone, x_cmax = (7 m_b v_0^2 / (4 k_c))^(2/5), F_imp = k_c x_cmax^1.5, t_c = 1.47 x_cmax
-    / v_0 (Johnson 1985, Eq. 11.24-11.25): the ball's static load comes back through the
+    / v_0 (Johnson 1985, Sec. 11.4): the ball's static load comes back through the
     quasi-static solve as the sink's exit half restores it, not as a dead weight on the
     ball (docs/model.md).
     """
