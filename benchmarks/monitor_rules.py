@@ -117,9 +117,11 @@ def main() -> None:
     lines = [v for _, v in rules.line]
     strong = dict(rules.strong)
     print("\nreal records, each window analysed with these rules:")
-    right = wrong_strong = 0
+    right = wrong_strong = windows = windows_right = 0
     for name, (rev, cls) in real(Path(a.data), a.window).items():
         code, top = decide(rev, lines)
+        windows += len(code)
+        windows_right += int(np.sum(code == FAULT_TYPES.index(cls)))
         calls = []
         for c, t in zip(code, top):
             f = FAULT_TYPES[int(c)]
@@ -134,8 +136,9 @@ def main() -> None:
               + ("" if vote == cls else " <- not named") + "   "
               + ", ".join(f"{k} {v}" for k, v in count.most_common())
               + (f"   ({bad} window(s) a wrong fault, strong)" if bad else ""))
-    print(f"\nrecords voted right: {right} of 14; records with a window named a wrong fault "
-          f"with strong evidence: {wrong_strong}")
+    print(f"\nwindows named right: {windows_right} of {windows} "
+          f"({100.0 * windows_right / max(windows, 1):.1f} %); records voted right: {right} of "
+          f"14; records with a window named a wrong fault with strong evidence: {wrong_strong}")
     if a.write:
         write_rules(rules, a.window, stamp)
 
