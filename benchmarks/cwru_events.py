@@ -5,7 +5,8 @@ impulsiveness grows with the defect's size and the simulated one does not).
 
 For each of the fourteen records (offline.cwru.RECORDS; with ``--sim`` also its scenario,
 ``--seconds`` long): the housing signal band-passed over 2-4.5 kHz (the rig's resonance band,
-where every faulty record rings; 4th-order Butterworth, zero phase), its Hilbert envelope,
+where every faulty record rings), its envelope (monitor/analysis.envelope: an FFT mask and
+the analytic signal),
 and one event per fault period (the envelope's largest local maximum, peaks at least 0.7 of
 a period apart). Printed per record: the events' count, their coefficient of variation, the
 10/50/90 % points of their peaks (m/s^2), the share of events above three times the median
@@ -28,6 +29,7 @@ import numpy as np
 from scipy import signal
 
 from bearing_sim_ros.config.files import parse_assignment
+from bearing_sim_ros.monitor.analysis import envelope, kurtosis
 from bearing_sim_ros.offline.cwru import RECORDS, frequencies, scenario_parameters, simulate
 from bearing_sim_ros.offline.recordings import read_recording
 
@@ -38,9 +40,9 @@ BAND = (2000.0, 4500.0)
 
 
 def events(x: np.ndarray, rate: float, fault_hz: float) -> tuple[np.ndarray, np.ndarray]:
-    """(times s, peaks m/s^2) of one envelope maximum per fault period."""
-    sos = signal.butter(4, [BAND[0], BAND[1]], "bandpass", fs=rate, output="sos")
-    env = np.abs(signal.hilbert(signal.sosfiltfilt(sos, x)))
+    """(times s, peaks m/s^2) of one envelope maximum per fault period (the monitor's
+    envelope of the band)."""
+    env = envelope(x, rate, BAND)
     idx, _ = signal.find_peaks(env, distance=max(int(0.7 * rate / fault_hz), 1))
     return idx / rate, env[idx]
 
@@ -58,8 +60,7 @@ def row(label: str, x: np.ndarray, rate: float, fault_hz: float, shaft_hz: float
     q = np.percentile(pk, [10, 50, 90])
     strong = float(np.mean(pk > 3.0 * q[1]))
     mods = [modulation(t, pk, f) for f in (shaft_hz, 2.0 * shaft_hz, ftf_hz)]
-    xc = x - x.mean()
-    kurt = float(np.mean(xc ** 4) / np.mean(xc ** 2) ** 2)
+    kurt = kurtosis(x)
     return (f"{label:24s} {len(pk):5d} {pk.std() / pk.mean():5.2f} "
             f"{q[0]:6.2f} {q[1]:6.2f} {q[2]:6.2f} {strong:6.2f} "
             f"{mods[0]:5.2f} {mods[1]:5.2f} {mods[2]:5.2f} {kurt:6.1f}")

@@ -63,9 +63,9 @@ def real(data: Path, window: float):
 
 
 def write_rules(rules, window: float, stamp: str) -> None:
+    from bearing_sim_ros.monitor.configure import RULE_PARAMETERS
+
     RULES_FILE.parent.mkdir(parents=True, exist_ok=True)
-    s = dict(rules.strong)
-    line = dict(rules.line)
     RULES_FILE.write_text(
         "# The reference monitor's fault-type rules for the CWRU rig (SKF 6205 at 1730-1797\n"
         "# rpm), set on the simulated dataset of config/datasets/cwru_sim_to_real.yaml alone\n"
@@ -76,13 +76,7 @@ def write_rules(rules, window: float, stamp: str) -> None:
         "# the thresholds are for windows of this length.\n"
         "bearing_monitor:\n  ros__parameters:\n"
         f"    window: {window:g}\n"
-        f"    line_outer: {line['outer race']:g}\n"
-        f"    line_inner: {line['inner race']:g}\n"
-        f"    line_ball: {line['rolling element']:g}\n"
-        f"    confirm: {rules.confirm:g}\n"
-        f"    strong_outer: {s['outer race']:g}\n"
-        f"    strong_inner: {s['inner race']:g}\n"
-        f"    strong_ball: {s['rolling element']:g}\n")
+        + "".join(f"    {name}: {getattr(rules, name):g}\n" for name in RULE_PARAMETERS))
     print(f"wrote {RULES_FILE}")
 
 
@@ -109,13 +103,13 @@ def main() -> None:
     ev, truth = simulated(Path(a.out), a.window)
     rules, score = choose_rules(ev, truth)
     print(f"simulated windows: {len(truth)} ({dict(Counter(FAULT_TYPES[t] for t in truth))})")
-    print("rules: name at " + ", ".join(f"{k} {v:g}x" for k, v in rules.line)
+    types = FAULT_TYPES[1:]
+    print("rules: name at " + ", ".join(f"{k} {v:g}x" for k, v in zip(types, rules.lines))
           + f"; confirm {rules.confirm:g}x; strong from "
-          + ", ".join(f"{k} {v:g}x" for k, v in rules.strong))
+          + ", ".join(f"{k} {v:g}x" for k, v in zip(types, rules.strongs)))
     print(f"on the simulated windows: balanced accuracy {score['balanced_accuracy']:.3f}; "
           + ", ".join(f"{k} {v:.2f}" for k, v in score["per_class"].items()))
-    lines = [v for _, v in rules.line]
-    strong = dict(rules.strong)
+    lines = rules.lines
     print("\nreal records, each window analysed with these rules:")
     right = wrong_strong = windows = windows_right = 0
     for name, (rev, cls) in real(Path(a.data), a.window).items():
@@ -125,7 +119,7 @@ def main() -> None:
         calls = []
         for c, t in zip(code, top):
             f = FAULT_TYPES[int(c)]
-            calls.append(f if c == 0 else f + (" strong" if t >= strong[f] else " weak"))
+            calls.append(f if c == 0 else f + (" strong" if t >= rules.strong_of(f) else " weak"))
         count = Counter(calls)
         vote = Counter(FAULT_TYPES[int(c)] for c in code).most_common(1)[0][0]
         bad = sum(n for k, n in count.items() if k.endswith("strong")

@@ -33,18 +33,17 @@ from pathlib import Path
 
 import numpy as np
 
+from bearing_sim_ros.monitor.diagnosis import FAULT_TYPES
+from bearing_sim_ros.offline.cwru import RECORDS as CWRU_RECORDS
+from bearing_sim_ros.physics.faults import REGISTRY
+
 ROOT = Path(__file__).resolve().parents[1]
-CLASSES = ("healthy", "outer race", "inner race", "rolling element")
-#: dataset labels (manifest fault_type) -> class
-LABEL = {"healthy": "healthy", "outer_race": "outer race", "inner_race": "inner race",
-         "rolling_element": "rolling element"}
-#: the real records: file -> class (../shared/data/cwru/README.md)
-RECORDS = {"1797_Normal.npz": "healthy",
-           **{f"1797_OR@{p}_{s}_DE12.npz": "outer race"
-              for p, s in (("6", 7), ("6", 14), ("6", 21), ("3", 7), ("3", 21), ("12", 7),
-                           ("12", 21))},
-           **{f"1797_IR_{s}_DE12.npz": "inner race" for s in (7, 14, 21)},
-           **{f"1797_B_{s}_DE12.npz": "rolling element" for s in (7, 14, 21)}}
+#: the classes, in the monitor's order of fault codes
+CLASSES = FAULT_TYPES
+#: dataset labels (manifest fault_type: the fault registry's names) -> class
+LABEL = {"healthy": "healthy", **{name: cls.label for name, cls in REGISTRY.items()}}
+#: the real records: file -> class (offline/cwru.RECORDS; ../shared/data/cwru/README.md)
+RECORDS = {case.record: case.kind for case in CWRU_RECORDS}
 RATE = 12000.0
 
 

@@ -47,8 +47,9 @@ def main(args: argparse.Namespace) -> int:
     if band and not (0 < band[0] < band[1] and all(math.isfinite(b) for b in band)):
         raise BearingSimError(f"--band {band[0]:g} {band[1]:g} is invalid: valid is "
                               "0 < LOW < HIGH (Hz), at most half the sample rate")
+    from ..config.settings import monitor_settings_of
     from ..offline.recordings import is_recording
-    settings = monitor_settings(args.monitor)
+    settings = monitor_settings_of("--monitor", args.monitor)
     if is_recording(args.bag):
         return _recording(args, band, settings)
     if args.rate or args.channel or args.units or args.params or args.set:
@@ -62,13 +63,6 @@ def main(args: argparse.Namespace) -> int:
         from ..plots.recording import plot_recording
         print(f"wrote {plot_recording(args.bag, plot)}")
     return 0
-
-
-def monitor_settings(files: list[str]):
-    """The monitor's settings of --monitor FILE ... (config/settings.monitor_settings_of)."""
-    from ..config.settings import monitor_settings_of
-
-    return monitor_settings_of("--monitor", files)
 
 
 def _recording(args: argparse.Namespace, band, settings) -> int:

@@ -16,11 +16,14 @@ def thresholds_from(settings: MonitorSettings) -> Thresholds:
                       (s.envelope_warn, s.envelope_error))
 
 
+#: the monitor's parameters that are fault-type rules (monitor/diagnosis.Rules' fields)
+RULE_PARAMETERS = ("line_outer", "line_inner", "line_ball", "confirm", "strong_outer",
+                   "strong_inner", "strong_ball")
+
+
 def rules_from(settings: MonitorSettings) -> Rules:
     """The fault-type decision rules of the monitor's parameters."""
-    s = settings
-    return Rules.of(s.line_outer, s.line_inner, s.line_ball, s.confirm, s.strong_outer,
-                    s.strong_inner, s.strong_ball)
+    return Rules(**{f: getattr(settings, f) for f in RULE_PARAMETERS})
 
 
 def analyzer_for(info: dict, settings: MonitorSettings | None = None, **kwargs
@@ -30,7 +33,13 @@ def analyzer_for(info: dict, settings: MonitorSettings | None = None, **kwargs
     None: the defaults)."""
     d = derive(from_flat(info["parameters"]))
     lead = max((f.crossing_time for f in d.faults), default=5e-4)
-    s = settings or MonitorSettings()
     return BlockAnalyzer(info["sample_rate_hz"], d.kin.bpfo, defect_lead=lead,
-                         frequencies=FaultFrequencies.of(d.kin), thresholds=thresholds_from(s),
-                         rules=rules_from(s), **kwargs)
+                         frequencies=FaultFrequencies.of(d.kin), **decision_options(settings),
+                         **kwargs)
+
+
+def decision_options(settings: MonitorSettings | None) -> dict:
+    """BlockAnalyzer's ``thresholds`` and ``rules`` from the monitor's ``settings`` (None: the
+    defaults)."""
+    s = settings or MonitorSettings()
+    return {"thresholds": thresholds_from(s), "rules": rules_from(s)}

@@ -48,31 +48,36 @@ STRONG = 30.0
 
 @dataclass(frozen=True)
 class Rules:
-    """The decision rules of :func:`diagnose`: per fault type the first line's ratio to the
-    floor that names it (``line``) and the ratio from which the call is strong evidence
-    (``strong``), both keyed by fault type; the confirming line's ratio; the modulation
-    depth. The defaults are the module's constants."""
+    """The decision rules of :func:`diagnose` (the names are the monitor's parameters,
+    config/settings.MonitorSettings): per fault type the first line's ratio to the floor
+    that names it (``line_*``) and the ratio from which the call is strong evidence
+    (``strong_*``); the confirming line's ratio; the modulation depth. The defaults are the
+    module's constants."""
 
-    line: tuple[tuple[str, float], ...] = (("outer race", LINE_OUTER), ("inner race", LINE),
-                                           ("rolling element", LINE))
-    strong: tuple[tuple[str, float], ...] = (("outer race", STRONG), ("inner race", STRONG),
-                                             ("rolling element", STRONG))
+    line_outer: float = LINE_OUTER
+    line_inner: float = LINE
+    line_ball: float = LINE
     confirm: float = CONFIRM
+    strong_outer: float = STRONG
+    strong_inner: float = STRONG
+    strong_ball: float = STRONG
     depth: float = DEPTH
 
+    @property
+    def lines(self) -> tuple[float, float, float]:
+        """The naming thresholds in FAULT_TYPES[1:] order."""
+        return (self.line_outer, self.line_inner, self.line_ball)
+
+    @property
+    def strongs(self) -> tuple[float, float, float]:
+        """The strong-evidence thresholds in FAULT_TYPES[1:] order."""
+        return (self.strong_outer, self.strong_inner, self.strong_ball)
+
     def line_of(self, fault: str) -> float:
-        return dict(self.line)[fault]
+        return self.lines[FAULT_TYPES.index(fault) - 1]
 
     def strong_of(self, fault: str) -> float:
-        return dict(self.strong)[fault]
-
-    @staticmethod
-    def of(line_outer: float, line_inner: float, line_ball: float, confirm: float,
-           strong_outer: float, strong_inner: float, strong_ball: float) -> "Rules":
-        return Rules((("outer race", line_outer), ("inner race", line_inner),
-                      ("rolling element", line_ball)),
-                     (("outer race", strong_outer), ("inner race", strong_inner),
-                      ("rolling element", strong_ball)), confirm)
+        return self.strongs[FAULT_TYPES.index(fault) - 1]
 
 
 #: the rules of the constants above
@@ -117,6 +122,7 @@ class Diagnosis:
     floor: float = 0.0
     evidence: dict[str, list[Line]] = field(default_factory=dict)
     rules: Rules = DEFAULT_RULES            # the rules it was made with
+    mean_envelope: float = 0.0              # the envelope's mean (the depth's reference)
 
     @property
     def code(self) -> int:
@@ -179,7 +185,7 @@ def diagnose(f: np.ndarray, a: np.ndarray, fr: FaultFrequencies,
              mean_envelope: float, rules: Rules = DEFAULT_RULES) -> Diagnosis:
     """The fault type of an envelope spectrum (f in Hz, amplitudes ``a``) whose envelope
     has mean ``mean_envelope``, by ``rules``."""
-    out = Diagnosis(rules=rules)
+    out = Diagnosis(rules=rules, mean_envelope=float(mean_envelope))
     if fr.bpfo <= 0.0 or f.size < 8:
         return out
     band = (f >= 0.5 * fr.ftf) & (f <= fault_range_top(fr))
@@ -189,22 +195,43 @@ def diagnose(f: np.ndarray, a: np.ndarray, fr: FaultFrequencies,
     out.floor = floor
     if floor <= 0.0:
         floor = max(float(a[band].max()), 1e-300) * 1e-12
-    best = 0.0
+    first, confirm, amplitude = [], [], []
     for fault, lines in _candidates(fr).items():
         found = []
         for name, f0 in lines:
             fh, amp = peak_near(f, a, f0)
             found.append(Line(name, f0, fh, amp, amp / floor))
         out.evidence[fault] = found
-        first, rest = found[0], found[1:]
-        named = (first.ratio >= rules.line_of(fault)
-                 and first.amplitude >= rules.depth * mean_envelope
-                 and any(ln.ratio >= rules.confirm for ln in rest))
-        if named and first.ratio > best:
-            best, out.fault, out.score = first.ratio, fault, first.ratio
+        first.append(found[0].ratio)
+        confirm.append(max(ln.ratio for ln in found[1:]))
+        amplitude.append(found[0].amplitude)
+    code, score = decide(np.array(first), np.array(confirm), np.array(amplitude),
+                         np.float64(mean_envelope), rules.lines, rules.confirm, rules.depth)
+    out.fault, out.score = FAULT_TYPES[int(code)], float(score)
     return out
 
 
+def decide(first: np.ndarray, confirm: np.ndarray, amplitude: np.ndarray,
+           mean_envelope: np.ndarray, lines, confirm_min: float = CONFIRM,
+           depth: float = DEPTH) -> tuple[np.ndarray, np.ndarray]:
+    """The decision of :func:`diagnose` on the lines it read, for one window or many: per
+    fault type (last axis, FAULT_TYPES[1:] order) the first line's ratio to the floor
+    ``first``, the best confirming line's ratio ``confirm`` and the first line's
+    ``amplitude``, with the envelope's mean ``mean_envelope`` (one per window). A fault is
+    named when its first line reaches its threshold in ``lines``, modulates the envelope by
+    ``depth`` of its mean and a confirming line reaches ``confirm_min``; the strongest first
+    line of the named wins (the first of equals). ``lines`` may carry leading axes (a grid
+    of rule sets, monitor/tuning.py): the result has them in front. Returns (code: 0
+    healthy, 1.. the fault type; score: the winner's first-line ratio, 0 if healthy)."""
+    lines = np.asarray(lines, dtype=np.float64)
+    lines = lines.reshape(lines.shape[:-1] + (1,) * (first.ndim - 1) + (3,))
+    named = ((first >= lines) & (amplitude >= depth * np.asarray(mean_envelope)[..., None])
+             & (confirm >= confirm_min))
+    score = np.where(named, first, 0.0)
+    best = np.argmax(score, axis=-1)
+    top = np.take_along_axis(score, best[..., None], axis=-1)[..., 0]
+    return np.where(top > 0.0, best + 1, 0), top
+
 __all__ = ["CONFIRM", "DEFAULT_RULES", "DEPTH", "Diagnosis", "FAULT_TYPES", "FaultFrequencies",
-           "LINE", "LINE_OUTER", "Line", "Rules", "SEARCH", "STRONG", "diagnose",
+           "LINE", "LINE_OUTER", "Line", "Rules", "SEARCH", "STRONG", "decide", "diagnose",
            "envelope_floor", "fault_range_top", "peak_near"]

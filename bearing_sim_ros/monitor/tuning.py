@@ -9,7 +9,7 @@ windows of a labelled simulated dataset of that machine, never on real records:
    monitor/analysis.BlockAnalyzer), kept as a table of, per fault type, the first line's
    ratio, the best confirming line's ratio and the first line's share of the envelope's mean;
 2. :func:`decide`: the decision of monitor/diagnosis.diagnose on that table for any rules
-   (the same arithmetic, vectorised; tested against diagnose);
+   (its own decide, which takes any number of windows and rule sets at once);
 3. :func:`choose_rules`: the line thresholds that give the best balanced accuracy over the
    dataset's classes (each class's share of windows named right, averaged) among those that
    call at least MIN_HEALTHY of the healthy windows healthy (a monitor that names a fault
@@ -32,8 +32,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .analysis import BlockAnalyzer, envelope
+from .analysis import BlockAnalyzer
 from .diagnosis import DEFAULT_RULES, FAULT_TYPES, FaultFrequencies, Rules
+from .diagnosis import decide as diagnosis_decide
+from .features import windows
 
 #: the fault types with lines, in the order of the evidence table's columns
 TYPES = FAULT_TYPES[1:]
@@ -47,57 +49,46 @@ MIN_HEALTHY = 0.95
 @dataclass(frozen=True)
 class Evidence:
     """Per window and fault type (columns in :data:`TYPES` order): the first line's ratio to
-    the floor, the best confirming line's ratio, the first line's amplitude over the
-    envelope's mean (the modulation depth)."""
+    the floor, the best confirming line's ratio, the first line's amplitude; per window the
+    envelope's mean (what monitor/diagnosis.decide reads)."""
 
-    first: np.ndarray     # (windows, 3)
-    confirm: np.ndarray   # (windows, 3)
-    depth: np.ndarray     # (windows, 3)
+    first: np.ndarray      # (windows, 3)
+    confirm: np.ndarray    # (windows, 3)
+    amplitude: np.ndarray  # (windows, 3)
+    mean: np.ndarray       # (windows,)
 
     @staticmethod
     def concatenate(parts: list["Evidence"]) -> "Evidence":
         return Evidence(*(np.concatenate([getattr(p, k) for p in parts]) if parts
-                          else np.zeros((0, 3)) for k in ("first", "confirm", "depth")))
+                          else np.zeros((0, 3) if k != "mean" else 0)
+                          for k in ("first", "confirm", "amplitude", "mean")))
 
 
 def evidence(x: np.ndarray, rate: float, fr: FaultFrequencies, window: float = 1.0
              ) -> Evidence:
     """The evidence of every whole ``window`` (s) of ``x`` (m/s^2), each analysed alone as
     the monitor analyses its window (the band by spectral kurtosis)."""
-    n = int(round(window * rate))
-    rows = []
-    for k in range(x.size // n):
-        w = np.asarray(x[k * n:(k + 1) * n], dtype=np.float64)
+    rows, means = [], []
+    for w in windows(np.asarray(x, dtype=np.float64), int(round(window * rate))):
         an = BlockAnalyzer(rate, fr.bpfo, window=window, frequencies=fr)
         an.attributable = False
         an.add_block(0, w)
-        report = an.report()
-        d = report.diagnosis
+        d = an.report().diagnosis
         if d is None or not d.evidence:
             continue
-        mean = float(np.mean(envelope(w, rate, report.spectra.band)))
         rows.append([(d.evidence[t][0].ratio, max(ln.ratio for ln in d.evidence[t][1:]),
-                      d.evidence[t][0].amplitude / mean if mean > 0 else 0.0)
-                     for t in TYPES])
+                      d.evidence[t][0].amplitude) for t in TYPES])
+        means.append(d.mean_envelope)
     a = np.array(rows, dtype=np.float64).reshape(-1, 3, 3)
-    return Evidence(a[:, :, 0], a[:, :, 1], a[:, :, 2])
+    return Evidence(a[:, :, 0], a[:, :, 1], a[:, :, 2], np.array(means, dtype=np.float64))
 
 
 def decide(ev: Evidence, lines, confirm: float = DEFAULT_RULES.confirm,
            depth: float = DEFAULT_RULES.depth) -> tuple[np.ndarray, np.ndarray]:
-    """(code, score) per window of :func:`~.diagnosis.diagnose`'s decision with the naming
-    thresholds ``lines`` (per fault type, :data:`TYPES` order; any leading shape, e.g. a grid
-    of rule sets: the result has it in front): code 0 healthy, 1.. the fault type; the
-    winner's first-line ratio (0 if healthy)."""
-    lines = np.asarray(lines, dtype=np.float64)
-    lead = lines.shape[:-1]
-    lines = lines.reshape(lead + (1, 3))
-    named = ((ev.first >= lines) & (ev.depth >= depth) & (ev.confirm >= confirm))
-    score = np.where(named, ev.first, 0.0)
-    best = np.argmax(score, axis=-1)
-    top = np.take_along_axis(score, best[..., None], axis=-1)[..., 0]
-    code = np.where(top > 0.0, best + 1, 0)
-    return code, top
+    """(code, score) per window of monitor/diagnosis.decide, the monitor's own decision,
+    with the naming thresholds ``lines`` (per fault type, :data:`TYPES` order; any leading
+    shape, e.g. a grid of rule sets: the result has it in front)."""
+    return diagnosis_decide(ev.first, ev.confirm, ev.amplitude, ev.mean, lines, confirm, depth)
 
 
 def balanced_accuracy(code: np.ndarray, truth: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -143,8 +134,8 @@ def choose_rules(ev: Evidence, truth: np.ndarray, grid=GRID, min_healthy: float 
         wrong = score[(code == k + 1) & (truth != k + 1)]
         strong.append(max(round_up(float(wrong.max())) if wrong.size else 0.0,
                           float(lines[k])))
-    rules = Rules.of(float(lines[0]), float(lines[1]), float(lines[2]), DEFAULT_RULES.confirm,
-                     *strong)
+    rules = Rules(float(lines[0]), float(lines[1]), float(lines[2]), DEFAULT_RULES.confirm,
+                  *strong)
     acc, healthy = balanced_accuracy(code, truth)
     per_class = {FAULT_TYPES[int(c)]: float(np.mean(code[truth == c] == c))
                  for c in np.unique(truth)}

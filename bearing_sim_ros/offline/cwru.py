@@ -41,17 +41,20 @@ class Case:
     rate: float        # its sampling rate (Hz)
     config: str        # the scenario's parameter file in config/
     fault: str         # the line the envelope is read at: bpfo, bpfi or 2bsf
+    kind: str          # its class: healthy, outer race, inner race, rolling element
     #: the record's fault as parameters over its scenario file (size, position): the only
     #: per-record inputs (issue 26)
     own: tuple[tuple[str, Any], ...] = ()
 
 
-CASES = (Case("normal", "1797_Normal.npz", 48000.0, "cwru_6205_normal.yaml", "bpfo"),
+CASES = (Case("normal", "1797_Normal.npz", 48000.0, "cwru_6205_normal.yaml", "bpfo",
+              "healthy"),
          Case("outer race @6", "1797_OR@6_7_DE12.npz", 12000.0, "cwru_6205_outer_race.yaml",
-              "bpfo"),
+              "bpfo", "outer race"),
          Case("inner race", "1797_IR_7_DE12.npz", 12000.0, "cwru_6205_inner_race.yaml",
-              "bpfi"),
-         Case("ball", "1797_B_7_DE12.npz", 12000.0, "cwru_6205_ball.yaml", "2bsf"))
+              "bpfi", "inner race"),
+         Case("ball", "1797_B_7_DE12.npz", 12000.0, "cwru_6205_ball.yaml", "2bsf",
+              "rolling element"))
 
 
 #: inches of the records' fault sizes (the data's README), in m
@@ -67,11 +70,12 @@ def _record(kind: str, size_mils: int, clock: int = 6) -> Case:
                             "B": ("cwru_6205_ball.yaml", "2bsf", "ball_defect.")}[kind]
     own: list[tuple[str, Any]] = [(group + "length", size_mils * 1e-3 * INCH)]
     name = {"OR": f"outer race @{clock}", "IR": "inner race", "B": "ball"}[kind]
+    label = {"OR": "outer race", "IR": "inner race", "B": "rolling element"}[kind]
     tag = f"OR@{clock}" if kind == "OR" else kind
     if kind == "OR":
         own.append(("defect.angle_deg", {6: 0.0, 3: 90.0, 12: 180.0}[clock]))
     return Case(f"{name} {size_mils:03d}", f"1797_{tag}_{size_mils}_DE12.npz", 12000.0, config,
-                fault, tuple(own))
+                fault, label, tuple(own))
 
 
 #: all fourteen records of ../shared/data/cwru/ (README), each its scenario file with the

@@ -167,19 +167,16 @@ def analyze_recording(rec: ExternalRecording, params, window: float | None = Non
     by default) with the bearing and speed of ``params`` (ModelParameters) and the monitor's
     ``settings`` (config/settings.MonitorSettings: levels, fault-type rules; None: the
     defaults)."""
-    from ..config.settings import MonitorSettings
     from ..monitor.analysis import BlockAnalyzer
-    from ..monitor.configure import rules_from, thresholds_from
+    from ..monitor.configure import decision_options
     from ..monitor.diagnosis import FaultFrequencies
     from ..physics.kinematics import kinematics
 
     b = params.bearing
-    s = settings or MonitorSettings()
     kin = kinematics(params.speed_rpm, b.pitch_diameter, b.ball_diameter, b.n_balls)
     span = rec.accel.size / rec.rate
     analyzer = BlockAnalyzer(rec.rate, kin.bpfo, window=min(window or span, span), band=band,
-                             frequencies=FaultFrequencies.of(kin),
-                             thresholds=thresholds_from(s), rules=rules_from(s))
+                             frequencies=FaultFrequencies.of(kin), **decision_options(settings))
     analyzer.attributable = False
     analyzer.add_block(0, rec.accel)
     return analyzer.report(), analyzer

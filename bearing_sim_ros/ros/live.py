@@ -86,10 +86,9 @@ class StreamViews:
                        for spec in contract.SPECTRA] if self.period > 0 else [])
         self.worker: ViewWorker | None = None
         self._info: dict | None = None
-        # the live monitor's levels and rules (NodeSettings.monitor_params; the fleet's
-        # bearings: the defaults)
-        path = getattr(np_, "monitor_params", "")
-        self._monitor = monitor_settings_of("monitor_params", [path]) if path else None
+        # the live monitor's levels and rules (NodeSettings.monitor_params: None, the defaults)
+        self._monitor = (monitor_settings_of("monitor_params", [np_.monitor_params])
+                         if np_.monitor_params else None)
 
     def describe(self, text: str) -> None:
         """A new stream_info (its JSON text): to the view and the live bearing."""

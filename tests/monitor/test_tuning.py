@@ -64,7 +64,7 @@ def test_decide_is_the_diagnosis_of_every_window(windows):
         assert ev.first.shape == (4, 3)
         for lines in rule_sets:
             code, score = decide(ev, lines)
-            rules = Rules.of(*lines, DEFAULT_RULES.confirm, 30.0, 30.0, 30.0)
+            rules = Rules(*lines, DEFAULT_RULES.confirm, 30.0, 30.0, 30.0)
             for k in range(4):
                 an = BlockAnalyzer(12000.0, fr.bpfo, window=0.5, frequencies=fr, rules=rules)
                 an.attributable = False
@@ -91,22 +91,22 @@ def test_choose_rules_by_balanced_accuracy_with_few_false_alarms():
     i = np.column_stack([rng.uniform(1.0, 8.0, n), rng.uniform(9.0, 30.0, n),
                          rng.uniform(1.0, 3.0, n)])
     first = np.vstack([h, o, i])
-    ev = Evidence(first, np.full_like(first, 5.0), np.full_like(first, 0.5))
+    ev = Evidence(first, np.full_like(first, 5.0), np.full_like(first, 0.5), np.ones(3 * n))
     truth = np.repeat([0, 1, 2], n)
     rules, score = choose_rules(ev, truth)
     assert 4.0 < rules.line_of("outer race") <= first[truth == 1, 0].min()
     assert 4.0 < rules.line_of("inner race") <= first[truth == 2, 1].min()
     assert score["per_class"]["healthy"] >= 0.95
     assert score["per_class"]["outer race"] == 1.0 and score["per_class"]["inner race"] == 1.0
-    code, top = decide(ev, [v for _, v in rules.line])
+    code, top = decide(ev, rules.lines)
     for k, fault in enumerate(("outer race", "inner race", "rolling element")):
         wrong = top[(code == k + 1) & (truth != k + 1)]
         assert np.all(wrong < rules.strong_of(fault))
         assert rules.strong_of(fault) >= rules.line_of(fault)
     assert score["per_class"]["healthy"] == 1.0 and score["balanced_accuracy"] == 1.0
     with pytest.raises(ValueError, match="healthy"):
-        choose_rules(Evidence(first, np.full_like(first, 5.0), np.full_like(first, 0.5)),
-                     np.repeat([0, 1, 2], n), grid=(2.5,))
+        choose_rules(Evidence(first, np.full_like(first, 5.0), np.full_like(first, 0.5),
+                              np.ones(3 * n)), np.repeat([0, 1, 2], n), grid=(2.5,))
 
 
 def test_round_up_keeps_two_digits():
@@ -119,10 +119,10 @@ def test_the_rig_rules_file_is_the_monitors_parameters_and_analyze_reads_it(tmp_
     parameter file: `bearing-sim analyze --monitor` decides with its rules, the same the
     monitor node is given (its settings); a bad value in such a file is refused (exit 2)."""
     from bearing_sim_ros.cli import main
-    from bearing_sim_ros.cli.analyze import monitor_settings
+    from bearing_sim_ros.config.settings import monitor_settings_of
 
     path = ROOT / "config" / "monitor" / "cwru_6205.yaml"
-    s = monitor_settings([str(path)])
+    s = monitor_settings_of("--monitor", [str(path)])
     assert s.window == 1.0 and s.line_outer < 100.0
     bad = tmp_path / "bad.yaml"
     bad.write_text("bearing_monitor:\n  ros__parameters:\n    line_outer: 0.1\n")

@@ -18,10 +18,10 @@ def test_monitor_publishes_diagnostics_and_indicators():
     from rcl_interfaces.srv import GetParameters
     from std_msgs.msg import Float64MultiArray
 
-    from bearing_sim_ros.cli.analyze import monitor_settings
+    from bearing_sim_ros.config.settings import monitor_settings_of
 
     rules = ROOT / "config" / "monitor" / "cwru_6205.yaml"
-    want = monitor_settings([str(rules)])
+    want = monitor_settings_of("--params-file", [str(rules)])
 
     procs = [subprocess.Popen([sys.executable, "-m", mod, "--ros-args", *args], cwd=ROOT,
                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
