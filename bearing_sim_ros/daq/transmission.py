@@ -130,25 +130,11 @@ def exact_band(config: Transmission, daq_rate: float) -> float:
 def _sections(x, direct, gains, b, a, state, out):
     """out = direct x + sum_k gains[k] H_k(x), each H_k = sum_j b[k, j] z^-j over
     sum_j a[k, j] z^-j (a[k, 0] = 1; a padded with zeros to b's length) in transposed
-    direct form II with its state (len - 1 values) carried in ``state[k]``. With three taps
-    these are the operations of the biquads before issue 27, one for one."""
+    direct form II with its state (len - 1 values) carried in ``state[k]``: the fitted
+    sections at a tap of the DAQ's cascade (the biquads of the simulation's rate run in
+    :func:`_biquad_path`)."""
     n_modes, taps = b.shape
     last = taps - 1
-    if taps == 3:  # biquads: mode by mode, the state in registers (the same sums in the
-        # same order: direct x first, then each mode's gain y in turn)
-        for i in range(x.shape[0]):
-            out[i] = direct * x[i]
-        for k in range(n_modes):
-            b0, b1, b2, a1, a2, g = b[k, 0], b[k, 1], b[k, 2], a[k, 1], a[k, 2], gains[k]
-            s0, s1 = state[k, 0], state[k, 1]
-            for i in range(x.shape[0]):
-                xi = x[i]
-                y = b0 * xi + s0
-                s0 = b1 * xi - a1 * y + s1
-                s1 = b2 * xi - a2 * y
-                out[i] += g * y
-            state[k, 0], state[k, 1] = s0, s1
-        return
     for i in range(x.shape[0]):
         xi = x[i]
         acc = direct * xi
@@ -159,6 +145,72 @@ def _sections(x, direct, gains, b, a, state, out):
             state[k, last - 1] = b[k, last] * xi - a[k, last] * y
             acc += gains[k] * y
         out[i] = acc
+
+
+@njit(cache=True, nogil=True)
+def _biquad_path(x, noise, scale, factors, direct, gains, b, a, state, band_noise, band_scale,
+                 bb, ba, band_state, out):
+    """The whole path at the simulation's rate in one pass, sample by sample: the machine
+    noise added to x (``noise`` empty: none), direct x plus each mode's gain times its
+    biquad (up to N_MODES, state in registers), plus the band noise's source through its
+    biquad (``band_noise`` empty: none); ``factors`` the modulation (empty: 1). The sums of
+    :func:`_add_noise` and :func:`_sections` in their order, so the same bits; the modes'
+    and the band's recursions interleave (each is one long chain of dependent operations,
+    which alone leaves the core idle)."""
+    nm = b.shape[0]
+    noisy, band, modulated = noise.shape[0] > 0, band_noise.shape[0] > 0, factors.shape[0] > 0
+    z = 0.0
+    g0 = gains[0] if nm > 0 else z
+    g1 = gains[1] if nm > 1 else z
+    g2 = gains[2] if nm > 2 else z
+    p = np.zeros((N_MODES, 5))  # b0 b1 b2 a1 a2 of each mode
+    s = np.zeros((N_MODES, 2))
+    for k in range(nm):
+        p[k, 0], p[k, 1], p[k, 2], p[k, 3], p[k, 4] = b[k, 0], b[k, 1], b[k, 2], a[k, 1], a[k, 2]
+        s[k, 0], s[k, 1] = state[k, 0], state[k, 1]
+    b00, b01, b02, a01, a02 = p[0, 0], p[0, 1], p[0, 2], p[0, 3], p[0, 4]
+    b10, b11, b12, a11, a12 = p[1, 0], p[1, 1], p[1, 2], p[1, 3], p[1, 4]
+    b20, b21, b22, a21, a22 = p[2, 0], p[2, 1], p[2, 2], p[2, 3], p[2, 4]
+    s00, s01, s10, s11, s20, s21 = s[0, 0], s[0, 1], s[1, 0], s[1, 1], s[2, 0], s[2, 1]
+    q0, q1, q2, qa1, qa2 = z, z, z, z, z
+    t0, t1 = z, z
+    if band:
+        q0, q1, q2, qa1, qa2 = bb[0, 0], bb[0, 1], bb[0, 2], ba[0, 1], ba[0, 2]
+        t0, t1 = band_state[0, 0], band_state[0, 1]
+    for i in range(x.shape[0]):
+        xi = x[i]
+        f = factors[i] if modulated else 1.0
+        if noisy:
+            xi = xi + scale * f * noise[i] if modulated else xi + scale * noise[i]
+        acc = direct * xi
+        if nm > 0:
+            y = b00 * xi + s00
+            s00 = b01 * xi - a01 * y + s01
+            s01 = b02 * xi - a02 * y
+            acc += g0 * y
+        if nm > 1:
+            y = b10 * xi + s10
+            s10 = b11 * xi - a11 * y + s11
+            s11 = b12 * xi - a12 * y
+            acc += g1 * y
+        if nm > 2:
+            y = b20 * xi + s20
+            s20 = b21 * xi - a21 * y + s21
+            s21 = b22 * xi - a22 * y
+            acc += g2 * y
+        if band:
+            src = (z + band_scale * f * band_noise[i] if modulated
+                   else z + band_scale * band_noise[i])
+            y = q0 * src + t0
+            t0 = q1 * src - qa1 * y + t1
+            t1 = q2 * src - qa2 * y
+            acc += y
+        out[i] = acc
+    s[0, 0], s[0, 1], s[1, 0], s[1, 1], s[2, 0], s[2, 1] = s00, s01, s10, s11, s20, s21
+    for k in range(nm):
+        state[k, 0], state[k, 1] = s[k, 0], s[k, 1]
+    if band:
+        band_state[0, 0], band_state[0, 1] = t0, t1
 
 
 #: 1 / (k (k + 1)) for the Taylor factors of cos d (k odd) and sin d (k even), multiplied
@@ -172,29 +224,32 @@ def _phase_factors(angles, j0, spacing, depth, phase, anchor, out):
     every absolute multiple of ``spacing`` (kept in ``anchor``: its angle, cos and sin), in
     between turned from there by the angle's step d (|d| <= ANCHOR_ANGLE) with cos d, sin d
     to the 14th and 13th power (their next terms are below 1e-16), so the values depend on
-    the sample's index only, not on the chunk it comes in. The index's place between two
-    anchors is counted, not divided for at every sample."""
+    the sample's index only, not on the chunk it comes in. The samples between two anchors
+    are one loop without a branch (vectorised by the compiler; the same operations per
+    sample, so the same bits)."""
     c2, c4, c6, c8, c10, c12, c14 = (_INV[0], _INV[2], _INV[4], _INV[6], _INV[8], _INV[10],
                                      _INV[12])
     s3, s5, s7, s9, s11, s13 = _INV[1], _INV[3], _INV[5], _INV[7], _INV[9], _INV[11]
-    r = j0 % spacing
-    th0, c0, s0 = anchor[0], anchor[1], anchor[2]  # in registers, stored back at the end
-    for i in range(angles.shape[0]):
-        th = angles[i]
+    n = angles.shape[0]
+    th0, c0, s0 = anchor[0], anchor[1], anchor[2]
+    start = 0
+    r = j0 % spacing  # the first sample's place after its anchor; 0 for every later run
+    while start < n:
         if r == 0:
-            th0 = th
-            c0 = math.cos(th - phase)
-            s0 = math.sin(th - phase)
-        r += 1
-        if r == spacing:
-            r = 0
-        d = th - th0
-        d2 = d * d
-        cd = 1.0 - d2 * c2 * (1.0 - d2 * c4 * (1.0 - d2 * c6 * (1.0 - d2 * c8 * (
-            1.0 - d2 * c10 * (1.0 - d2 * c12 * (1.0 - d2 * c14))))))
-        sd = d * (1.0 - d2 * s3 * (1.0 - d2 * s5 * (1.0 - d2 * s7 * (1.0 - d2 * s9 * (
-            1.0 - d2 * s11 * (1.0 - d2 * s13))))))
-        out[i] = 1.0 + depth * (c0 * cd - s0 * sd)
+            th0 = angles[start]
+            c0 = math.cos(th0 - phase)
+            s0 = math.sin(th0 - phase)
+        end = min(n, start + spacing - r)
+        r = 0
+        for i in range(start, end):
+            d = angles[i] - th0
+            d2 = d * d
+            cd = 1.0 - d2 * c2 * (1.0 - d2 * c4 * (1.0 - d2 * c6 * (1.0 - d2 * c8 * (
+                1.0 - d2 * c10 * (1.0 - d2 * c12 * (1.0 - d2 * c14))))))
+            sd = d * (1.0 - d2 * s3 * (1.0 - d2 * s5 * (1.0 - d2 * s7 * (1.0 - d2 * s9 * (
+                1.0 - d2 * s11 * (1.0 - d2 * s13))))))
+            out[i] = 1.0 + depth * (c0 * cd - s0 * sd)
+        start = end
     anchor[0], anchor[1], anchor[2] = th0, c0, s0
 
 
@@ -244,6 +299,13 @@ class TransmissionPath:
         self._anchor = np.zeros(3)
         self.n_in = 0
 
+    def _band_sections(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(b, a, state) of the band noise's section (empty without one)."""
+        if self.band_rms > 0.0:
+            return self._band_b, self._band_a, self._band_state
+        e = np.zeros((0, 3))
+        return e, e, np.zeros((0, 2))
+
     def _design(self, modes: list[tuple[float, float]], band: bool = False
                 ) -> tuple[np.ndarray, np.ndarray, float]:
         """(b, a) of each mode's section, stacked (a padded to b's taps), and the fitted
@@ -291,6 +353,16 @@ class TransmissionPath:
         a_in = np.asarray(x, dtype=np.float64)
         n = a_in.shape[0]
         factors = self._factors(shaft_angle, n)
+        if self._b.shape[1] == 3:  # the simulation's rate: one pass
+            empty = np.zeros(0)
+            out = np.empty(n)
+            _biquad_path(a_in, self._noise.normal(n) if self.noise_rms > 0.0 else empty,
+                         self.noise_rms, factors, self.direct, self._gains, self._b, self._a,
+                         self._state,
+                         self._band_noise.normal(n) if self.band_rms > 0.0 else empty,
+                         self.band_rms, *self._band_sections(), out)
+            self.n_in += n
+            return out
         if self.noise_rms > 0.0:
             noisy = np.empty(n)
             _add_noise(a_in, self._noise.normal(n), self.noise_rms, factors, noisy)
