@@ -341,9 +341,7 @@ class Simulator:
         if n_b > n_a:
             self._integrate(n_a, n_b - n_a, ev, out)
             for fault in d.faults:  # what a fault adds to the housing's acceleration
-                extra = fault.housing_noise(self._schedule, n_a, n_b - n_a)
-                if extra is not None:
-                    out.a_h[:] += extra
+                fault.add_housing_noise(self._schedule, n_a, n_b - n_a, out.a_h)
         t_end = n_b * dt
         keep = pulses.t0 + pulses.duration > t_end
         self._pending = Pulses(*(a[keep] for a in pulses))

@@ -49,11 +49,11 @@ class Fault(ABC):
         that a stream on a clock does not wait for them in its first chunk; no state
         changes. Nothing by default."""
 
-    def housing_noise(self, schedule: CageSchedule, n0: int, n: int) -> np.ndarray | None:
-        """What it adds to the housing's acceleration in steps [n0, n0 + n) (m/s^2, a
-        function of the absolute steps: any chunking gives the same), or None: nothing (the
-        default)."""
-        return None
+    def add_housing_noise(self, schedule: CageSchedule, n0: int, n: int,
+                          a_h: np.ndarray) -> None:
+        """Add what it adds to the housing's acceleration in steps [n0, n0 + n) to ``a_h``
+        (m/s^2, a function of the absolute steps: any chunking gives the same). Nothing by
+        default."""
 
     @abstractmethod
     def events(self, schedule: CageSchedule, n_a: int, n_b: int

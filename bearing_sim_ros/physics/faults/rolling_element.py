@@ -26,6 +26,7 @@ from ..kernels.linear_map import block_angles
 from ..kinematics import Kinematics
 from ..noise import NormalStream
 from ..parameters import ball_mass
+from ..schedule import CageSchedule
 from .base import BallForce
 from .impact import Impact, impact
 from .moving import MovingDefect, Track
@@ -38,18 +39,32 @@ NOISE_BLOCK = 1 << 16
 SWEEP_BLOCK = 1024
 
 
+#: steps whose ball angles :func:`_add_rough` computes at a time
+ROUGH_BLOCK = 1024
+
+
 @njit(cache=True, nogil=True)
-def _rough(angles, offset, load, rms, out):
-    """out *= rms times the load factor (linear on the grid of LOAD_GRID intervals over
-    -pi .. pi) at each step's ball angle, cage angle + ``offset`` wrapped to -pi .. pi."""
+def _add_rough(ph, n0, offset, load, rms, noise, a_h):
+    """a_h[i] += noise[i] times rms times the load factor (linear on the grid of LOAD_GRID
+    intervals over -pi .. pi) at step n0 + i's ball angle, cage angle + ``offset`` wrapped
+    to -pi .. pi. The cage angles are block_angles', ROUGH_BLOCK steps at a time (the same
+    values as for the whole run at once: the steps are counted in floats of integers)."""
     g = load.shape[0] - 1
     turn = 1.0 / (2.0 * math.pi)
-    for i in range(angles.shape[0]):
-        f = (angles[i] + offset + math.pi) * turn
-        u = (f - math.floor(f)) * g
-        j = min(int(u), g - 1)
-        w = u - j
-        out[i] *= rms * (load[j] + w * (load[j + 1] - load[j]))
+    angs = np.empty(ROUGH_BLOCK)
+    ramp = np.arange(ROUGH_BLOCK).astype(np.float64)
+    n = a_h.shape[0]
+    b = 0
+    while b < n:
+        nb = min(ROUGH_BLOCK, n - b)
+        block_angles(ph, n0 + b, nb, angs, ramp)
+        for q in range(nb):
+            f = (angs[q] + offset + math.pi) * turn
+            u = (f - math.floor(f)) * g
+            j = min(int(u), g - 1)
+            w = u - j
+            a_h[b + q] += noise[b + q] * (rms * (load[j] + w * (load[j + 1] - load[j])))
+        b += nb
 
 
 class SweepClock:
@@ -146,20 +161,17 @@ class BallDefect(MovingDefect):
     def meets(self, t: float) -> bool:
         return self._clock is None or abs(self.latitude(t)) <= self.track_half
 
-    def housing_noise(self, schedule, n0: int, n: int) -> np.ndarray | None:
+    def add_housing_noise(self, schedule, n0: int, n: int, a_h: np.ndarray) -> None:
         if self.noise_rms <= 0.0 or n <= 0:
-            return None
-        angles = np.empty(n)
-        block_angles(schedule.phase(n0, n0 + n), n0, n, angles,
-                     np.arange(n, dtype=np.float64))
-        out = self._normals(n0, n)
-        _rough(angles, self.ball * self.spacing, self._load_grid[1], self.noise_rms, out)
-        return out
+            return
+        _add_rough(schedule.phase(n0, n0 + n), n0, self.ball * self.spacing,
+                   self._load_grid[1], self.noise_rms, self._normals(n0, n), a_h)
 
     def warm(self) -> None:
         super().warm()
         if self.noise_rms > 0.0:
-            _rough(np.zeros(0), 0.0, self._load_grid[1], 0.0, np.zeros(0))
+            still = CageSchedule(dt=1.0, n_ref=0, psi_ref=0.0, omega_c=0.0).phase()
+            _add_rough(still, 0, 0.0, self._load_grid[1], 0.0, np.zeros(0), np.zeros(0))
             NormalStream(0).normal(0)
 
     def _normals(self, n0: int, n: int) -> np.ndarray:
