@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numpy as np
 from numba import njit
@@ -110,6 +111,81 @@ class SlipClock:
         return float(self._xi[k])
 
 
+@njit(cache=True)
+def _pieces(angle, spacing, n_a, n_b, cage, shaft, n_ref, psi_ref, omega_c, theta_ref,
+            omega_s, alpha_c, alpha_s, dt, dt2, slip, knot_steps, k0, cum, xi, u_ref):
+    """CageSchedule._crossings_pieces compiled: the same operations in the same order as
+    its numpy version had (angles_at, shaft_angles_at, SlipClock.value and slope read
+    from the knots k0.. of ``cum``, ``xi``; ``slip`` 0: no clock), so the same values."""
+    if slip != 0.0:
+        k = knot_steps
+        first = max(n_ref, (n_a // k) * k)
+        e0 = (first // k + 1) * k
+        n_mid = max(0, (n_b - e0 + k - 1) // k) if n_b > e0 else 0
+        edges = np.empty(n_mid + 2)
+        edges[0] = float(first)
+        for q in range(n_mid):
+            edges[1 + q] = float(e0 + q * k)
+        edges[n_mid + 1] = float(max(n_b, edges[n_mid] + 1))
+    else:
+        edges = np.empty(2)
+        edges[0] = float(n_ref)
+        edges[1] = float(max(n_b, edges[0] + 1))
+    ne = edges.shape[0]
+    lv = np.empty(ne)
+    w = omega_c * dt
+    a2 = 0.5 * alpha_c * dt2
+    sw = omega_c * dt * slip
+    ws = omega_s * dt
+    b2 = 0.5 * alpha_s * dt2
+    for q in range(ne):
+        s = edges[q]
+        m = s - n_ref
+        psi = psi_ref + w * m
+        if alpha_c != 0.0:
+            psi = psi + a2 * m * m
+        if slip != 0.0:
+            kk = np.int64(math.floor(s / knot_steps))
+            u = cum[kk - k0] + xi[kk - k0] * (s - float(kk * knot_steps))
+            psi = psi + sw * (u - u_ref)
+        th = theta_ref + ws * m + b2 * m * m
+        lv[q] = cage * psi + shaft * th
+    cap = 0
+    for q in range(ne - 1):
+        if lv[q + 1] > lv[q]:
+            cap += max(0, math.ceil((lv[q + 1] - angle) / spacing)
+                       - math.ceil((lv[q] - angle) / spacing))
+    js = np.empty(cap, dtype=np.int64)
+    ts = np.empty(cap)
+    count = 0
+    lo, hi = n_a * dt, n_b * dt
+    for q in range(ne - 1):
+        s0, s1, l0, l1 = edges[q], edges[q + 1], lv[q], lv[q + 1]
+        if not l1 > l0:
+            continue
+        j0 = math.ceil((l0 - angle) / spacing)
+        j1 = math.ceil((l1 - angle) / spacing) - 1
+        if j1 < j0:
+            continue
+        m0 = s0 - n_ref
+        slope = omega_c * dt + alpha_c * dt * dt * m0
+        if slip != 0.0:
+            slope += omega_c * dt * slip * xi[np.int64(math.floor(s0 / knot_steps)) - k0]
+        d = cage * slope + shaft * (omega_s * dt + alpha_s * dt * dt * m0)
+        e = cage * alpha_c * dt * dt + shaft * alpha_s * dt * dt
+        for j in range(j0, j1 + 1):
+            delta = angle + j * spacing - l0
+            disc = math.sqrt(max(d * d + 2.0 * e * delta, 0.0))
+            den = d + disc if d + disc > 0.0 else math.inf
+            x = 2.0 * delta / den
+            tj = (s0 + min(max(x, 0.0), s1 - s0)) * dt
+            if lo <= tj < hi:
+                js[count] = j
+                ts[count] = tj
+                count += 1
+    return js[:count], ts[:count]
+
+
 _NO_KNOTS = np.zeros(2)
 
 
@@ -128,8 +204,10 @@ class CageSchedule:
     slip: float = 0.0           # sigma of the cage speed
     clock: SlipClock | None = field(default=None, compare=False)
 
-    @property
+    @cached_property
     def u_ref(self) -> float:
+        """The slip clock at the reference step (a pure function of the frozen fields and
+        the clock's seed: computed once per schedule)."""
         return float(self.clock.value(float(self.n_ref))) if self.slipping else 0.0
 
     @property
@@ -219,46 +297,26 @@ class CageSchedule:
             return js[keep], t[keep]
         return self._crossings_pieces(angle, spacing, n_a, n_b, cage, shaft)
 
+    @staticmethod
+    def warm() -> None:
+        """Load the compiled crossings (numba reads them from its cache at the first call)
+        by solving none."""
+        _pieces(0.0, 1.0, 0, 0, 1.0, 0.0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 1, 0,
+                _NO_KNOTS, _NO_KNOTS, 0.0)
+
     def _crossings_pieces(self, angle, spacing, n_a, n_b, cage, shaft):
-        """The general case: L is quadratic in time between the knots of the slip clock."""
-        # pieces start at absolute places (n_ref, the knots), never at n_a: the roots do not
-        # depend on the range asked
+        """The general case: L is quadratic in time between the knots of the slip clock.
+        Pieces start at absolute places (n_ref, the knots), never at n_a: the roots do not
+        depend on the range asked (compiled: :func:`_pieces`)."""
         if self.slipping:
             k = self.clock.knot_steps
             first = max(self.n_ref, (n_a // k) * k)
-            edges = [float(first)] + [float(e) for e in range(
-                (first // k + 1) * k, n_b, k) if e > first]
+            k0, cum, xi = self.clock.knots(min(n_a, first), max(n_b, first + 1))
+            slip, u_ref = float(self.slip), self.u_ref
         else:
-            edges = [float(self.n_ref)]
-        edges.append(float(max(n_b, edges[-1] + 1)))
-        s = np.array(edges)
-        lv = cage * self.angles_at(s) + shaft * self.shaft_angles_at(s)
-        js_all, t_all = [], []
-        dt = self.dt
-        for i in range(len(edges) - 1):
-            s0, s1, l0, l1 = edges[i], edges[i + 1], lv[i], lv[i + 1]
-            if not l1 > l0:
-                continue
-            j0 = math.ceil((l0 - angle) / spacing)
-            j1 = math.ceil((l1 - angle) / spacing) - 1
-            if j1 < j0:
-                continue
-            js = np.arange(j0, j1 + 1)
-            m0 = s0 - self.n_ref
-            slope = self.omega_c * dt + self.alpha_c * dt * dt * m0
-            if self.slipping:
-                slope += self.omega_c * dt * self.slip * self.clock.slope(s0)
-            d = cage * slope + shaft * (self.omega_s * dt + self.alpha_s * dt * dt * m0)
-            e = cage * self.alpha_c * dt * dt + shaft * self.alpha_s * dt * dt
-            delta = angle + js * spacing - l0
-            # 0.5 e x^2 + d x = delta, the root that starts at x = 0 (stable for e -> 0)
-            disc = np.sqrt(np.maximum(d * d + 2.0 * e * delta, 0.0))
-            x = 2.0 * delta / np.where(d + disc > 0.0, d + disc, np.inf)
-            t = (s0 + np.clip(x, 0.0, s1 - s0)) * dt
-            js_all.append(js)
-            t_all.append(t)
-        if not js_all:
-            return np.zeros(0, dtype=np.int64), np.zeros(0)
-        js, t = np.concatenate(js_all), np.concatenate(t_all)
-        keep = (t >= n_a * dt) & (t < n_b * dt)
-        return js[keep], t[keep]
+            k, k0, cum, xi, slip, u_ref = 1, 0, _NO_KNOTS, _NO_KNOTS, 0.0, 0.0
+        return _pieces(float(angle), float(spacing), int(n_a), int(n_b), float(cage),
+                       float(shaft), int(self.n_ref), float(self.psi_ref), float(self.omega_c),
+                       float(self.theta_ref), float(self.omega_s), float(self.alpha_c),
+                       float(self.alpha_s), float(self.dt), float(self.dt ** 2), slip, int(k),
+                       int(k0), cum, xi, float(u_ref))

@@ -375,6 +375,7 @@ class Simulator:
             shaft_angles(self._schedule.phase(n, n), n, 1, np.empty(0))
         if d.faults:
             warm_impacts()
+            self._schedule.warm()  # the faults' crossings with slip or a ramp
         for fault in d.faults:
             fault.warm()
         if any(f.holds_balls for f in d.faults):

@@ -215,6 +215,29 @@ def test_slip_spreads_impact_intervals_to_the_configured_value():
     assert np.diff(t3).std() / np.diff(t3).mean() < 1e-12
 
 
+@pytest.mark.parametrize("cage, shaft", [(1.0, 0.0), (-1.0, 1.0), (2.7, 0.0)])
+def test_crossings_with_slip_and_a_ramp_are_the_roots(cage, shaft):
+    """The compiled crossings of L = cage psi + shaft theta (slip knots and a speed ramp:
+    L quadratic in time between knots) are the roots: at each returned (j, t) L equals
+    angle + j spacing to 1e-9 rad, every j between L(n_a) and L(n_b) is there once, in
+    order, and a sub-range gives the same times."""
+    dt = 5e-7
+    sch = CageSchedule(dt, 1000, 0.3, 90.0, 0.1, 190.0, alpha_c=8.0, alpha_s=17.0, slip=0.02,
+                       clock=SlipClock(5, 20_000))
+    n_a, n_b, angle, spacing = 50_000, 2_050_000, 0.4, 2 * math.pi / 9
+    js, t = sch.crossings(angle, spacing, n_a, n_b, cage, shaft)
+
+    def big_l(s):
+        return cage * sch.angles_at(s) + shaft * sch.shaft_angles_at(s)
+
+    assert np.max(np.abs(big_l(t / dt) - (angle + js * spacing))) < 1e-9
+    la, lb = big_l(np.array([float(n_a), float(n_b)]))
+    expected = np.arange(math.ceil((la - angle) / spacing), math.floor((lb - angle) / spacing) + 1)
+    assert np.array_equal(js, expected) and np.all(np.diff(t) > 0)
+    j2, t2 = sch.crossings(angle, spacing, n_a + 300_001, n_b - 200_000, cage, shaft)
+    assert np.array_equal(t2, t[np.isin(js, j2)])
+
+
 def test_slip_in_the_simulator_moves_the_impacts():
     """The simulator's impacts with slip are the schedule's crossings (the same times), and
     differ from the pure-rolling ones; the output's cage angle is the slipping one."""
