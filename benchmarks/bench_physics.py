@@ -37,7 +37,7 @@ from bearing_sim_ros.physics.parameters import FORMULATIONS, ModelParameters
 from bearing_sim_ros.physics.simulator import Simulator
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from scenarios import add_params_argument, measured, scenario  # noqa: E402
+from scenarios import ROOT, add_params_argument, measured, reference_tree, scenario  # noqa: E402
 
 #: the fault types and imperfections measured side by side (Table 1 bearing, 1500 rpm, 100 N)
 FAULT_CASES = {
@@ -199,31 +199,22 @@ def against_reference(ref: str, seconds: float, rounds: int = 3,
     processes within this one run."""
     import json
     import subprocess
-    import tempfile
-    from pathlib import Path
 
-    root = Path(__file__).resolve().parents[1]
+    root = ROOT
     here, there = [], []
-    with tempfile.TemporaryDirectory() as tmp:
-        wt = Path(tmp) / "ref"
-        subprocess.run(["git", "-C", str(root), "worktree", "add", "--detach", str(wt), ref],
-                       check=True, capture_output=True)
-        try:
-            n = str(max(1, int(round(seconds / 0.05))))
-            upd = json.dumps(FAULT_CASES[case])
-            for tree in (root, wt):  # compile both numba caches first
-                subprocess.run([sys.executable, "-c", _CHILD, "1", upd], cwd=tree, check=True,
-                               capture_output=True, env={**os.environ, "PYTHONPATH": str(tree)})
-            for _ in range(rounds):
-                for tree, got in ((wt, there), (root, here)):
-                    r = subprocess.run([sys.executable, "-c", _CHILD, n, upd], cwd=tree,
-                                       check=True,
-                                       capture_output=True, text=True,
-                                       env={**os.environ, "PYTHONPATH": str(tree)})
-                    got.append(float(r.stdout.strip()))
-        finally:
-            subprocess.run(["git", "-C", str(root), "worktree", "remove", "--force", str(wt)],
-                           capture_output=True)
+    with reference_tree(ref) as wt:
+        n = str(max(1, int(round(seconds / 0.05))))
+        upd = json.dumps(FAULT_CASES[case])
+        for tree in (root, wt):  # compile both numba caches first
+            subprocess.run([sys.executable, "-c", _CHILD, "1", upd], cwd=tree, check=True,
+                           capture_output=True, env={**os.environ, "PYTHONPATH": str(tree)})
+        for _ in range(rounds):
+            for tree, got in ((wt, there), (root, here)):
+                r = subprocess.run([sys.executable, "-c", _CHILD, n, upd], cwd=tree,
+                                   check=True,
+                                   capture_output=True, text=True,
+                                   env={**os.environ, "PYTHONPATH": str(tree)})
+                got.append(float(r.stdout.strip()))
     return here, there
 
 

@@ -10,6 +10,11 @@ scenario: the simulator, the virtual DAQ and the stamped tables, what the node's
 and the simulator alone with the stream's outputs (accelerations, the shaft angle the DAQ
 reads). Prints x real time, the stream / physics ratio, and each scenario's stream against
 the default's (the goal: >= 0.7).
+
+With ``--reference REV`` it measures instead this tree's stream beside git revision REV's (a
+temporary worktree, the same interpreter), each run in a fresh process, alternated over the
+rounds, the best of each: per rate and scenario, both trees' x real time and each one's
+ratio to its own default.
 """
 
 from __future__ import annotations
@@ -17,11 +22,13 @@ from __future__ import annotations
 import argparse
 import os
 import platform
+import subprocess
 import sys
 import time
+from pathlib import Path
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from scenarios import add_params_argument, measured, scenario  # noqa: E402
+from scenarios import ROOT, add_params_argument, measured, reference_tree, scenario  # noqa: E402
 
 from bearing_sim_ros.stream.sample_stream import SampleStream  # noqa: E402
 
@@ -57,16 +64,63 @@ def physics_rtf(sc, seconds: float) -> float:
     return n * sc.node.chunk_period / (time.perf_counter() - t0)
 
 
+#: a fresh process's stream in the tree it runs in (argv: tree, rate, seconds, files...)
+_CHILD = """
+import os, sys
+sys.path.insert(0, os.path.join(sys.argv[1], "benchmarks"))
+from bench_stream import stream_rtf
+from scenarios import scenario
+print(stream_rtf(scenario(sys.argv[4:], "daq_rate=" + sys.argv[2]), float(sys.argv[3])))
+"""
+
+
+def against_reference(ref: str, cases, rates: list[float], seconds: float,
+                      rounds: int) -> None:
+    """This tree's stream beside revision ``ref``'s, alternated in fresh processes."""
+    def run(tree, rate, seconds, files) -> float:
+        out = subprocess.run(
+            [sys.executable, "-c", _CHILD, str(tree), f"{rate:g}", str(seconds),
+             *(str(Path(f).resolve()) for f in files)],
+            cwd=tree, env={**os.environ, "PYTHONPATH": str(tree)}, check=True,
+            capture_output=True, text=True)
+        return float(out.stdout.split()[-1])
+
+    with reference_tree(ref) as wt:
+        trees = {"this tree": ROOT, ref: wt}
+        for tree in trees.values():  # fill both numba caches first (a fresh worktree's)
+            for rate in rates:
+                for _, files in cases:
+                    run(tree, rate, 0.05, files)
+        for rate in rates:
+            best = {}
+            for _ in range(rounds):
+                for label, files in cases:
+                    for name, tree in trees.items():
+                        v = run(tree, rate, seconds, files)
+                        best[label, name] = max(best.get((label, name), 0.0), v)
+            for label, _ in cases:
+                print(f"{rate:>9g} Hz  {label:24s} " + "  ".join(
+                    f"{name} {best[label, name]:6.2f}x "
+                    f"({best[label, name] / best[cases[0][0], name]:.2f} of its default's)"
+                    for name in trees), flush=True)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--seconds", type=float, default=4.0)
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--rates", default="12000,51200,2000000")
+    ap.add_argument("--reference", metavar="REV",
+                    help="a git revision whose stream runs beside this tree's")
     add_params_argument(ap)
     a = ap.parse_args()
     print(f"# bench_stream  {time.strftime('%Y-%m-%d %H:%M')}  {platform.machine()}  "
           f"cores={os.cpu_count()}  {a.seconds:g} s per run, best of {a.rounds}")
     cases = measured(a)
+    if a.reference:
+        against_reference(a.reference, cases, [float(r) for r in a.rates.split(",")],
+                          a.seconds, a.rounds)
+        return
     for rate in (float(r) for r in a.rates.split(",")):
         scs = {label: scenario(files, f"daq_rate={rate}") for label, files in cases}
         best = {(label, kind): 0.0 for label, _ in cases for kind in ("stream", "physics")}

@@ -12,6 +12,7 @@ worktree with the same interpreter and packages (its own warmup, whatever it com
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import platform
 import statistics
@@ -21,7 +22,9 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from scenarios import ROOT, reference_tree  # noqa: E402
+
 _WARMUP = "import sys; from bearing_sim_ros.cli import main; sys.exit(main(['warmup']))"
 
 
@@ -42,22 +45,14 @@ def main() -> None:
     print(f"# bench_warmup  {time.strftime('%Y-%m-%d %H:%M')}  {platform.machine()}  "
           f"cores={os.cpu_count()}  python {platform.python_version()}")
     trees = {"this tree": ROOT}
-    with tempfile.TemporaryDirectory() as tmp:
+    with contextlib.ExitStack() as stack:
         if args.reference:
-            wt = Path(tmp) / "ref"
-            subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(wt),
-                            args.reference], check=True, capture_output=True)
-            trees[args.reference] = wt
-        try:
-            got: dict[str, list[float]] = {name: [] for name in trees}
-            for r in range(args.rounds):
-                for name, tree in trees.items():
-                    got[name].append(warmup_seconds(tree))
-                    print(f"round {r + 1}: {name:12s} {got[name][-1]:6.1f} s", flush=True)
-        finally:
-            if args.reference:
-                subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force",
-                                str(trees[args.reference])], capture_output=True)
+            trees[args.reference] = stack.enter_context(reference_tree(args.reference))
+        got: dict[str, list[float]] = {name: [] for name in trees}
+        for r in range(args.rounds):
+            for name, tree in trees.items():
+                got[name].append(warmup_seconds(tree))
+                print(f"round {r + 1}: {name:12s} {got[name][-1]:6.1f} s", flush=True)
     for name, t in got.items():
         print(f"{name:12s}: best {min(t):.1f} s, median {statistics.median(t):.1f} s "
               f"over {len(t)} runs from an empty cache")

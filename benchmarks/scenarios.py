@@ -11,9 +11,14 @@ own ``name=value`` assignments (its DAQ rate) through :func:`scenario`.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import subprocess
+import tempfile
 from pathlib import Path
 
 from bearing_sim_ros.config.scenario import Scenario, load_scenario
+
+ROOT = Path(__file__).resolve().parents[1]
 
 #: the realistic scenario the docs report beside the default one
 CWRU = "config/cwru_6205_outer_race.yaml"
@@ -42,4 +47,21 @@ def node_arguments(files: list[str]) -> list[str]:
     return out
 
 
-__all__ = ["CWRU", "add_params_argument", "measured", "node_arguments", "scenario"]
+@contextlib.contextmanager
+def reference_tree(ref: str):
+    """A git worktree of revision ``ref`` of this repository (detached, in a temporary
+    directory, removed at the end): a benchmark runs it beside this tree, in child
+    processes with PYTHONPATH set to it (the same interpreter and packages)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        wt = Path(tmp) / "ref"
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(wt), ref],
+                       check=True, capture_output=True)
+        try:
+            yield wt
+        finally:
+            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(wt)],
+                           capture_output=True)
+
+
+__all__ = ["CWRU", "ROOT", "add_params_argument", "measured", "node_arguments",
+           "reference_tree", "scenario"]
