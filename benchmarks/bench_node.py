@@ -2,6 +2,7 @@
 
     ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST .venv/bin/python benchmarks/bench_node.py \
         [--rate 2000000] [--seconds 30] [--params config/cwru_6205_outer_race.yaml ...]
+        [--reference REV] [--rounds N]
 
 Starts ``bearing_sim_node`` in its own process (real-time mode; the default scenario, then
 each --params file, at --rate), a subscriber in this process, and reports for each from
@@ -9,11 +10,16 @@ one run: the node's CPU time / wall time (from /proc) beside its simulator alone
 a core (measured in this process just before), the lag behind the clock and the overruns
 from its diagnostics (since the start and after the warm-up), the "behind the clock"
 warnings it logged, and the samples per second that arrived with no gap.
+
+With ``--reference REV`` each case's node runs from this tree, then from a git worktree of
+REV (the same interpreter, PYTHONPATH set to it); ``--rounds N`` passes over the cases
+alternate them N times.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import platform
 import signal
@@ -32,9 +38,7 @@ from bearing_sim_ros.procstat import cpu_seconds
 from bearing_sim_ros.ros.messages import time_to_ns
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from scenarios import add_params_argument, measured, node_arguments, scenario  # noqa: E402
-
-ROOT = Path(__file__).resolve().parents[1]
+from scenarios import ROOT, add_params_argument, measured, node_arguments, reference_tree, scenario  # noqa: E402
 
 
 def physics_share(files: list[str], seconds: float = 2.0) -> float:
@@ -48,11 +52,12 @@ def physics_share(files: list[str], seconds: float = 2.0) -> float:
 
 
 def run_node(files: list[str], rate: float, seconds: float, warmup: float,
-             executor: str) -> dict:
+             executor: str, tree: Path = ROOT) -> dict:
+    """The node of the package in ``tree`` (this one, or a reference worktree)."""
     node = subprocess.Popen([sys.executable, "-m", "bearing_sim_ros.ros.node", "--ros-args",
                              *node_arguments(files),
                              "-p", f"daq_rate:={rate}", "-p", f"executor:={executor}"],
-                            cwd=ROOT,
+                            cwd=tree, env={**os.environ, "PYTHONPATH": str(tree)},
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     me = rclpy.create_node("bench_node_subscriber")
     got = {"samples": 0, "blocks": 0, "gaps": 0, "next": None, "first": None}
@@ -101,6 +106,32 @@ def run_node(files: list[str], rate: float, seconds: float, warmup: float,
             "gaps": got["gaps"], "behind": behind}
 
 
+def report(label: str, r: dict, physics: float | None, warmup: float) -> None:
+    diag, warm = r["diag"], r["warm"]
+    print(f"== {label}")
+    print(f"node CPU share           : {r['cpu']:.1f} % of one core"
+          + (f" (its simulator alone, same run: {physics:.1f} %)" if physics is not None
+             else ""))
+    print(f"node real-time factor    : {diag.get('real_time_factor')} "
+          "(simulated s per busy s)")
+    after = (int(diag["overruns"]) - int(warm["overruns"])
+             if warm is not None and "overruns" in diag else None)
+    print(f"lag behind the clock     : max {float(diag.get('max_lag_s', 'nan')) * 1e3:.1f}"
+          f" ms since the start (after the warm-up: "
+          f"{float(warm['max_lag_s']) * 1e3 if warm else float('nan'):.1f} ms at "
+          f"{warmup + 1:g} s, the last {float(diag.get('lag_s', 'nan')) * 1e3:.1f} ms),"
+          f" overruns {diag.get('overruns')} (after the warm-up: {after})")
+    print(f"'behind the clock' logged: {len(r['behind'])} times"
+          + (f" (first: {r['behind'][0].split(']: ')[-1]})" if r["behind"] else ""))
+    if r["ages"]:
+        q = np.percentile(r["ages"], [50, 99, 100])
+        print(f"age of a block's newest sample at the subscriber (after {warmup:g} s):"
+              f" median {q[0]:.1f} ms, p99 {q[1]:.1f} ms, max {q[2]:.1f} ms "
+              f"({len(r['ages'])} blocks)")
+    print(f"samples delivered        : {r['rate_out']:,.0f} per s "
+          f"({r['blocks']} blocks, {r['gaps']} gaps)", flush=True)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--rate", type=float, default=2e6)
@@ -108,6 +139,9 @@ def main() -> None:
     ap.add_argument("--warmup", type=float, default=2.0,
                     help="seconds after the first block before the ages are counted")
     ap.add_argument("--executor", default="events", help="the node's executor setting")
+    ap.add_argument("--reference", metavar="REV",
+                    help="a git revision whose node runs after this tree's, case by case")
+    ap.add_argument("--rounds", type=int, default=1, help="passes over the cases")
     add_params_argument(ap)
     a = ap.parse_args()
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
@@ -116,31 +150,18 @@ def main() -> None:
           f"cores={os.cpu_count()}  rate={a.rate:g} Hz  {a.seconds:g} s  "
           f"executor={a.executor}")
     try:
-        for label, files in measured(a):
-            physics = physics_share(files)
-            r = run_node(files, a.rate, a.seconds, a.warmup, a.executor)
-            diag, warm = r["diag"], r["warm"]
-            print(f"== {label}")
-            print(f"node CPU share           : {r['cpu']:.1f} % of one core "
-                  f"(its simulator alone, same run: {physics:.1f} %)")
-            print(f"node real-time factor    : {diag.get('real_time_factor')} "
-                  "(simulated s per busy s)")
-            after = (int(diag["overruns"]) - int(warm["overruns"])
-                     if warm is not None and "overruns" in diag else None)
-            print(f"lag behind the clock     : max {float(diag.get('max_lag_s', 'nan')) * 1e3:.1f}"
-                  f" ms since the start (after the warm-up: "
-                  f"{float(warm['max_lag_s']) * 1e3 if warm else float('nan'):.1f} ms at "
-                  f"{a.warmup + 1:g} s, the last {float(diag.get('lag_s', 'nan')) * 1e3:.1f} ms),"
-                  f" overruns {diag.get('overruns')} (after the warm-up: {after})")
-            print(f"'behind the clock' logged: {len(r['behind'])} times"
-                  + (f" (first: {r['behind'][0].split(']: ')[-1]})" if r["behind"] else ""))
-            if r["ages"]:
-                q = np.percentile(r["ages"], [50, 99, 100])
-                print(f"age of a block's newest sample at the subscriber (after {a.warmup:g} s):"
-                      f" median {q[0]:.1f} ms, p99 {q[1]:.1f} ms, max {q[2]:.1f} ms "
-                      f"({len(r['ages'])} blocks)")
-            print(f"samples delivered        : {r['rate_out']:,.0f} per s "
-                  f"({r['blocks']} blocks, {r['gaps']} gaps)")
+        with contextlib.ExitStack() as stack:
+            trees = {"": ROOT}
+            if a.reference:
+                trees = {" (this tree)": ROOT,
+                         f" ({a.reference})": stack.enter_context(reference_tree(a.reference))}
+            for _ in range(a.rounds):
+                for label, files in measured(a):
+                    physics = physics_share(files)
+                    for name, tree in trees.items():
+                        report(label + name, run_node(files, a.rate, a.seconds, a.warmup,
+                                                      a.executor, tree),
+                               physics if tree == ROOT else None, a.warmup)
     finally:
         rclpy.shutdown()
 
