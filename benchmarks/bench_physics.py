@@ -80,14 +80,20 @@ def kernel_ns_per_step(params: ModelParameters, steps: int = 1_000_000,
                   np.empty(steps, dtype=np.int8), z)
     ph = sim.schedule.phase(0, steps)
     pulses = Events(Pulses.empty(), Windows.empty(), Pulses.empty())
+    # one pulse of no force over every step: the map loop's explicit steps (an impact's)
+    held = Pulses(np.zeros(1), np.array([steps * params.dt]), np.zeros(1))
+    held = Events(held, Windows.empty(), held)
     start = np.concatenate([sim.state, [0.0]])
-    best = {"map": math.inf, "reference": math.inf, "explicit": math.inf}
+    best = {"map": math.inf, "reference": math.inf, "explicit": math.inf,
+            "impact steps": math.inf}
     for _ in range(rounds):
         for name in best:
             state = start.copy()
             t0 = time.perf_counter()
             if name == "map":
                 integrate_map(state, 0, steps, ph, d.dynamics, tab, d.bearing, pulses, out)
+            elif name == "impact steps":
+                integrate_map(state, 0, steps, ph, d.dynamics, tab, d.bearing, held, out)
             elif name == "reference":
                 reference_map_run(state, 0, steps, 0, ph, d.dynamics, ref_tab, out)
             else:
@@ -188,7 +194,8 @@ def side_by_side(a) -> None:
         for label, _ in cases:
             ns = kern[label]
             print(f"map kernel alone (best of 5), {label:28s}: {ns['map']:5.1f} ns/step "
-                  f"(it / default {ns['map'] / k0:.2f}); explicit RK4 on its table "
+                  f"(it / default {ns['map'] / k0:.2f}); its explicit steps (an impact's) "
+                  f"{ns['impact steps']:.1f} ns/step; explicit RK4 on its table "
                   f"{ns['explicit']:.1f} ns/step")
 
 

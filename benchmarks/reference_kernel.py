@@ -27,10 +27,10 @@ MAP_BLOCK = 1024
 
 @njit(cache=True, nogil=True)
 def block_angles(ph, n_first, nb, angs):
-    """cage_angle(ph, n) for n = n_first .. n_first + nb - 1 into angs, the same operations,
-    with the slip clock's knot followed step by step instead of divided for; at steady
-    speed without slip the linear phase alone, without the branches. The phase's fields are
-    read once (a tuple's array field counts a reference at every read)."""
+    """The cage angle (schedule.cage_angle_of) of steps n_first .. n_first + nb - 1 into angs, the
+    same operations, with the slip clock's knot followed step by step instead of divided
+    for; at steady speed without slip the linear phase alone, without the branches. The
+    phase's fields are read once (a tuple's array field counts a reference at every read)."""
     psi_ref, w_dt, n_ref, w_acc, slip = ph.psi_ref, ph.w_dt, ph.n_ref, ph.w_acc, ph.slip
     if w_acc == 0.0 and slip == 0.0:
         for b in range(nb):

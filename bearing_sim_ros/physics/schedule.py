@@ -35,22 +35,31 @@ SLIP_CLIP = 4.0
 
 
 @njit(cache=True)
-def _slip_u(ph, s):
-    """The slip clock U (steps) at absolute step position ``s`` (a float)."""
-    k = int(math.floor(s / ph.knot_steps))
-    i = k - ph.knot0
-    return ph.cum[i] + ph.xi[i] * (s - k * ph.knot_steps)
+def _slip_u_at(cum, xi, knot_steps, knot0, s):
+    """The slip clock U (steps) at absolute step position ``s`` (a float), from the knots
+    knot0.. of ``cum`` and ``xi``."""
+    k = int(math.floor(s / knot_steps))
+    i = k - knot0
+    return cum[i] + xi[i] * (s - k * knot_steps)
 
 
 @njit(cache=True)
-def cage_angle(ph, n):
-    """Cage angle (rad) at the start of absolute step ``n`` (compiled)."""
-    psi = ph.psi_ref + ph.w_dt * (n - ph.n_ref)
-    if ph.w_acc != 0.0:
-        m = n - ph.n_ref
-        psi += 0.5 * ph.w_acc * m * m
-    if ph.slip != 0.0:
-        psi += ph.w_dt * ph.slip * (_slip_u(ph, float(n)) - ph.u_ref)
+def _slip_u(ph, s):
+    """The slip clock U (steps) at absolute step position ``s`` (a float)."""
+    return _slip_u_at(ph.cum, ph.xi, ph.knot_steps, ph.knot0, s)
+
+
+@njit(cache=True)
+def cage_angle_of(psi_ref, w_dt, n_ref, w_acc, slip, u_ref, knot_steps, knot0, cum, xi, n):
+    """Cage angle (rad) at the start of absolute step ``n`` (compiled), from a Phase's
+    fields: a loop takes them out of the tuple once (numba counts a reference at every read
+    of a tuple's array field, 40-50 ns of an explicit step with slip)."""
+    psi = psi_ref + w_dt * (n - n_ref)
+    if w_acc != 0.0:
+        m = n - n_ref
+        psi += 0.5 * w_acc * m * m
+    if slip != 0.0:
+        psi += w_dt * slip * (_slip_u_at(cum, xi, knot_steps, knot0, float(n)) - u_ref)
     return psi
 
 
@@ -67,10 +76,17 @@ def half_step_angle(ph, h):
 
 
 @njit(cache=True)
+def shaft_angle_of(th_ref, ws_dt, ws_acc, n_ref, s):
+    """Shaft angle (rad) at absolute step position ``s`` from a Phase's fields (a loop that
+    calls it at every step passes these, not the tuple: see :func:`cage_angle_of`)."""
+    m = s - n_ref
+    return th_ref + ws_dt * m + 0.5 * ws_acc * m * m
+
+
+@njit(cache=True)
 def shaft_angle(ph, s):
     """Shaft angle (rad) at absolute step position ``s`` (a float: n, or n + 1/2)."""
-    m = s - ph.n_ref
-    return ph.th_ref + ph.ws_dt * m + 0.5 * ph.ws_acc * m * m
+    return shaft_angle_of(ph.th_ref, ph.ws_dt, ph.ws_acc, ph.n_ref, s)
 
 
 class SlipClock:

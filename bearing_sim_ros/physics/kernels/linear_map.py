@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..schedule import cage_angle, shaft_angle
+from ..schedule import cage_angle_of, shaft_angle, shaft_angle_of
 from . import equations
 from .quasi_static import interpolate, window_at, window_row
 from .rk4 import pulse_at, step_linear
@@ -75,12 +75,12 @@ def build_map(dyn, tab, w_dt, dt, j0, j1):
 
 @njit(cache=True, nogil=True)
 def block_angles(ph, n_first, nb, angs, ramp):
-    """cage_angle(ph, n) for n = n_first .. n_first + nb - 1 into angs, the same values:
-    the step counts as floats, ``ramp`` = 0, 1, 2, ... (at least nb; a float of an integer
-    below 2^53 is exact, so (n_first - n_ref) + ramp[b] is the float of n - n_ref, and the
-    loops vectorise: an int64 to double conversion per step does not), and with slip the
-    steps of one knot in a loop of their own. The phase's fields are read once (a tuple's
-    array field counts a reference at every read)."""
+    """The cage angle (schedule.cage_angle_of) of steps n_first .. n_first + nb - 1 into angs, the
+    same values: the step counts as floats, ``ramp`` = 0, 1, 2, ... (at least nb; a float of
+    an integer below 2^53 is exact, so (n_first - n_ref) + ramp[b] is the float of n -
+    n_ref, and the loops vectorise: an int64 to double conversion per step does not), and
+    with slip the steps of one knot in a loop of their own. The phase's fields are read once
+    (a tuple's array field counts a reference at every read)."""
     psi_ref, w_dt, n_ref, w_acc, slip = ph.psi_ref, ph.w_dt, ph.n_ref, ph.w_acc, ph.slip
     m0 = float(n_first - n_ref)
     if w_acc == 0.0 and slip == 0.0:
@@ -150,7 +150,12 @@ def _rotations(ws_dt):
 @njit(cache=True)
 def _phasors(ph, dyn, a):
     """f1 e^(i theta_a) and f2 e^(2 i theta_a) (re, im each) at the anchor step a."""
-    th = shaft_angle(ph, float(a))
+    return _phasors_at(shaft_angle(ph, float(a)), dyn)
+
+
+@njit(cache=True)
+def _phasors_at(th, dyn):
+    """f1 e^(i th) and f2 e^(2 i th) (re, im each)."""
     c, s = math.cos(th), math.sin(th)
     c2, s2 = c * c - s * s, 2.0 * c * s
     return (dyn.f1_re * c - dyn.f1_im * s, dyn.f1_re * s + dyn.f1_im * c,
@@ -183,13 +188,16 @@ def block_forces(ph, dyn, n_first, nb, rot, fb):
 
 
 @njit(cache=True)
-def anchored_force(ph, dyn, rot, n, half, anchor):
+def anchored_force(shaft, dyn, rot, n, half, anchor):
     """The shaft force at step n (half = 0) or n + 1/2 (half = 1), the value block_forces
-    gives the map steps, for the explicit steps between them; ``anchor`` holds the last
-    anchor step used and its phasors (anchor[0] = -1: none yet)."""
+    gives the map steps, for the explicit steps between them; ``shaft`` the Phase's
+    (th_ref, ws_dt, ws_acc, n_ref), not the Phase (its arrays would be counted a reference
+    at each of an explicit step's three calls); ``anchor`` holds the last anchor step used
+    and its phasors (anchor[0] = -1: none yet)."""
     a = n - n % ANCHOR
     if anchor[0] != a:
-        anchor[1], anchor[2], anchor[3], anchor[4] = _phasors(ph, dyn, a)
+        th = shaft_angle_of(shaft[0], shaft[1], shaft[2], shaft[3], float(a))
+        anchor[1], anchor[2], anchor[3], anchor[4] = _phasors_at(th, dyn)
         anchor[0] = a
     k, c = n - a, 4 * half
     return ((anchor[1] * rot[c, k] - anchor[2] * rot[c + 1, k])
@@ -266,11 +274,14 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
     o_as, o_ah, o_nlz, full = out.a_s, out.a_h, out.n_lz, out.full
     o_xs, o_vs, o_xh, o_vh, o_ce = out.xs, out.vs, out.xh, out.vh, out.ce
     w_dt = ph.w_dt
+    psi_ref, n_ref, w_acc, slip, u_ref = ph.psi_ref, ph.n_ref, ph.w_acc, ph.slip, ph.u_ref
+    k_steps, knot0, cum, xi = ph.knot_steps, ph.knot0, ph.cum, ph.xi
     p_t0, p_dur = ev.busy.t0, ev.busy.duration
     n_p = p_t0.shape[0]
     forced = dyn.forced != 0
     rot = _rotations(ph.ws_dt) if forced else np.zeros((8, 1))
     anchor = np.full(5, -1.0)  # the explicit steps' shaft force (anchored_force)
+    shaft = (ph.th_ref, ph.ws_dt, ph.ws_acc, ph.n_ref)
     w0 = 0
     p = 0
     pf = 0  # first impact pulse not yet over
@@ -295,7 +306,8 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
         xs, vs, xh, vh = state[0], state[1], state[2], state[3]
         t = (n0 + i) * dt
         t_next = (n0 + i + 1) * dt
-        psi = cage_angle(ph, n0 + i)
+        psi = cage_angle_of(psi_ref, w_dt, n_ref, w_acc, slip, u_ref, k_steps, knot0, cum, xi,
+                            n0 + i)
         f1, pf = pulse_at(t, pf, i_t0, i_dur, i_peak)
         w, w0 = window_at(t, w_t0, w_t1, w0)
         if w >= 0:
@@ -304,9 +316,9 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
             a0, a1, a2, nlz1 = interpolate(maps, n_map, spacing, psi, 20)
         fs1, fsm, fse = 0.0, 0.0, 0.0
         if forced:
-            fs1 = anchored_force(ph, dyn, rot, n0 + i, 0, anchor)
-            fsm = anchored_force(ph, dyn, rot, n0 + i, 1, anchor)
-            fse = anchored_force(ph, dyn, rot, n0 + i + 1, 0, anchor)
+            fs1 = anchored_force(shaft, dyn, rot, n0 + i, 0, anchor)
+            fsm = anchored_force(shaft, dyn, rot, n0 + i, 1, anchor)
+            fse = anchored_force(shaft, dyn, rot, n0 + i + 1, 0, anchor)
         r1 = equations.rows(dyn, a0, a1, a2, f1, fs1)
         a1s, a1h = equations.accel(r1, xs, vs, xh, vh)
         o_as[i] = a1s
