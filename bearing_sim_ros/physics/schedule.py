@@ -66,12 +66,20 @@ def cage_angle_of(psi_ref, w_dt, n_ref, w_acc, slip, u_ref, knot_steps, knot0, c
 @njit(cache=True)
 def half_step_angle(ph, h):
     """Cage angle (rad) at absolute half step ``h`` (t = h dt / 2), the RK4 stage times."""
-    psi = ph.psi_ref + (0.5 * ph.w_dt) * (h - 2 * ph.n_ref)
-    if ph.w_acc != 0.0:
-        m = 0.5 * (h - 2 * ph.n_ref)
-        psi += 0.5 * ph.w_acc * m * m
-    if ph.slip != 0.0:
-        psi += ph.w_dt * ph.slip * (_slip_u(ph, 0.5 * h) - ph.u_ref)
+    return half_step_angle_of(ph.psi_ref, ph.w_dt, ph.n_ref, ph.w_acc, ph.slip, ph.u_ref,
+                              ph.knot_steps, ph.knot0, ph.cum, ph.xi, h)
+
+
+@njit(cache=True)
+def half_step_angle_of(psi_ref, w_dt, n_ref, w_acc, slip, u_ref, knot_steps, knot0, cum, xi,
+                       h):
+    """:func:`half_step_angle` from a Phase's fields (see :func:`cage_angle_of`)."""
+    psi = psi_ref + (0.5 * w_dt) * (h - 2 * n_ref)
+    if w_acc != 0.0:
+        m = 0.5 * (h - 2 * n_ref)
+        psi += 0.5 * w_acc * m * m
+    if slip != 0.0:
+        psi += w_dt * slip * (_slip_u_at(cum, xi, knot_steps, knot0, 0.5 * h) - u_ref)
     return psi
 
 
