@@ -16,7 +16,7 @@ from numba import njit
 
 from ..schedule import cage_angle_of, shaft_angle, shaft_angle_of
 from . import equations
-from .quasi_static import interpolate, window_at, window_row
+from .quasi_static import interpolate, interpolate_scaled, window_at, window_row
 from .rk4 import pulse_at, step_linear
 from .simd import MAP_BLOCK, advance_block, advance_block_forced
 
@@ -244,14 +244,15 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out, rot):
 
 
 @njit(cache=True)
-def stage_coefficients(psi, t, table, n_grid, spacing, w_t0, w_t1, w_tab, w0):
-    """c0, c1, c2, N_LZ at a stage of an explicit step: from the phase table, or from the
-    window's table when a moving defect holds a ball at time t; and the window pointer."""
+def stage_coefficients(psi, t, table, n_grid, scale, inv, w_t0, w_t1, w_tab, w0):
+    """c0, c1, c2, N_LZ at a stage of an explicit step: from the phase table (``scale`` =
+    n_grid / spacing, ``inv`` = 1 / n_grid: interpolate_scaled), or from the window's table
+    when a moving defect holds a ball at time t; and the window pointer."""
     w, w0 = window_at(t, w_t0, w_t1, w0)
     if w >= 0:
         c0, c1, c2, nlz = window_row(t, w_t0, w_t1, w_tab, w)
         return c0, c1, c2, nlz, w0
-    c0, c1, c2, nlz = interpolate(table, n_grid, spacing, psi, 0)
+    c0, c1, c2, nlz = interpolate_scaled(table, n_grid, scale, inv, psi, 0)
     return c0, c1, c2, nlz, w0
 
 
@@ -282,9 +283,13 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
     rot = _rotations(ph.ws_dt) if forced else np.zeros((8, 1))
     anchor = np.full(5, -1.0)  # the explicit steps' shaft force (anchored_force)
     shaft = (ph.th_ref, ph.ws_dt, ph.ws_acc, ph.n_ref)
+    # the tables' quotients of interpolate, once (interpolate_scaled)
+    grid_scale, grid_inv = n_grid / spacing, 1.0 / n_grid
+    map_scale, map_inv = n_map / spacing, 1.0 / n_map
     w0 = 0
     p = 0
     pf = 0  # first impact pulse not yet over
+    p_seen, first = -1, 0  # the event whose last step before it is ``first``
     i = 0
     while i < n_steps:
         while p < n_p and (n0 + i) * dt > p_t0[p] + p_dur[p]:
@@ -292,11 +297,13 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
         # the first step from i whose end reaches the next event
         stop = n_steps
         if p < n_p:
-            first = int(math.floor(p_t0[p] / dt)) - n0 - 1
-            while first + 1 < n_steps and (n0 + first + 1) * dt < p_t0[p]:
-                first += 1
-            while first >= i and (n0 + first + 1) * dt >= p_t0[p]:
-                first -= 1
+            if p != p_seen:  # once per event (i only grows: a later i gives the same stop)
+                p_seen = p
+                first = int(math.floor(p_t0[p] / dt)) - n0 - 1
+                while first + 1 < n_steps and (n0 + first + 1) * dt < p_t0[p]:
+                    first += 1
+                while first >= i and (n0 + first + 1) * dt >= p_t0[p]:
+                    first -= 1
             stop = min(n_steps, max(i, first + 1))
         if stop > i:
             map_run(state, i, stop, n0, ph, dyn, tab, out, rot)
@@ -313,7 +320,7 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
         if w >= 0:
             a0, a1, a2, nlz1 = window_row(t, w_t0, w_t1, w_tab, w)
         else:  # the step start's coefficients are columns 20-23 of the map table
-            a0, a1, a2, nlz1 = interpolate(maps, n_map, spacing, psi, 20)
+            a0, a1, a2, nlz1 = interpolate_scaled(maps, n_map, map_scale, map_inv, psi, 20)
         fs1, fsm, fse = 0.0, 0.0, 0.0
         if forced:
             fs1 = anchored_force(shaft, dyn, rot, n0 + i, 0, anchor)
@@ -331,9 +338,9 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
             o_vh[i] = vh
             o_ce[i] = a2
         cm0, cm1, cm2, _, w0 = stage_coefficients(psi + 0.5 * w_dt, t + half, table, n_grid,
-                                                  spacing, w_t0, w_t1, w_tab, w0)
-        ce0, ce1, ce2, _, w0 = stage_coefficients(psi + w_dt, t_next, table, n_grid, spacing,
-                                                  w_t0, w_t1, w_tab, w0)
+                                                  grid_scale, grid_inv, w_t0, w_t1, w_tab, w0)
+        ce0, ce1, ce2, _, w0 = stage_coefficients(psi + w_dt, t_next, table, n_grid,
+                                                  grid_scale, grid_inv, w_t0, w_t1, w_tab, w0)
         fm, pf = pulse_at(t + half, pf, i_t0, i_dur, i_peak)
         fe, pf = pulse_at(t_next, pf, i_t0, i_dur, i_peak)
         xs, vs, xh, vh = step_linear(

@@ -396,8 +396,16 @@ def build_table(k, dyn, n_grid, table, j0, j1):
 def interpolate(table, n_grid, spacing, psi, col):
     """Columns col, col + 1, col + 2 (linear interpolation) and col + 3 (nearest: N_LZ) of
     a table over one ball spacing at cage angle ``psi``."""
-    u = psi * (n_grid / spacing)
-    u -= n_grid * math.floor(u * (1.0 / n_grid))
+    return interpolate_scaled(table, n_grid, n_grid / spacing, 1.0 / n_grid, psi, col)
+
+
+@njit(cache=True)
+def interpolate_scaled(table, n_grid, scale, inv, psi, col):
+    """:func:`interpolate` with its two quotients given, ``scale`` = n_grid / spacing and
+    ``inv`` = 1 / n_grid (the same values: a loop computes them once; each division is a
+    long wait in an explicit step's chain)."""
+    u = psi * scale
+    u -= n_grid * math.floor(u * inv)
     return row_at(table, n_grid, u, col)
 
 
