@@ -353,7 +353,7 @@ class TransmissionPath:
         a_in = np.asarray(x, dtype=np.float64)
         n = a_in.shape[0]
         factors = self._factors(shaft_angle, n)
-        if self._b.shape[1] == 3:  # the simulation's rate: one pass
+        if self.fit_hz is None:  # the simulation's rate, biquads: one pass
             empty = np.zeros(0)
             out = np.empty(n)
             _biquad_path(a_in, self._noise.normal(n) if self.noise_rms > 0.0 else empty,

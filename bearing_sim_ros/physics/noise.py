@@ -49,16 +49,23 @@ def _rotl(x, k):
 
 
 @njit(cache=True)
+def _step(s0, s1, s2, s3):
+    """xoshiro256**: the next 64 bits and the advanced state, on values (registers)."""
+    result = _rotl(s1 * np.uint64(5), 7) * np.uint64(9)
+    t = s1 << np.uint64(17)
+    s2 ^= s0
+    s3 ^= s1
+    s1 ^= s2
+    s0 ^= s3
+    s2 ^= t
+    s3 = _rotl(s3, 45)
+    return result, s0, s1, s2, s3
+
+
+@njit(cache=True)
 def _next(s):
     """xoshiro256**: the next 64 bits of state s (4 uint64, advanced in place)."""
-    result = _rotl(s[1] * np.uint64(5), 7) * np.uint64(9)
-    t = s[1] << np.uint64(17)
-    s[2] ^= s[0]
-    s[3] ^= s[1]
-    s[1] ^= s[2]
-    s[0] ^= s[3]
-    s[2] ^= t
-    s[3] = _rotl(s[3], 45)
+    result, s[0], s[1], s[2], s[3] = _step(s[0], s[1], s[2], s[3])
     return result
 
 
@@ -79,15 +86,7 @@ def fill_normal(s, out, x, fx, ratio):
     s0, s1, s2, s3 = s[0], s[1], s[2], s[3]
     for k in range(out.shape[0]):
         while True:
-            m = s1 * np.uint64(5)  # xoshiro256**, as _next
-            bits = ((m << np.uint64(7)) | (m >> np.uint64(57))) * np.uint64(9)
-            t = s1 << np.uint64(17)
-            s2 ^= s0
-            s3 ^= s1
-            s1 ^= s2
-            s0 ^= s3
-            s2 ^= t
-            s3 = (s3 << np.uint64(45)) | (s3 >> np.uint64(19))
+            bits, s0, s1, s2, s3 = _step(s0, s1, s2, s3)
             i = np.intp(bits & np.uint64(0xFF))
             u = np.float64(np.int64(bits >> np.uint64(11))) * scale
             if u < ratio[i]:  # inside the layer's rectangle under the next one

@@ -66,20 +66,12 @@ def cage_angle_of(psi_ref, w_dt, n_ref, w_acc, slip, u_ref, knot_steps, knot0, c
 @njit(cache=True)
 def half_step_angle(ph, h):
     """Cage angle (rad) at absolute half step ``h`` (t = h dt / 2), the RK4 stage times."""
-    return half_step_angle_of(ph.psi_ref, ph.w_dt, ph.n_ref, ph.w_acc, ph.slip, ph.u_ref,
-                              ph.knot_steps, ph.knot0, ph.cum, ph.xi, h)
-
-
-@njit(cache=True)
-def half_step_angle_of(psi_ref, w_dt, n_ref, w_acc, slip, u_ref, knot_steps, knot0, cum, xi,
-                       h):
-    """:func:`half_step_angle` from a Phase's fields (see :func:`cage_angle_of`)."""
-    psi = psi_ref + (0.5 * w_dt) * (h - 2 * n_ref)
-    if w_acc != 0.0:
-        m = 0.5 * (h - 2 * n_ref)
-        psi += 0.5 * w_acc * m * m
-    if slip != 0.0:
-        psi += w_dt * slip * (_slip_u_at(cum, xi, knot_steps, knot0, 0.5 * h) - u_ref)
+    psi = ph.psi_ref + (0.5 * ph.w_dt) * (h - 2 * ph.n_ref)
+    if ph.w_acc != 0.0:
+        m = 0.5 * (h - 2 * ph.n_ref)
+        psi += 0.5 * ph.w_acc * m * m
+    if ph.slip != 0.0:
+        psi += ph.w_dt * ph.slip * (_slip_u(ph, 0.5 * h) - ph.u_ref)
     return psi
 
 
@@ -136,14 +128,14 @@ class SlipClock:
 
 
 @njit(cache=True)
-def _pieces(angle, spacing, n_a, n_b, cage, shaft, n_ref, psi_ref, omega_c, theta_ref,
+def _pieces(angle, spacing, first, n_a, n_b, cage, shaft, n_ref, psi_ref, omega_c, theta_ref,
             omega_s, alpha_c, alpha_s, dt, dt2, slip, knot_steps, k0, cum, xi, u_ref):
     """CageSchedule._crossings_pieces compiled: the same operations in the same order as
     its numpy version had (angles_at, shaft_angles_at, SlipClock.value and slope read
-    from the knots k0.. of ``cum``, ``xi``; ``slip`` 0: no clock), so the same values."""
+    from the knots k0.. of ``cum``, ``xi``; ``slip`` 0: no clock), so the same values. The
+    pieces start at ``first`` and at every knot after it."""
     if slip != 0.0:
         k = knot_steps
-        first = max(n_ref, (n_a // k) * k)
         e0 = (first // k + 1) * k
         n_mid = max(0, (n_b - e0 + k - 1) // k) if n_b > e0 else 0
         edges = np.empty(n_mid + 2)
@@ -153,7 +145,7 @@ def _pieces(angle, spacing, n_a, n_b, cage, shaft, n_ref, psi_ref, omega_c, thet
         edges[n_mid + 1] = float(max(n_b, edges[n_mid] + 1))
     else:
         edges = np.empty(2)
-        edges[0] = float(n_ref)
+        edges[0] = float(first)
         edges[1] = float(max(n_b, edges[0] + 1))
     ne = edges.shape[0]
     lv = np.empty(ne)
@@ -169,9 +161,7 @@ def _pieces(angle, spacing, n_a, n_b, cage, shaft, n_ref, psi_ref, omega_c, thet
         if alpha_c != 0.0:
             psi = psi + a2 * m * m
         if slip != 0.0:
-            kk = np.int64(math.floor(s / knot_steps))
-            u = cum[kk - k0] + xi[kk - k0] * (s - float(kk * knot_steps))
-            psi = psi + sw * (u - u_ref)
+            psi = psi + sw * (_slip_u_at(cum, xi, knot_steps, k0, s) - u_ref)
         th = theta_ref + ws * m + b2 * m * m
         lv[q] = cage * psi + shaft * th
     cap = 0
@@ -325,8 +315,8 @@ class CageSchedule:
     def warm() -> None:
         """Load the compiled crossings (numba reads them from its cache at the first call)
         by solving none."""
-        _pieces(0.0, 1.0, 0, 0, 1.0, 0.0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 1, 0,
-                _NO_KNOTS, _NO_KNOTS, 0.0)
+        _pieces(0.0, 1.0, 0, 0, 0, 1.0, 0.0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 1,
+                0, _NO_KNOTS, _NO_KNOTS, 0.0)
 
     def _crossings_pieces(self, angle, spacing, n_a, n_b, cage, shaft):
         """The general case: L is quadratic in time between the knots of the slip clock.
@@ -337,9 +327,9 @@ class CageSchedule:
             first = max(self.n_ref, (n_a // k) * k)
             k0, cum, xi = self.clock.knots(min(n_a, first), max(n_b, first + 1))
             slip, u_ref = float(self.slip), self.u_ref
-        else:
-            k, k0, cum, xi, slip, u_ref = 1, 0, _NO_KNOTS, _NO_KNOTS, 0.0, 0.0
-        return _pieces(float(angle), float(spacing), int(n_a), int(n_b), float(cage),
+        else:  # one piece from the reference step
+            first, k, k0, cum, xi, slip, u_ref = self.n_ref, 1, 0, _NO_KNOTS, _NO_KNOTS, 0.0, 0.0
+        return _pieces(float(angle), float(spacing), int(first), int(n_a), int(n_b), float(cage),
                        float(shaft), int(self.n_ref), float(self.psi_ref), float(self.omega_c),
                        float(self.theta_ref), float(self.omega_s), float(self.alpha_c),
                        float(self.alpha_s), float(self.dt), float(self.dt ** 2), slip, int(k),

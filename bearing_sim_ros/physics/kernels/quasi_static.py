@@ -13,7 +13,7 @@ from numba import njit
 
 from ..faults.outer_race import ball_in_defect
 from ..faults.sink import sink_depth
-from ..schedule import half_step_angle_of, shaft_angle
+from ..schedule import half_step_angle, shaft_angle
 from . import equations
 
 
@@ -233,29 +233,21 @@ def fill_window_tables(win, first, ph, k, dyn):
     offv = np.empty(n)
     knv = np.empty(n)
     dt = ph.dt
-    # the tuples' arrays taken out once (numba counts a reference at every read of a
-    # tuple's array field: a dozen per solved point before)
-    t0s, t1s, balls, thetas, sts, ratios, qs, ps, kns, tables = win
-    psi_ref, w_dt, n_ref, w_acc, slip, u_ref = (ph.psi_ref, ph.w_dt, ph.n_ref, ph.w_acc,
-                                                ph.slip, ph.u_ref)
-    k_steps, knot0, cum, xi = ph.knot_steps, ph.knot0, ph.cum, ph.xi
-    for w in range(first, t0s.shape[0]):
-        tab = tables[w]
+    for w in range(first, win.t0.shape[0]):
+        tab = win.table[w]
         g = tab.shape[0] - 1
-        steps = (t1s[w] - t0s[w]) / dt
+        steps = (win.t1[w] - win.t0[w]) / dt
         stride = 1
         while g % (2 * stride) == 0 and 2 * stride * steps <= WINDOW_STEPS_PER_POINT * g:
             stride *= 2
         xg = -1.0
         for j in range(0, g + 1, stride):
-            t = t0s[w] + (t1s[w] - t0s[w]) * j / g
+            t = win.t0[w] + (win.t1[w] - win.t0[w]) * j / g
             if j == g:
-                t = t1s[w] - 1e-3 * (t1s[w] - t0s[w]) / g  # inside, not at the exit
-            psi = half_step_angle_of(psi_ref, w_dt, n_ref, w_acc, slip, u_ref, k_steps, knot0,
-                                     cum, xi, 2.0 * t / dt)
-            c0, c1, c2, nlz, xg = sunk_coefficients(psi, t, k, dyn, xg, cosv, offv, knv, t0s,
-                                                    t1s, balls, thetas, sts, ratios, qs, ps,
-                                                    kns, 0)
+                t = win.t1[w] - 1e-3 * (win.t1[w] - win.t0[w]) / g  # inside, not at the exit
+            psi = half_step_angle(ph, 2.0 * t / dt)
+            c0, c1, c2, nlz, xg = window_coefficients(psi, t, k, dyn, xg, cosv, offv, knv,
+                                                      win, 0)
             tab[j, 0] = c0
             tab[j, 1] = c1
             tab[j, 2] = c2
@@ -273,25 +265,16 @@ def fill_window_tables(win, first, ph, k, dyn):
 def window_coefficients(psi, t, k, dyn, x_guess, cosv, offv, knv, win, w0):
     """As :func:`coefficients`, with the sinks of the moving defects that hold a ball at
     time t (faults/inner_race.py, faults/rolling_element.py) added to those balls."""
-    return sunk_coefficients(psi, t, k, dyn, x_guess, cosv, offv, knv, win.t0, win.t1,
-                             win.ball, win.theta_d, win.s_t, win.ratio, win.q, win.p, win.kn,
-                             w0)
-
-
-@njit(cache=True)
-def sunk_coefficients(psi, t, k, dyn, x_guess, cosv, offv, knv, t0s, t1s, balls, thetas,
-                      sts, ratios, qs, ps, kns, w0):
-    """:func:`window_coefficients` from the Windows' arrays (a loop over many points
-    takes them out of the tuple once)."""
     in_defect, hs = place_balls(psi, k, cosv, offv, knv)
-    for w in range(w0, t0s.shape[0]):
-        if t0s[w] > t:
+    for w in range(w0, win.t0.shape[0]):
+        if win.t0[w] > t:
             break
-        if t < t1s[w]:
-            rel = thetas[w] * (t - t0s[w]) / (t1s[w] - t0s[w])
-            b = balls[w]
-            offv[b] += sink_depth(rel, thetas[w], sts[w], ratios[w], qs[w], ps[w])
-            knv[b] = kns[w]
+        if t < win.t1[w]:
+            rel = win.theta_d[w] * (t - win.t0[w]) / (win.t1[w] - win.t0[w])
+            b = win.ball[w]
+            offv[b] += sink_depth(rel, win.theta_d[w], win.s_t[w], win.ratio[w], win.q[w],
+                                  win.p[w])
+            knv[b] = win.kn[w]
     x, kb, ce, nlz, hs, fd, idx, s_cos = solve_loads(k, x_guess, cosv, offv, knv,
                                                      in_defect, hs)
     c0, c1, c2 = equations.coefficients(dyn, x, kb, ce, nlz, s_cos)
