@@ -13,8 +13,9 @@ fault frequency, 1X and FTF. Tolerances: kurtosis and crest factor +-50 %, energ
 shared parameters of all four (the structure, noise, load, slip; never per record). Prints
 the table and how many figures are within tolerance; ``--seeds N`` then runs the scenarios
 N more times, every random process (offline.cwru.seed_set: the sensor's noise, the
-slip, the machine's vibration, the ball's wander and rough rolling) seeded 1..N, and prints
-how often each figure is within and the range of its deviation (in units of its tolerance).
+slip, the machine's vibration, the ball's wander and rough rolling, the ball set's sizes)
+seeded 1..N, and prints how often each figure is within and the range of its deviation
+(in units of its tolerance).
 """
 
 from __future__ import annotations

@@ -195,7 +195,8 @@ def compare(data_dir: Path, config_dir: Path, overrides: Mapping[str, Any] | Non
 def seed_set(seed: int) -> dict[str, int]:
     """Every random process of a scenario seeded ``seed`` (the dataset's repeats'
     REPEAT_SEEDS: the sensor's noise, the slip, the machine's vibration, the ball's wander
-    and rough rolling); the scenario files seed them 0."""
+    and rough rolling, the ball set's sizes: another bearing of the same lot); the scenario
+    files seed them 0."""
     return dict.fromkeys(REPEAT_SEEDS, int(seed))
 
 

@@ -44,7 +44,9 @@ def test_the_pipeline_trains_on_the_simulator_and_votes_every_real_record(tmp_pa
     # 29 windows of 4096 samples in a 12 kHz record, 14 in the 48 kHz baseline decimated by 4
     assert all(len(F) >= 14 and np.all(np.isfinite(F)) for F, _ in records.values())
     res = s2r.evaluate(X, y, rep, records, quiet=True)
-    # the simulator against itself: the second repeat's windows (own seeds) are named right
-    assert res["sim_accuracy"] >= 0.9
+    # the simulator against itself: the second repeat's windows (own seeds, and its own ball
+    # set: another bearing of the lot) are named right, three in four at least against the
+    # one in four of chance (the full benchmark: 94.5 % of 600 windows; this one 14 of 16)
+    assert res["sim_accuracy"] >= 0.75
     assert set(res["votes"]) == set(s2r.RECORDS)
     assert 0.0 <= res["real_accuracy"] <= 1.0

@@ -17,8 +17,9 @@ Any parameter name of ``bearing-sim params`` (and the DAQ and node settings) can
 ``fault`` (a fault type of physics/faults or ``healthy``) and ``fault_size`` are labels that
 set the fault groups. A healthy point ignores ``fault_size`` (duplicate points are kept
 once). Each run's seeds (:data:`REPEAT_SEEDS`: the sensor's noise, the slip, the machine's
-vibration, a ball's wander and rough rolling) come from the spec's seed, the point and the
-repeat (numpy SeedSequence), so the same spec gives the same runs.
+vibration, a ball's wander and rough rolling, the ball set's sizes: each repeat another bearing
+of the same lot) come from the spec's seed, the point and the repeat (numpy SeedSequence),
+so the same spec gives the same runs.
 """
 
 from __future__ import annotations
@@ -46,7 +47,8 @@ FAULT_GROUPS = {"outer_race": "defect", "inner_race": "inner_defect",
 FAULT_VALUES = ("healthy", *FAULT_GROUPS)
 LABEL_AXES = ("fault", "fault_size")
 #: the seeds every repeat draws afresh, in the order of SeedSequence's words
-REPEAT_SEEDS = ("sensor.seed", "slip.seed", "transmission.seed", "ball_defect.seed")
+REPEAT_SEEDS = ("sensor.seed", "slip.seed", "transmission.seed", "ball_defect.seed",
+                "bearing.ball_size_seed")
 _KEYS = {"base", "set", "duration", "format", "seed", "repeats", "sweep", "description"}
 #: at most this many runs in one spec (a typo in a count should not start a week of runs)
 MAX_RUNS = 1_000_000
@@ -231,9 +233,10 @@ def _expand(spec: Spec) -> list[Run]:
         for rep in range(spec.repeats):
             if len(runs) >= MAX_RUNS:
                 raise _fail("sweep", f"more than {MAX_RUNS} runs")
-            # (the first two words as before the last two were added: the same sensor and
-            # slip seeds for an old spec)
-            s = np.random.SeedSequence([spec.seed, points, rep]).generate_state(4)
+            # (SeedSequence's words are a prefix-stable stream: the first two as before the
+            # others were added, the same sensor and slip seeds for an old spec)
+            s = np.random.SeedSequence([spec.seed, points, rep]).generate_state(
+                len(REPEAT_SEEDS))
             run_flat = {**flat, **{name: int(v % 2 ** 31) for name, v in zip(REPEAT_SEEDS, s)}}
             index = len(runs)
             run_id = f"run{index:06d}"
