@@ -2,6 +2,7 @@
 impulsiveness grows with the defect's size and the simulated one does not).
 
     .venv/bin/python benchmarks/cwru_events.py [--sim] [--seconds 5] [--set NAME=VALUE ...]
+                                               [--fold | --cage]
 
 For each of the fourteen records (offline.cwru.RECORDS; with ``--sim`` also its scenario,
 ``--seconds`` long): the housing signal band-passed over 2-4.5 kHz (the rig's resonance band,
@@ -12,7 +13,23 @@ a period apart). Printed per record: the events' count, their coefficient of var
 10/50/90 % points of their peaks (m/s^2), the share of events above three times the median
 ("strong"), the modulation of the event sequence at 1X, 2X and FTF (the largest |mean of
 (peak - mean) e^(-2 pi i f t)| / mean within +-2 % of the line: 1 = the peaks go from 0 to
-twice their mean once per period), and the signal's kurtosis.
+twice their mean once per period), and the signal's kurtosis. With ``--fold``: the peaks
+folded on the shaft's turn instead (the shaft's rate within +-2 % of 1X where the sequence's
+modulation is largest; twelve sectors of 30 degrees, the first at the turn's phase 0 of the
+fold, arbitrary), each sector's median peak over the record's median: where in the turn the
+strong impacts come, and how sharply.
+
+With ``--cage``: the ball set's own lines in the envelope instead. When the balls differ (in
+size, in load), the impacts on a defect repeat once per round of the ball set past it,
+every Z impacts, at the rate ``f_set``: FTF for an outer-race defect (the balls pass a
+fixed point) and a ball defect, ``f_r - FTF`` for an inner-race defect (the defect turns
+through the ball set). A random pattern of Z balls puts comparable lines at every k f_set,
+k = 1 .. Z - 1 (its discrete Fourier transform); a pattern that goes once around the set
+(one lobe) puts them at k = 1 and Z - 1 only. Printed: the medians over 1 s windows of the
+envelope lines over the floor (the monitor's band by spectral kurtosis,
+diagnosis.envelope_floor, the slip search of diagnosis.peak_near) at k f_set for k = 1, 2,
+3 and Z - 3 .. Z - 1 (k = 4 and 5 of the 9-ball 6205 fall on shaft lines: BPFO - 2X and 2X,
+BPFI - 3X and 3X), and at 1X.
 
 What it showed on 2026-12-20 (docs/validation.md, fault size and location): the 0.021 in
 outer-race records at 6:00 and 12:00 and the 0.014 in inner race have about one strong
@@ -29,7 +46,13 @@ import numpy as np
 from scipy import signal
 
 from bearing_sim_ros.config.files import parse_assignment
-from bearing_sim_ros.monitor.analysis import envelope, kurtosis
+from bearing_sim_ros.monitor.analysis import (
+    amplitude_spectrum,
+    envelope,
+    kurtosis,
+    spectral_kurtosis_band,
+)
+from bearing_sim_ros.monitor.diagnosis import FaultFrequencies, envelope_floor, peak_near
 from bearing_sim_ros.offline.cwru import RECORDS, frequencies, scenario_parameters, simulate
 from bearing_sim_ros.offline.recordings import read_recording
 
@@ -54,6 +77,54 @@ def modulation(t: np.ndarray, peaks: np.ndarray, line_hz: float) -> float:
     return float(a.max() / peaks.mean())
 
 
+def fold(t: np.ndarray, peaks: np.ndarray, shaft_hz: float, sectors: int = 12
+         ) -> np.ndarray:
+    """Each of ``sectors`` equal sectors of the shaft's turn: the median peak of the events
+    in it over the median of all (the turn's rate: the largest modulation within +-2 %)."""
+    f = np.linspace(0.98 * shaft_hz, 1.02 * shaft_hz, 2001)
+    a = np.abs(np.exp(-2j * np.pi * np.outer(f, t)) @ (peaks - peaks.mean()))
+    sector = np.minimum(((t * f[int(a.argmax())]) % 1.0 * sectors).astype(int), sectors - 1)
+    med = float(np.median(peaks))
+    return np.array([np.median(peaks[sector == i]) / med if np.any(sector == i) else 0.0
+                     for i in range(sectors)])
+
+
+def fold_row(label: str, x: np.ndarray, rate: float, fault_hz: float, shaft_hz: float,
+             ftf_hz: float) -> str:
+    t, pk = events(x, rate, fault_hz)
+    v = fold(t, pk, shaft_hz)
+    return f"{label:24s} " + " ".join(f"{c:5.2f}" for c in v) + f"   {v.max() / v.min():6.1f}"
+
+
+def set_rate(fault: str, fr: FaultFrequencies) -> float:
+    """The rate (Hz) at which the ball set goes once past the defect of a case's fault."""
+    return fr.shaft - fr.ftf if fault == "bpfi" else fr.ftf
+
+
+def line_table(x: np.ndarray, rate: float, fr: FaultFrequencies, lines_hz: list[float],
+               window_s: float = 1.0) -> np.ndarray:
+    """The median over windows of ``window_s`` of each line's envelope peak over the floor."""
+    n = int(round(window_s * rate))
+    rows = []
+    for i in range(0, x.size - n + 1, n):
+        w = x[i:i + n] - x[i:i + n].mean()
+        e = envelope(w, rate, spectral_kurtosis_band(w, rate, 10.0 * fr.bpfo))
+        f, a = amplitude_spectrum(e, rate)
+        floor = max(envelope_floor(f, a, fr), 1e-300)
+        rows.append([peak_near(f, a, hz)[1] / floor for hz in lines_hz])
+    return np.median(np.array(rows), axis=0)
+
+
+def cage_row(label: str, x: np.ndarray, rate: float, fault: str, fr: FaultFrequencies,
+             n_balls: int) -> str:
+    base = set_rate(fault, fr)
+    ks = [1, 2, 3, n_balls - 3, n_balls - 2, n_balls - 1]
+    v = line_table(np.asarray(x, dtype=np.float64), rate, fr,
+                   [k * base for k in ks] + [fr.shaft])
+    return (f"{label:24s} {base:6.2f}  " + " ".join(f"{c:5.1f}" for c in v[:3]) + " | "
+            + " ".join(f"{c:5.1f}" for c in v[3:6]) + f"   {v[6]:5.1f}")
+
+
 def row(label: str, x: np.ndarray, rate: float, fault_hz: float, shaft_hz: float,
         ftf_hz: float) -> str:
     t, pk = events(x, rate, fault_hz)
@@ -72,20 +143,38 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=5.0, help="simulated seconds per case")
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                     help="change a shared parameter of the scenarios")
+    mode = ap.add_mutually_exclusive_group()
+    mode.add_argument("--fold", action="store_true",
+                      help="the peaks folded on the shaft's turn, twelve sectors")
+    mode.add_argument("--cage", action="store_true",
+                      help="the envelope lines at the ball set's harmonics")
     a = ap.parse_args()
     overrides = dict(parse_assignment(s) for s in a.set)
-    print(f"{'record':24s} {'n':>5s} {'cv':>5s} {'p10':>6s} {'p50':>6s} {'p90':>6s} "
-          f"{'strong':>6s} {'1X':>5s} {'2X':>5s} {'FTF':>5s} {'kurt':>6s}")
+    if a.cage:
+        print(f"{'record':24s} {'f_set':>6s}  lines over the floor at k f_set, "
+              "k = 1 2 3 | Z-3 Z-2 Z-1   and 1X")
+    elif a.fold:
+        print(f"{'record':24s} median peak per 30 degrees of the shaft's turn / the "
+              "record's median" + " " * 23 + "max/min")
+    else:
+        print(f"{'record':24s} {'n':>5s} {'cv':>5s} {'p10':>6s} {'p50':>6s} {'p90':>6s} "
+              f"{'strong':>6s} {'1X':>5s} {'2X':>5s} {'FTF':>5s} {'kurt':>6s}")
+    show = fold_row if a.fold else row
     for case in RECORDS[1:]:
         flat = {**scenario_parameters(case, CONFIG, overrides), "daq_rate": case.rate}
         kin, _ = frequencies(flat)
         fault_hz = {"bpfo": kin.bpfo, "bpfi": kin.bpfi, "2bsf": 2.0 * kin.bsf}[case.fault]
         lines = (fault_hz, kin.shaft_hz, kin.ftf)
         real = read_recording(DATA / case.record, rate=case.rate).accel
-        print(row(case.name + " real", real, case.rate, *lines), flush=True)
-        if a.sim:
-            print(row(case.name + " sim", simulate(flat, a.seconds), case.rate, *lines),
-                  flush=True)
+        signals = [("real", real)] + ([("sim", simulate(flat, a.seconds))] if a.sim else [])
+        for label, x in signals:
+            if a.cage:
+                _, fr = frequencies(flat)
+                text = cage_row(f"{case.name} {label}", x, case.rate, case.fault, fr,
+                                int(flat["bearing.n_balls"]))
+            else:
+                text = show(f"{case.name} {label}", x, case.rate, *lines)
+            print(text, flush=True)
 
 
 if __name__ == "__main__":
