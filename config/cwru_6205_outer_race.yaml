@@ -13,6 +13,8 @@ bearing_sim:
       ball_diameter: 0.00794
       pitch_diameter: 0.03904
       clearance: -5.0e-06
+      # ten times a real ball set's (ISO 3290-1: G10-G28 lots span 0.5-1.4 um): it stands in
+      # for impulsiveness the model lacks (docs/validation.md, the ball set's own lines)
       ball_size_spread: 3.5e-06
     structure:
       cross_axis: 0.75

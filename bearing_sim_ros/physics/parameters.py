@@ -50,8 +50,9 @@ class BearingGeometry:
         0.0, "Standard deviation of the balls' effective diameters (size, waviness): each "
         "ball then carries its own load, so the impacts vary once per cage revolution (FTF); "
         "it acts on the impacts (the load distribution's table keeps nominal balls)", "m",
-        0.0, 20e-6, "off; ISO 3290 grade G10 balls: 0.25 um lot diameter variation, more with "
-        "wear (docs/model.md)")
+        0.0, 20e-6, "off; ISO 3290-1:2014 Table 1, the lot diameter variation V_DwL (the "
+        "range of a bearing's balls, about 3 standard deviations for nine): grade G10 "
+        "0.5 um, G28 1.4 um (docs/model.md)")
     ball_size_seed: int = _p(0, "Seed of the balls' diameter deviations", "", 0, 2 ** 31 - 1)
     inner_groove_curvature: float = _p(
         0.52, "Inner groove radius / ball diameter f_i", "1", 0.5, 0.6,
