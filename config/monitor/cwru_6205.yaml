@@ -8,10 +8,10 @@
 bearing_monitor:
   ros__parameters:
     window: 1
-    line_outer: 7
-    line_inner: 8
+    line_outer: 5
+    line_inner: 7
     line_ball: 4
     confirm: 3
-    strong_outer: 8.4
-    strong_inner: 8
+    strong_outer: 51
+    strong_inner: 7.3
     strong_ball: 5.6
