@@ -27,7 +27,7 @@ REALISTIC = {
     "slip.std": 0.001, "forcing.unbalance": 1e-4, "bearing.ball_size_spread": 1e-6,
     "sensor.enabled": True, "transmission.mode1_hz": 3000.0,
     "transmission.machine_noise": 1e-4, "transmission.noise_modulation": 0.2,
-    "transmission.band_noise": 0.01,
+    "transmission.band_noise": 0.01, "transmission.rotor_harmonics": 0.01,
 }
 
 

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 from typing import Any, Mapping
 
 from .. import specs
+from ..errors import ParameterError
 from ..specs import ParameterEntry
 from ..specs import param as _p
 
@@ -89,6 +90,17 @@ class Transmission:
     band_noise_damping: float = _p(0.03, "Damping ratio zeta_n of the band (its noise "
                                    "bandwidth is pi zeta_n f_n)", "1", 1e-4, 1.0,
                                    "no source: the CWRU normal record's band, 250 Hz wide")
+    rotor_harmonics: float = _p(
+        0.0, "The machine's rotor-borne harmonics at the sensor: the rms of sum_k A_k "
+        "cos(k theta_s + phi_k) over the orders rotor_harmonics_low .. _high, the A_k and "
+        "phi_k random (seed) (daq/rotor.py)", "m/s^2", 0.0, 1000.0,
+        "off; the CWRU rig's records: 0.3-40 % of their power in 10-25X, about 0.01-3 m/s^2 "
+        "(docs/validation.md, the part below 1 kHz)")
+    rotor_harmonics_low: int = _p(10, "Lowest shaft order of rotor_harmonics", "1", 1, 1000,
+                                  "the CWRU records' lines: 10-25X")
+    rotor_harmonics_high: int = _p(25, "Highest shaft order of rotor_harmonics (at least "
+                                   "rotor_harmonics_low)", "1", 1, 1000,
+                                   "the CWRU records' lines: 10-25X")
     seed: int = _p(0, "Seed of the machine's vibration", "", 0, 2 ** 31 - 1)
 
 
@@ -103,6 +115,11 @@ class DaqParameters:
 
     def __post_init__(self) -> None:
         specs.validate_ranges(self)
+        t = self.transmission
+        if t.rotor_harmonics_high < t.rotor_harmonics_low:
+            raise ParameterError("transmission.rotor_harmonics_high", t.rotor_harmonics_high,
+                                 f">= transmission.rotor_harmonics_low "
+                                 f"({t.rotor_harmonics_low})")
 
     def to_flat(self) -> dict[str, Any]:
         return specs.to_flat(self)

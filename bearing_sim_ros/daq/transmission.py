@@ -51,6 +51,7 @@ from numba import njit
 
 from ..physics.noise import NormalStream
 from .parameters import Transmission
+from .rotor import RotorHarmonics
 
 #: modes of transmission.* (mode1..mode3)
 N_MODES = 3
@@ -294,6 +295,7 @@ class TransmissionPath:
         if self.deviation > FIT_TOLERANCE:
             raise ValueError(f"the path's sections deviate by {self.deviation:.2g} at "
                              f"{self.rate:g} Hz (more than {FIT_TOLERANCE:g})")
+        self._harmonics = RotorHarmonics(config)
         spacing = int(ANCHOR_ANGLE * self.rate / _MAX_SHAFT)
         self._spacing = min(max(spacing, 1), 4096)
         self._anchor = np.zeros(3)
@@ -324,20 +326,25 @@ class TransmissionPath:
     @property
     def enabled(self) -> bool:
         return (bool(self.modes) or self.noise_rms > 0.0 or self.band_rms > 0.0
-                or self.direct != 1.0)
+                or self.direct != 1.0 or self._harmonics.enabled)
 
     @property
     def needs_shaft_angle(self) -> bool:
+        return self._modulated or self._harmonics.enabled
+
+    @property
+    def _modulated(self) -> bool:
         return (self.noise_rms > 0.0 or self.band_rms > 0.0) and (
             self.config.noise_modulation > 0.0)
 
     def _factors(self, shaft_angle: np.ndarray | None, n: int) -> np.ndarray:
         """1 + m cos(theta_s - phase) per sample, or empty (unmodulated)."""
-        if not self.needs_shaft_angle:
+        if self.needs_shaft_angle and (shaft_angle is None
+                                       or np.asarray(shaft_angle).shape[0] != n):
+            raise ValueError("transmission.noise_modulation and rotor_harmonics need the "
+                             "shaft angle of every sample")
+        if not self._modulated:
             return np.zeros(0)
-        if shaft_angle is None or np.asarray(shaft_angle).shape[0] != n:
-            raise ValueError("transmission.noise_modulation needs the shaft angle of every "
-                             "sample")
         out = np.empty(n)
         _phase_factors(np.asarray(shaft_angle, dtype=np.float64), self.n_in, self._spacing,
                        self.config.noise_modulation,
@@ -361,8 +368,7 @@ class TransmissionPath:
                          self._state,
                          self._band_noise.normal(n) if self.band_rms > 0.0 else empty,
                          self.band_rms, *self._band_sections(), out)
-            self.n_in += n
-            return out
+            return self._finish(out, shaft_angle, n)
         if self.noise_rms > 0.0:
             noisy = np.empty(n)
             _add_noise(a_in, self._noise.normal(n), self.noise_rms, factors, noisy)
@@ -375,6 +381,12 @@ class TransmissionPath:
             band = np.empty(n)
             _sections(src, 0.0, np.ones(1), self._band_b, self._band_a, self._band_state, band)
             out += band
+        return self._finish(out, shaft_angle, n)
+
+    def _finish(self, out: np.ndarray, shaft_angle: np.ndarray | None, n: int) -> np.ndarray:
+        """The rotor's harmonics added (daq/rotor.py), the samples counted."""
+        if self._harmonics.enabled:
+            self._harmonics.add(shaft_angle, out)
         self.n_in += n
         return out
 
