@@ -75,6 +75,10 @@ def test_spec_expands_deterministically_with_labels(tmp_path):
     ("duration: 1\nbase: nothing.yaml\n", "base"),
     ("duration: 1\nrepeat: 2\n", "repeat"),
     ("duration: [1\n", "YAML"),
+    ("duration: 1\nset: {radial_load: {random: [300.0, 100.0]}}\n", "set.radial_load.random"),
+    ("duration: 1\nset: {radial_load: {log_random: [0.0, 100.0]}}\n", "set.radial_load"),
+    ("duration: 1\nset: {radial_load: {uniform: [1.0, 2.0]}}\n", "set.radial_load"),
+    ("duration: 1\nset: {radial_load: {random: [-50.0, 100.0]}}\n", "radial_load"),
 ])
 def test_a_bad_spec_fails_before_any_run(tmp_path, capsys, text, culprit):
     """Exit 2, the culprit named, nothing written (the output directory is not created)."""
@@ -82,6 +86,27 @@ def test_a_bad_spec_fails_before_any_run(tmp_path, capsys, text, culprit):
     assert main(["dataset", str(_spec(tmp_path, text)), "--out", str(out)]) == 2
     assert culprit in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_a_set_value_drawn_per_run(tmp_path):
+    """{log_random: [lo, hi]} in ``set``: every run (each point and repeat) its own value in
+    [lo, hi], the same ones from the same spec, another spec seed other ones; a plain value
+    and the runs' seeds as without it."""
+    text = ("duration: 0.1\nseed: 3\nrepeats: 3\n"
+            "set: {transmission.rotor_harmonics: {log_random: [0.05, 2.0]}, daq_rate: 12000.0}\n"
+            "sweep:\n  radial_load: [100.0, 200.0]\n")
+    runs = load_spec(_spec(tmp_path, text, "a.yaml")).runs
+    values = [r.flat["transmission.rotor_harmonics"] for r in runs]
+    assert len(values) == 6 and len(set(values)) == 6
+    assert all(0.05 <= v <= 2.0 for v in values)
+    again = load_spec(_spec(tmp_path, text, "b.yaml")).runs
+    assert [r.flat["transmission.rotor_harmonics"] for r in again] == values
+    other = load_spec(_spec(tmp_path, text.replace("seed: 3", "seed: 4"), "c.yaml")).runs
+    assert set(r.flat["transmission.rotor_harmonics"] for r in other).isdisjoint(values)
+    plain = load_spec(_spec(tmp_path, text.replace(
+        "{log_random: [0.05, 2.0]}", "0.1"), "d.yaml")).runs
+    assert all(r.flat["daq_rate"] == 12000.0 for r in runs)
+    assert [r.flat["slip.seed"] for r in plain] == [r.flat["slip.seed"] for r in runs]
 
 
 @pytest.fixture(scope="module")

@@ -2,7 +2,8 @@
 validated as a whole before any run starts.
 
     base: config/default.yaml          # parameter file(s), relative to the spec (optional)
-    set: {daq_rate: 12000.0}           # fixed overrides (optional)
+    set: {daq_rate: 12000.0,           # fixed overrides (optional), or drawn per run:
+          transmission.rotor_harmonics: {log_random: [0.05, 2.0]}}   # (or random: uniform)
     duration: 2.0                      # s per run
     format: parquet                    # or mcap (a bag per run)
     seed: 0                            # of the random draws and of each run's seeds
@@ -19,7 +20,10 @@ set the fault groups. A healthy point ignores ``fault_size`` (duplicate points a
 once). Each run's seeds (:data:`REPEAT_SEEDS`: the sensor's noise, the slip, the machine's
 vibration, a ball's wander and rough rolling, the ball set's sizes: each repeat another bearing
 of the same lot) come from the spec's seed, the point and the repeat (numpy SeedSequence),
-so the same spec gives the same runs.
+so the same spec gives the same runs. A ``set`` value {random: [lo, hi]} or {log_random:
+[lo, hi]} is drawn afresh for every run (uniform, or uniform in its logarithm) from the
+spec's seed, the point, the repeat and the name: a nuisance a training set should vary
+without multiplying its runs (an axis's ``random`` draws are values shared by every point).
 """
 
 from __future__ import annotations
@@ -126,6 +130,41 @@ def _axis_values(name: str, raw: Any, seed: int) -> list[Any]:
                                  "or {random: [lo, hi], count: n}")
 
 
+#: the forms of a ``set`` value drawn afresh for every run: uniform, or log-uniform
+PER_RUN = ("random", "log_random")
+
+
+def _per_run(name: str, raw: Any) -> tuple[str, float, float] | None:
+    """(kind, lo, hi) of a ``set`` value {random: [lo, hi]} or {log_random: [lo, hi]} (a draw
+    per run), None for a plain value; SpecError naming ``set.name`` for a malformed one."""
+    if not (isinstance(raw, dict) and len(raw) == 1 and next(iter(raw)) in PER_RUN):
+        if isinstance(raw, dict):
+            raise _fail(f"set.{name}", f"{raw!r}: a value, {{random: [lo, hi]}} or "
+                                       "{log_random: [lo, hi]} (a draw per run)")
+        return None
+    kind, lims = next(iter(raw.items()))
+    if not (isinstance(lims, list) and len(lims) == 2
+            and all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                    and math.isfinite(v) for v in lims) and lims[0] <= lims[1]
+            and (kind == "random" or lims[0] > 0)):
+        valid = "0 < lo <= hi" if kind == "log_random" else "lo <= hi"
+        raise _fail(f"set.{name}.{kind}", f"{lims!r} is not two finite numbers [lo, hi], "
+                                          f"{valid}")
+    return kind, float(lims[0]), float(lims[1])
+
+
+def _draw(spec_seed: int, point: int, rep: int, name: str, kind: str, lo: float,
+          hi: float) -> float:
+    """Run (point, rep)'s own draw of ``name``: a pure function of the spec's seed, the
+    point, the repeat and the name."""
+    rng = np.random.Generator(np.random.PCG64([spec_seed, point, rep,
+                                               zlib.crc32(name.encode())]))
+    u = float(rng.uniform(0.0, 1.0))
+    if kind == "log_random":
+        return float(math.exp(math.log(lo) + u * (math.log(hi) - math.log(lo))))
+    return lo + u * (hi - lo)
+
+
 def load_spec(path: str | Path) -> Spec:
     """Read, expand and validate a spec: every run's scenario is built (so every value is
     checked against its range) before anything runs. Raises SpecError naming the key."""
@@ -183,9 +222,15 @@ def load_spec(path: str | Path) -> Spec:
                 raise _fail("sweep.fault", f"{bad[0]!r}: valid is one of "
                                            f"{', '.join(FAULT_VALUES)}")
         axes.append((name, values))
-    for name in fixed:
+    for name, raw in fixed.items():
         if name not in names:
             raise _fail(f"set.{name}", str(UnknownParameterError(name, sorted(names))))
+        drawn = _per_run(name, raw)
+        for end in drawn[1:] if drawn else ():  # both ends valid: every draw between them
+            try:
+                scenario_from_flat({name: end})
+            except BearingSimError as e:
+                raise _fail(f"set.{name}.{drawn[0]}", str(e)) from None
     spec = Spec(path, files, {**base_flat, **fixed}, float(duration), fmt, seed, repeats, axes,
                 text)
     spec.runs = _expand(spec)
@@ -238,6 +283,10 @@ def _expand(spec: Spec) -> list[Run]:
             s = np.random.SeedSequence([spec.seed, points, rep]).generate_state(
                 len(REPEAT_SEEDS))
             run_flat = {**flat, **{name: int(v % 2 ** 31) for name, v in zip(REPEAT_SEEDS, s)}}
+            for name, raw in flat.items():  # the set values drawn per run
+                drawn = _per_run(name, raw)
+                if drawn is not None:
+                    run_flat[name] = _draw(spec.seed, points, rep, name, *drawn)
             index = len(runs)
             run_id = f"run{index:06d}"
             try:
