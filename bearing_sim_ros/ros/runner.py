@@ -41,16 +41,17 @@ def run(prog: str, factory: Callable[[], Node], args: list[str] | None,
     def on_signal(signum, frame):  # noqa: ARG001
         stop["flag"] = True
 
+    # our handlers, not rclpy's, from before rclpy.init: a SIGTERM while the node is still
+    # being built (its first start compiles the kernels) must stop it cleanly, not invalidate
+    # its context (one before this point, during the module's imports, still ends the process)
+    signal.signal(signal.SIGTERM, on_signal)
+    signal.signal(signal.SIGINT, on_signal)
     try:
-        # our handlers, not rclpy's: a SIGTERM while the node is still being built (its first
-        # start compiles the kernels) must stop it cleanly, not invalidate its context
         rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     except Exception as e:  # noqa: BLE001 - rclpy raises its C layer's RCLError here
         # a malformed --params-file or argument: rcl says which, not where in our terms
         print(f"{prog}: error: {_rcl_message(e)}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    signal.signal(signal.SIGTERM, on_signal)
-    signal.signal(signal.SIGINT, on_signal)
     try:
         node = factory()
     except BearingSimError as e:

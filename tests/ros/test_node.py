@@ -185,12 +185,21 @@ def test_bad_startup_parameters_exit_2(tmp_path, args, message):
 
 
 def test_sigterm_and_sigint_stop_cleanly():
+    """A signal once the node streams (its start line logged: a fixed sleep raced the start-up
+    on a loaded machine, where the imports alone may take seconds) stops it with 0."""
     for sig in (signal.SIGTERM, signal.SIGINT):
         node = start_node()
-        time.sleep(2.0)
+        head, end = [], time.monotonic() + 60.0
+        while time.monotonic() < end:
+            line = node.stderr.readline()
+            head.append(line)
+            if not line or "bearing_sim:" in line:
+                break
+        assert "bearing_sim:" in head[-1], "".join(head)
+        time.sleep(0.5)
         node.send_signal(sig)
         code, _, err = stop(node)
-        assert code == 0, err
+        assert code == 0, "".join(head) + err
         assert "stopping" in err
 
 
