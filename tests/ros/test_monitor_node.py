@@ -7,6 +7,8 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from services import call as call_service  # noqa: E402
 
 
 def test_monitor_publishes_diagnostics_and_indicators():
@@ -42,9 +44,8 @@ def test_monitor_publishes_diagnostics_and_indicators():
         client = me.create_client(GetParameters, "/bearing_monitor/get_parameters")
         assert client.wait_for_service(timeout_sec=10)
         names = ["line_outer", "line_inner", "line_ball", "strong_outer", "window"]
-        future = client.call_async(GetParameters.Request(names=names))
-        rclpy.spin_until_future_complete(me, future, timeout_sec=10)
-        held = [v.double_value for v in future.result().values]
+        held = [v.double_value for v in
+                call_service(rclpy, me, client, GetParameters.Request(names=names)).values]
     finally:
         me.destroy_node()
         rclpy.shutdown()

@@ -12,6 +12,9 @@ import pytest
 
 from bearing_sim_ros.physics.kinematics import kinematics
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from services import call as call_service  # noqa: E402
+
 ROOT = Path(__file__).resolve().parents[2]
 LISTENER = Path(__file__).with_name("listener.py")
 PERIOD = kinematics(1500.0, 32.94e-3, 8.7e-3, 7).ball_pass_period
@@ -120,9 +123,7 @@ def test_bad_and_good_runtime_parameters(tmp_path):
         def set_param(name, value):
             req = SetParameters.Request(parameters=[ParamMsg(name=name, value=ParameterValue(
                 type=ParameterType.PARAMETER_DOUBLE, double_value=value))])
-            fut = cli.call_async(req)
-            rclpy.spin_until_future_complete(me, fut, timeout_sec=10.0)
-            return fut.result().results[0]
+            return call_service(rclpy, me, cli, req).results[0]
 
         def spin(seconds):
             end = time.monotonic() + seconds
@@ -279,9 +280,7 @@ def test_hardware_in_the_loop_inputs_and_services():
         assert pause.wait_for_service(timeout_sec=20.0)
 
         def call(cli, req):
-            fut = cli.call_async(req)
-            rclpy.spin_until_future_complete(me, fut, timeout_sec=10.0)
-            return fut.result()
+            return call_service(rclpy, me, cli, req)
 
         _spin(rclpy, me, 20.0, until=lambda: len(blocks) > 20)
         assert impacts == []  # healthy
@@ -366,9 +365,7 @@ def test_parameters_the_ros_way():
         def call(srv_type, name, req):
             cli = me.create_client(srv_type, f"/bearing_sim/{name}")
             assert cli.wait_for_service(timeout_sec=20.0)
-            fut = cli.call_async(req)
-            rclpy.spin_until_future_complete(me, fut, timeout_sec=10.0)
-            return fut.result()
+            return call_service(rclpy, me, cli, req)
 
         got = call(GetParameters, "get_parameters", GetParameters.Request(names=["radial_load"]))
         assert got.values[0].type == ParameterType.PARAMETER_DOUBLE  # -p ...:=150 (an int)
