@@ -26,8 +26,8 @@ fixed point) and a ball defect, ``f_r - FTF`` for an inner-race defect (the defe
 through the ball set). A random pattern of Z balls puts comparable lines at every k f_set,
 k = 1 .. Z - 1 (its discrete Fourier transform); a pattern that goes once around the set
 (one lobe) puts them at k = 1 and Z - 1 only. Printed: the medians over 1 s windows of the
-envelope lines over the floor (the monitor's band by spectral kurtosis,
-diagnosis.envelope_floor, the slip search of diagnosis.peak_near) at k f_set for k = 1, 2,
+envelope lines over the floor (monitor/signature.envelope_lines, as the calibration's
+figures) at k f_set for k = 1, 2,
 3 and Z - 3 .. Z - 1 (k = 4 and 5 of the 9-ball 6205 fall on shaft lines: BPFO - 2X and 2X,
 BPFI - 3X and 3X), and at 1X.
 
@@ -46,13 +46,9 @@ import numpy as np
 from scipy import signal
 
 from bearing_sim_ros.config.files import parse_assignment
-from bearing_sim_ros.monitor.analysis import (
-    amplitude_spectrum,
-    envelope,
-    kurtosis,
-    spectral_kurtosis_band,
-)
-from bearing_sim_ros.monitor.diagnosis import FaultFrequencies, envelope_floor, peak_near
+from bearing_sim_ros.monitor.analysis import envelope, kurtosis
+from bearing_sim_ros.monitor.diagnosis import FaultFrequencies
+from bearing_sim_ros.monitor.signature import envelope_lines
 from bearing_sim_ros.offline.cwru import RECORDS, frequencies, scenario_parameters, simulate
 from bearing_sim_ros.offline.recordings import read_recording
 
@@ -70,10 +66,17 @@ def events(x: np.ndarray, rate: float, fault_hz: float) -> tuple[np.ndarray, np.
     return idx / rate, env[idx]
 
 
+def scan(t: np.ndarray, peaks: np.ndarray, line_hz: float, points: int
+         ) -> tuple[np.ndarray, np.ndarray]:
+    """(frequencies, |sum of (peak - mean) e^(-2 pi i f t)|) at ``points`` frequencies
+    within +-2 % of ``line_hz``."""
+    f = np.linspace(0.98 * line_hz, 1.02 * line_hz, points)
+    return f, np.abs(np.exp(-2j * np.pi * np.outer(f, t)) @ (peaks - peaks.mean()))
+
+
 def modulation(t: np.ndarray, peaks: np.ndarray, line_hz: float) -> float:
     """The event sequence's modulation depth at ``line_hz`` (searched within +-2 %)."""
-    f = np.linspace(0.98 * line_hz, 1.02 * line_hz, 401)
-    a = np.abs(np.exp(-2j * np.pi * np.outer(f, t)) @ (peaks - peaks.mean())) / len(peaks)
+    a = scan(t, peaks, line_hz, 401)[1] / len(peaks)
     return float(a.max() / peaks.mean())
 
 
@@ -81,8 +84,7 @@ def fold(t: np.ndarray, peaks: np.ndarray, shaft_hz: float, sectors: int = 12
          ) -> np.ndarray:
     """Each of ``sectors`` equal sectors of the shaft's turn: the median peak of the events
     in it over the median of all (the turn's rate: the largest modulation within +-2 %)."""
-    f = np.linspace(0.98 * shaft_hz, 1.02 * shaft_hz, 2001)
-    a = np.abs(np.exp(-2j * np.pi * np.outer(f, t)) @ (peaks - peaks.mean()))
+    f, a = scan(t, peaks, shaft_hz, 2001)
     sector = np.minimum(((t * f[int(a.argmax())]) % 1.0 * sectors).astype(int), sectors - 1)
     med = float(np.median(peaks))
     return np.array([np.median(peaks[sector == i]) / med if np.any(sector == i) else 0.0
@@ -105,13 +107,8 @@ def line_table(x: np.ndarray, rate: float, fr: FaultFrequencies, lines_hz: list[
                window_s: float = 1.0) -> np.ndarray:
     """The median over windows of ``window_s`` of each line's envelope peak over the floor."""
     n = int(round(window_s * rate))
-    rows = []
-    for i in range(0, x.size - n + 1, n):
-        w = x[i:i + n] - x[i:i + n].mean()
-        e = envelope(w, rate, spectral_kurtosis_band(w, rate, 10.0 * fr.bpfo))
-        f, a = amplitude_spectrum(e, rate)
-        floor = max(envelope_floor(f, a, fr), 1e-300)
-        rows.append([peak_near(f, a, hz)[1] / floor for hz in lines_hz])
+    rows = [envelope_lines(x[i:i + n] - x[i:i + n].mean(), rate, fr, lines_hz)[0]
+            for i in range(0, x.size - n + 1, n)]
     return np.median(np.array(rows), axis=0)
 
 
@@ -162,14 +159,13 @@ def main() -> None:
     show = fold_row if a.fold else row
     for case in RECORDS[1:]:
         flat = {**scenario_parameters(case, CONFIG, overrides), "daq_rate": case.rate}
-        kin, _ = frequencies(flat)
+        kin, fr = frequencies(flat)
         fault_hz = {"bpfo": kin.bpfo, "bpfi": kin.bpfi, "2bsf": 2.0 * kin.bsf}[case.fault]
         lines = (fault_hz, kin.shaft_hz, kin.ftf)
         real = read_recording(DATA / case.record, rate=case.rate).accel
         signals = [("real", real)] + ([("sim", simulate(flat, a.seconds))] if a.sim else [])
         for label, x in signals:
             if a.cage:
-                _, fr = frequencies(flat)
                 text = cage_row(f"{case.name} {label}", x, case.rate, case.fault, fr,
                                 int(flat["bearing.n_balls"]))
             else:

@@ -94,7 +94,7 @@ class Transmission:
         0.0, "The machine's rotor-borne harmonics at the sensor: the rms of sum_k A_k "
         "cos(k theta_s + phi_k) over the orders rotor_harmonics_low .. _high, the A_k and "
         "phi_k random (seed) (daq/rotor.py)", "m/s^2", 0.0, 1000.0,
-        "off; the CWRU rig's records: 0.3-40 % of their power in 10-25X, about 0.01-3 m/s^2 "
+        "off; the CWRU rig's records: 0.3-40 % of their power in 10-25X, about 0.3-2 m/s^2 "
         "(docs/validation.md, the part below 1 kHz)")
     rotor_harmonics_low: int = _p(10, "Lowest shaft order of rotor_harmonics", "1", 1, 1000,
                                   "the CWRU records' lines: 10-25X")

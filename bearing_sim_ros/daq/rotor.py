@@ -71,7 +71,6 @@ class RotorHarmonics:
         phases = rng.uniform(0.0, 2.0 * math.pi, size=k1 - k0 + 1)
         amps *= self.level / max(math.sqrt(0.5 * float(np.sum(amps * amps))), 1e-300)
         self.k0 = k0
-        self.orders = np.arange(k0, k1 + 1)
         self.amplitudes = amps
         self._c = amps * np.cos(phases)
         self._s = amps * np.sin(phases)

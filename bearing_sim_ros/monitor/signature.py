@@ -38,11 +38,19 @@ def signature(x: np.ndarray, rate: float, fr: FaultFrequencies, fault_hz: float,
     c = np.cumsum(p[sel])
     c /= c[-1]
     q = tuple(float(f[sel][min(np.searchsorted(c, v), sel.sum() - 1)]) for v in (0.1, 0.5, 0.9))
-    band = spectral_kurtosis_band(x, rate, 10.0 * fr.bpfo)
-    fe, se = amplitude_spectrum(envelope(x, rate, band), rate)
-    floor = envelope_floor(fe, se, fr)
-    lines = [peak_near(fe, se, f0)[1] / floor for f0 in (fault_hz, fr.shaft, fr.ftf)]
+    lines, band = envelope_lines(x, rate, fr, (fault_hz, fr.shaft, fr.ftf))
     return Signature(rms, kurtosis(x), float(np.max(np.abs(x)) / rms), q, *lines, band)
 
 
-__all__ = ["Signature", "signature"]
+def envelope_lines(x: np.ndarray, rate: float, fr: FaultFrequencies, lines_hz
+                   ) -> tuple[list[float], tuple[float, float]]:
+    """The envelope spectrum's largest value within the slip search about each of
+    ``lines_hz`` over its floor (the monitor's band by spectral kurtosis above 10 BPFO,
+    diagnosis.envelope_floor, diagnosis.peak_near), and the band."""
+    band = spectral_kurtosis_band(x, rate, 10.0 * fr.bpfo)
+    fe, se = amplitude_spectrum(envelope(x, rate, band), rate)
+    floor = envelope_floor(fe, se, fr)
+    return [peak_near(fe, se, f0)[1] / floor for f0 in lines_hz], band
+
+
+__all__ = ["Signature", "envelope_lines", "signature"]

@@ -267,6 +267,9 @@ def _expand(spec: Spec) -> list[Run]:
     seen: set[str] = set()
     names = [n for n, _ in spec.axes]
     combos = itertools.product(*[v for _, v in spec.axes]) if spec.axes else [()]
+    # the set values drawn per run (an axis of the same name replaces its set value)
+    per_run = {name: d for name, raw in spec.fixed.items()
+               if name not in names and (d := _per_run(name, raw)) is not None}
     points = 0
     for combo in combos:
         values = dict(zip(names, combo))
@@ -283,10 +286,8 @@ def _expand(spec: Spec) -> list[Run]:
             s = np.random.SeedSequence([spec.seed, points, rep]).generate_state(
                 len(REPEAT_SEEDS))
             run_flat = {**flat, **{name: int(v % 2 ** 31) for name, v in zip(REPEAT_SEEDS, s)}}
-            for name, raw in flat.items():  # the set values drawn per run
-                drawn = _per_run(name, raw)
-                if drawn is not None:
-                    run_flat[name] = _draw(spec.seed, points, rep, name, *drawn)
+            for name, drawn in per_run.items():
+                run_flat[name] = _draw(spec.seed, points, rep, name, *drawn)
             index = len(runs)
             run_id = f"run{index:06d}"
             try:
