@@ -137,7 +137,8 @@ def derive(params: ModelParameters) -> DerivedConstants:
     dynamics = DynamicsConstants(formulation.code, 1.0 / s.shaft_mass, 1.0 / s.housing_mass,
                                  s.shaft_stiffness, s.shaft_damping, s.housing_damping,
                                  params.radial_load, kh, static_s, static_h, reaction,
-                                 1.5 * kn ** (2.0 / 3.0), *forcing)
+                                 1.5 * kn ** (2.0 / 3.0), *forcing,
+                                 _load_share(params, formulation.name, forcing[0]))
     return DerivedConstants(params, kin, e_eff, kn_i, kn_o, kn_e, kn, kn_def, kn_edge, film,
                             film_load, offset, damping, formulation, faults, bearing, dynamics)
 
@@ -190,6 +191,17 @@ def _shaft_forcing(params: ModelParameters, kin: Kinematics) -> tuple[int, float
     forced = int(a1 > 0.0 or a2 > 0.0)
     return (forced, a1 * math.cos(p1), a1 * math.sin(p1), a2 * math.cos(p2),
             a2 * math.sin(p2))
+
+
+def _load_share(params: ModelParameters, formulation: str, forced: int) -> float:
+    """The share of the shaft force that the bearing's quasi-static load follows
+    (DynamicsConstants.share): forcing.bearing_share in the rig load path with
+    forcing.load_following, else 0 (the grounded and paper load paths split a shaft force
+    between their springs by stiffness, and the table stays at F_r: docs/model.md)."""
+    f = params.forcing
+    if not (forced and f.load_following and formulation == "rig"):
+        return 0.0
+    return float(f.bearing_share)
 
 
 def _approach(k: BearingConstants, psi: float) -> float:

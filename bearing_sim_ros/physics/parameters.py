@@ -236,6 +236,14 @@ class Forcing:
         "off; a rotor on two bearings carries its forces through them (statics: the other "
         "bearing's span share), which the 2-DOF model's shaft spring k_s does not represent "
         "(docs/model.md, shaft forcing)")
+    load_following: bool = _p(
+        True, "In the rig load path, the bearing's quasi-static load follows the rotor's "
+        "force too: Eq. 22 (the load zone, a defect's sink) solved at F_r + share x the "
+        "1X/2X force, the other share on the shaft's support (false: Eq. 22 at F_r, the "
+        "share in the impacts only, as before 2026-12-21)", "",
+        source="docs/model.md, the load that turns: the statics of a rotor on two "
+        "bearings; Harris & Kotzalas, Rolling Bearing Analysis (2007), Ch. 7 (the load "
+        "distribution at the applied load)")
 
 
 @dataclass(frozen=True)

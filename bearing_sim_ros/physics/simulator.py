@@ -26,7 +26,15 @@ from .faults.impact import warm as warm_impacts
 from .formulations import DIRECT, EXPLICIT, LINEAR_MAP, MODULES
 from .kernels.blocks import BlockFill, fill_rows
 from .kernels.linear_map import block_angles, build_map, integrate_map, shaft_angles
-from .kernels.quasi_static import TABLE_BLOCK, build_table, coefficients, fill_window_tables
+from .kernels.quasi_static import (
+    SHIFT_LOADS,
+    SHIFT_STRIDE,
+    TABLE_BLOCK,
+    build_shift_table,
+    build_table,
+    coefficients,
+    fill_window_tables,
+)
 from .kernels.rk4 import integrate_explicit
 from .kernels.simd import MAP_COLUMNS
 from .kernels.types import Events, Outputs, Pulses, Tables, Windows
@@ -45,7 +53,9 @@ MAP_TASK = 512
 #: integration paths (Simulator(method=...)): the fast path first
 METHODS = (LINEAR_MAP, EXPLICIT, DIRECT)
 _UNFORCED = np.zeros((2, 4))
-_NO_TABLES = Tables(1.0, np.zeros((2, 4)), 1, np.zeros((2, MAP_COLUMNS)), 1, _UNFORCED)
+_NO_SHIFT = np.zeros((2, 2, 3))
+_NO_TABLES = Tables(1.0, np.zeros((2, 4)), 1, np.zeros((2, MAP_COLUMNS)), 1, _UNFORCED,
+                    _UNFORCED, _NO_SHIFT, 1, 0.0, 0.0)
 
 
 class Simulator:
@@ -222,14 +232,21 @@ class Simulator:
             return tab, fill
         table = _rows((n_grid + 1, 4))
         fill = None
+        shift = _shift_table(k, d.dynamics, n_grid) if self._method != DIRECT else ()
         if self._method == LINEAR_MAP:
             n_map = int(min(MAX_GRID, max(MIN_GRID // 2, math.ceil(period / self._dt))))
+            turning = d.dynamics.share != 0.0
             tab = Tables(k.spacing, table, n_grid, _rows((n_map + 1, MAP_COLUMNS)), n_map,
-                         np.zeros((n_map + 1, 4)) if forced else _UNFORCED)
+                         np.zeros((n_map + 1, 4)) if forced else _UNFORCED,
+                         np.zeros((n_map + 1, 4)) if turning else _UNFORCED,
+                         *(shift or (_NO_SHIFT, 1, 0.0, 0.0)))
             fill = _fill_from(tab, k, d.dynamics, w_dt, self._dt, psi)
-        else:  # the explicit loop reads the phase table only
+        else:  # the explicit loop reads the phase table (and the shift table) only
             fill_rows(build_table, n_grid + 1, TABLE_BLOCK, k, d.dynamics, n_grid, table)
             tab = _NO_TABLES._replace(table=table, n_grid=n_grid, spacing=k.spacing)
+            if shift:
+                tab = tab._replace(shift=shift[0], n_shift=shift[1], load_min=shift[2],
+                                   load_step=shift[3])
         self._tables[key] = (tab, fill)
         while len(self._tables) > 8:
             self._tables.popitem(last=False)
@@ -434,6 +451,33 @@ def _rows(shape: tuple[int, int]) -> np.ndarray:
     in) the memory, the fill threads do; the test of the background fill makes it NaN, so
     that a row read before its block is there shows as a non-finite step."""
     return np.empty(shape)
+
+
+#: the last shift tables built in this process (a dataset's runs of one fault share them)
+_SHIFTS: "OrderedDict[tuple, tuple]" = OrderedDict()
+
+
+def _shift_table(k, dyn, n_grid: int) -> tuple:
+    """(shift, n_shift, load_min, load_step) of Tables for a load that follows the shaft
+    force (dyn.share), filled now (quasi_static.build_shift_table: SHIFT_LOADS loads over
+    +- the share of the force's amplitude, a row per SHIFT_STRIDE phase-table rows; the
+    last 8 kept: the kernels only read them); () without."""
+    if dyn.share == 0.0:
+        return ()
+    key = (k, dyn, n_grid)
+    if key in _SHIFTS:
+        _SHIFTS.move_to_end(key)
+        return _SHIFTS[key]
+    amp = dyn.share * (math.hypot(dyn.f1_re, dyn.f1_im) + math.hypot(dyn.f2_re, dyn.f2_im))
+    n_shift = -(-n_grid // SHIFT_STRIDE)
+    shift = np.empty((n_shift + 1, SHIFT_LOADS, 3))
+    step = 2.0 * amp / (SHIFT_LOADS - 1)
+    fill_rows(build_shift_table, n_shift + 1, TABLE_BLOCK, k, dyn, shift, n_shift, k.spacing,
+              -amp, step)
+    _SHIFTS[key] = (shift, n_shift, -amp, step)
+    while len(_SHIFTS) > 8:
+        _SHIFTS.popitem(last=False)
+    return _SHIFTS[key]
 
 
 def _fill_from(tab: Tables, k, dyn, w_dt: float, dt: float, psi: float) -> BlockFill:

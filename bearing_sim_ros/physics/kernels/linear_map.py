@@ -16,9 +16,16 @@ from numba import njit
 
 from ..schedule import cage_angle_of, shaft_angle, shaft_angle_of
 from . import equations
-from .quasi_static import interpolate, interpolate_scaled, window_at, window_row
+from .quasi_static import (
+    interpolate,
+    interpolate_scaled,
+    shift_at,
+    shift_scales,
+    window_at,
+    window_row,
+)
 from .rk4 import pulse_at, step_linear
-from .simd import MAP_BLOCK, advance_block, advance_block_forced
+from .simd import MAP_BLOCK, advance_block, advance_block_forced, advance_block_loaded
 
 #: fast-math of the loops around the vector block (simd.py): no reassociation
 FLAGS = {"nnan", "ninf", "nsz", "arcp", "contract", "afn"}
@@ -35,13 +42,19 @@ def _unit_shaft_force(dyn, u):
     return (dyn.inv_ms, u[1], u[2], u[3], u[4], 0.0, u[6], u[7], u[8], u[9])
 
 
+@njit(cache=True)
+def _unit_housing_force(dyn, u):
+    return (0.0, u[1], u[2], u[3], u[4], dyn.inv_mh, u[6], u[7], u[8], u[9])
+
+
 @njit(cache=True, nogil=True)
 def build_map(dyn, tab, w_dt, dt, j0, j1):
     """Fill rows j0 .. j1 - 1 of ``tab.maps`` (n_map + 1, MAP_COLUMNS): for a step starting
     at cage phase j phi_s / n_map, the RK4 step as a linear map y_next = M y + g (M, g are
     the RK4 step applied to the unit vectors and to zero; M by its diagonals, the layout of
     simd.py), and c0, c1, c2, N_LZ at the step start; with a shaft force, ``tab.forced`` the
-    step's response to a unit force on the shaft held over the step. Without impact force:
+    step's response to a unit force on the shaft held over the step (and with a load that
+    follows it, ``tab.housing`` the same on the housing). Without impact force:
     steps with a pulse are integrated explicitly."""
     out, n_map, forced = tab.maps, tab.n_map, tab.forced
     table, n_grid, spacing = tab.table, tab.n_grid, tab.spacing
@@ -60,6 +73,11 @@ def build_map(dyn, tab, w_dt, dt, j0, j1):
                              _unit_shaft_force(dyn, um), _unit_shaft_force(dyn, ue), dt)
             for r in range(4):
                 forced[j, r] = bf[r]
+        if dyn.share != 0.0:
+            bh = step_linear(0.0, 0.0, 0.0, 0.0, _unit_housing_force(dyn, u1),
+                             _unit_housing_force(dyn, um), _unit_housing_force(dyn, ue), dt)
+            for r in range(4):
+                tab.housing[j, r] = bh[r]
         for i in range(4):
             e = step_linear(1.0 if i == 0 else 0.0, 1.0 if i == 1 else 0.0,
                             1.0 if i == 2 else 0.0, 1.0 if i == 3 else 0.0, u1, um, ue, dt)
@@ -213,16 +231,28 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out, rot):
     j and j + 1, and writes the outputs. A shaft force (forcing.*) enters as its value at the
     step's middle times the tabulated unit response (the RK4 stages would differ by
     O((omega_s dt)^2), 1e-9 of it at 2 MHz); ``rot`` the turns of its phasors
-    (:func:`_rotations`, once per chunk)."""
+    (:func:`_rotations`, once per chunk). With a load that follows the shaft force
+    (``dyn.share``, the load L = share x the force) the shaft keeps the rest of the force,
+    and the shift of the approach, x_q(psi, F_r + L) - x_q(psi, F_r) (the shift table),
+    times the step start's c1 acts between the rings (+ on the shaft, - on the housing):
+    the linearised equilibrium moved to Eq. 22's under the turned load; the shifts of K_b
+    and C_e times the rings' deflection from it and their relative velocity at the step
+    start act so too, held over the step
+    (simd.advance_block_loaded): the ball springs' stiffness under the turned load
+    (docs/model.md)."""
     mp, n_map = tab.maps, tab.n_map
     scale = n_map / tab.spacing
     inv = 1.0 / n_map
     forced = dyn.forced != 0
+    turning = dyn.share != 0.0
+    share, keep, half_w = dyn.share, 1.0 - dyn.share, 0.5 * ph.w_dt
+    sh, sc = tab.shift, shift_scales(tab.n_shift, tab.spacing, tab.load_step, tab.load_min)
     rows = np.empty(MAP_BLOCK, dtype=np.int64)
     weights = np.empty(MAP_BLOCK)
     angs = np.empty(MAP_BLOCK)
     ramp = np.arange(MAP_BLOCK).astype(np.float64)
-    fb = np.zeros((2, MAP_BLOCK))  # the shaft force at the steps' start and at their middle
+    # the shaft force at the steps' start and at their middle (and the housing's, turning)
+    fb = np.zeros((7 if turning else 2, MAP_BLOCK))
     kc = np.array((dyn.static_s, dyn.static_h, dyn.ks, dyn.cs, dyn.kh, dyn.ch, dyn.inv_ms,
                    dyn.inv_mh))
     i = i0
@@ -235,7 +265,25 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out, rot):
             j = min(int(u), n_map - 1)
             rows[b] = j
             weights[b] = u - j
-        if forced:
+        if turning:
+            block_forces(ph, dyn, n0 + i, nb, rot, fb)
+            for b in range(nb):
+                j, w = rows[b], weights[b]
+                c1 = mp[j, 21] + w * (mp[j + 1, 21] - mp[j, 21])
+                f0, fm = fb[0, b], fb[1, b]
+                d0, d1, d2 = shift_at(sh, sc, angs[b], share * f0)
+                q0 = c1 * d0
+                qm = c1 * shift_at(sh, sc, angs[b] + half_w, share * fm)[0]
+                fb[0, b] = keep * f0 + q0
+                fb[1, b] = keep * fm + qm
+                fb[2, b] = -q0
+                fb[3, b] = -qm
+                fb[4, b] = d1
+                fb[5, b] = d0
+                fb[6, b] = d2
+            advance_block_loaded(mp, rows, weights, nb, y, kc, out, i, tab.forced, fb,
+                                 tab.housing)
+        elif forced:
             block_forces(ph, dyn, n0 + i, nb, rot, fb)
             advance_block_forced(mp, rows, weights, nb, y, kc, out, i, tab.forced, fb)
         else:
@@ -247,13 +295,14 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out, rot):
 def stage_coefficients(psi, t, table, n_grid, scale, inv, w_t0, w_t1, w_tab, w0):
     """c0, c1, c2, N_LZ at a stage of an explicit step: from the phase table (``scale`` =
     n_grid / spacing, ``inv`` = 1 / n_grid: interpolate_scaled), or from the window's table
-    when a moving defect holds a ball at time t; and the window pointer."""
+    when a moving defect holds a ball at time t; the window pointer, and the window (-1:
+    none)."""
     w, w0 = window_at(t, w_t0, w_t1, w0)
     if w >= 0:
         c0, c1, c2, nlz = window_row(t, w_t0, w_t1, w_tab, w)
-        return c0, c1, c2, nlz, w0
+        return c0, c1, c2, nlz, w0, w
     c0, c1, c2, nlz = interpolate_scaled(table, n_grid, scale, inv, psi, 0)
-    return c0, c1, c2, nlz, w0
+    return c0, c1, c2, nlz, w0, w
 
 
 @njit(cache=True, nogil=True)
@@ -280,6 +329,9 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
     p_t0, p_dur = ev.busy.t0, ev.busy.duration
     n_p = p_t0.shape[0]
     forced = dyn.forced != 0
+    turning = dyn.share != 0.0
+    share, keep = dyn.share, 1.0 - dyn.share
+    sh, sc = tab.shift, shift_scales(tab.n_shift, spacing, tab.load_step, tab.load_min)
     rot = _rotations(ph.ws_dt) if forced else np.zeros((8, 1))
     anchor = np.full(5, -1.0)  # the explicit steps' shaft force (anchored_force)
     shaft = (ph.th_ref, ph.ws_dt, ph.ws_acc, ph.n_ref)
@@ -317,16 +369,21 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
                             n0 + i)
         f1, pf = pulse_at(t, pf, i_t0, i_dur, i_peak)
         w, w0 = window_at(t, w_t0, w_t1, w0)
-        if w >= 0:
-            a0, a1, a2, nlz1 = window_row(t, w_t0, w_t1, w_tab, w)
-        else:  # the step start's coefficients are columns 20-23 of the map table
-            a0, a1, a2, nlz1 = interpolate_scaled(maps, n_map, map_scale, map_inv, psi, 20)
         fs1, fsm, fse = 0.0, 0.0, 0.0
         if forced:
             fs1 = anchored_force(shaft, dyn, rot, n0 + i, 0, anchor)
             fsm = anchored_force(shaft, dyn, rot, n0 + i, 1, anchor)
             fse = anchored_force(shaft, dyn, rot, n0 + i + 1, 0, anchor)
-        r1 = equations.rows(dyn, a0, a1, a2, f1, fs1)
+        if w >= 0:  # a window's table is solved under the turned load (fill_window_tables)
+            a0, a1, a2, nlz1 = window_row(t, w_t0, w_t1, w_tab, w)
+        else:  # the step start's coefficients are columns 20-23 of the map table
+            a0, a1, a2, nlz1 = interpolate_scaled(maps, n_map, map_scale, map_inv, psi, 20)
+            if turning:
+                d0, d1, d2 = shift_at(sh, sc, psi, share * fs1)
+                a0 += d0
+                a1 += d1
+                a2 += d2
+        r1 = equations.rows(dyn, a0, a1, a2, f1, fs1 * keep)
         a1s, a1h = equations.accel(r1, xs, vs, xh, vh)
         o_as[i] = a1s
         o_ah[i] = a1h
@@ -337,16 +394,29 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
             o_xh[i] = xh
             o_vh[i] = vh
             o_ce[i] = a2
-        cm0, cm1, cm2, _, w0 = stage_coefficients(psi + 0.5 * w_dt, t + half, table, n_grid,
-                                                  grid_scale, grid_inv, w_t0, w_t1, w_tab, w0)
-        ce0, ce1, ce2, _, w0 = stage_coefficients(psi + w_dt, t_next, table, n_grid,
-                                                  grid_scale, grid_inv, w_t0, w_t1, w_tab, w0)
+        cm0, cm1, cm2, _, w0, wm = stage_coefficients(psi + 0.5 * w_dt, t + half, table,
+                                                      n_grid, grid_scale, grid_inv, w_t0,
+                                                      w_t1, w_tab, w0)
+        ce0, ce1, ce2, _, w0, we = stage_coefficients(psi + w_dt, t_next, table, n_grid,
+                                                      grid_scale, grid_inv, w_t0, w_t1, w_tab,
+                                                      w0)
+        if turning:  # outside a window: the coefficients under the turned load
+            if wm < 0:
+                d0, d1, d2 = shift_at(sh, sc, psi + 0.5 * w_dt, share * fsm)
+                cm0 += d0
+                cm1 += d1
+                cm2 += d2
+            if we < 0:
+                d0, d1, d2 = shift_at(sh, sc, psi + w_dt, share * fse)
+                ce0 += d0
+                ce1 += d1
+                ce2 += d2
         fm, pf = pulse_at(t + half, pf, i_t0, i_dur, i_peak)
         fe, pf = pulse_at(t_next, pf, i_t0, i_dur, i_peak)
         xs, vs, xh, vh = step_linear(
             xs, vs, xh, vh, r1,
-            equations.rows(dyn, cm0, cm1, cm2, fm, fsm),
-            equations.rows(dyn, ce0, ce1, ce2, fe, fse),
+            equations.rows(dyn, cm0, cm1, cm2, fm, fsm * keep),
+            equations.rows(dyn, ce0, ce1, ce2, fe, fse * keep),
             dt)
         state[0], state[1], state[2], state[3] = xs, vs, xh, vh
         i += 1

@@ -127,11 +127,28 @@ def place_balls(psi, k, cosv, offv, knv):
 
 
 @njit(cache=True)
-def solve_loads(k, x_guess, cosv, offv, knv, in_defect, hs):
-    """Eq. 22 for the balls placed by :func:`place_balls` (and the moving defects'
-    windows); the 8 values of :func:`quasi_static`."""
+def solve_signed(cosv, offv, knv, n, fr, x_guess):
+    """:func:`solve_approach` for a load of either sign: a negative one (the rotor's force
+    lifting the shaft beyond F_r, forcing.load_following) is the positive one with every
+    ball's cos psi_i negated, the approach negated (x cos psi_i - o_i is the same);
+    ``cosv`` is left as it came."""
+    if fr >= 0.0:
+        return solve_approach(cosv, offv, knv, n, fr, x_guess)
+    for i in range(n):
+        cosv[i] = -cosv[i]
+    x = -solve_approach(cosv, offv, knv, n, -fr, -x_guess)
+    for i in range(n):
+        cosv[i] = -cosv[i]
+    return x
+
+
+@njit(cache=True)
+def solve_loads(k, fr, x_guess, cosv, offv, knv, in_defect, hs):
+    """Eq. 22 under the radial load ``fr`` (N, either sign) for the balls placed by
+    :func:`place_balls` (and the moving defects' windows); the 8 values of
+    :func:`quasi_static`."""
     n = k.n_balls
-    x = solve_approach(cosv, offv, knv, n, k.radial_load, x_guess)
+    x = solve_signed(cosv, offv, knv, n, fr, x_guess)
     kb = 0.0
     ce = 0.0
     nlz = 0
@@ -163,8 +180,14 @@ def quasi_static(psi, k, x_guess, cosv, offv, knv):
     ball 2's place). K_b = sum K_i cos^2 psi_i with K_i of Eq. 19 at the ball's load;
     C_e = sum c_e,i cos^2 psi_i (Eq. 32).
     """
+    return quasi_static_at(psi, k, k.radial_load, x_guess, cosv, offv, knv)
+
+
+@njit(cache=True)
+def quasi_static_at(psi, k, fr, x_guess, cosv, offv, knv):
+    """:func:`quasi_static` under the radial load ``fr`` (N) instead of F_r."""
     in_defect, hs = place_balls(psi, k, cosv, offv, knv)
-    return solve_loads(k, x_guess, cosv, offv, knv, in_defect, hs)
+    return solve_loads(k, fr, x_guess, cosv, offv, knv, in_defect, hs)
 
 
 @njit(cache=True)
@@ -246,8 +269,9 @@ def fill_window_tables(win, first, ph, k, dyn):
             if j == g:
                 t = win.t1[w] - 1e-3 * (win.t1[w] - win.t0[w]) / g  # inside, not at the exit
             psi = half_step_angle(ph, 2.0 * t / dt)
-            c0, c1, c2, nlz, xg = window_coefficients(psi, t, k, dyn, xg, cosv, offv, knv,
-                                                      win, 0)
+            c0, c1, c2, nlz, xg = window_coefficients(psi, t, k, dyn, turned_load(ph, dyn, k,
+                                                                                  t / dt),
+                                                      xg, cosv, offv, knv, win, 0)
             tab[j, 0] = c0
             tab[j, 1] = c1
             tab[j, 2] = c2
@@ -262,9 +286,19 @@ def fill_window_tables(win, first, ph, k, dyn):
 
 
 @njit(cache=True)
-def window_coefficients(psi, t, k, dyn, x_guess, cosv, offv, knv, win, w0):
-    """As :func:`coefficients`, with the sinks of the moving defects that hold a ball at
-    time t (faults/inner_race.py, faults/rolling_element.py) added to those balls."""
+def turned_load(ph, dyn, k, s):
+    """The bearing's quasi-static load (N) at absolute step position s: F_r, plus the share
+    of the shaft force it follows (DynamicsConstants.share, forcing.load_following)."""
+    if dyn.share == 0.0:
+        return k.radial_load
+    return k.radial_load + dyn.share * shaft_force(ph, dyn, s)
+
+
+@njit(cache=True)
+def window_coefficients(psi, t, k, dyn, fr, x_guess, cosv, offv, knv, win, w0):
+    """As :func:`coefficients` under the load ``fr`` (N), with the sinks of the moving
+    defects that hold a ball at time t (faults/inner_race.py, faults/rolling_element.py)
+    added to those balls."""
     in_defect, hs = place_balls(psi, k, cosv, offv, knv)
     for w in range(w0, win.t0.shape[0]):
         if win.t0[w] > t:
@@ -275,7 +309,7 @@ def window_coefficients(psi, t, k, dyn, x_guess, cosv, offv, knv, win, w0):
             offv[b] += sink_depth(rel, win.theta_d[w], win.s_t[w], win.ratio[w], win.q[w],
                                   win.p[w])
             knv[b] = win.kn[w]
-    x, kb, ce, nlz, hs, fd, idx, s_cos = solve_loads(k, x_guess, cosv, offv, knv,
+    x, kb, ce, nlz, hs, fd, idx, s_cos = solve_loads(k, fr, x_guess, cosv, offv, knv,
                                                      in_defect, hs)
     c0, c1, c2 = equations.coefficients(dyn, x, kb, ce, nlz, s_cos)
     return c0, c1, c2, np.int64(nlz), x
@@ -342,7 +376,14 @@ def ball_loads(psi, k, cosv, offv, knv, out_force):
 def coefficients(psi, k, dyn, x_guess, cosv, offv, knv):
     """The formulation's coefficients (c0, c1, c2 = C_e) and N_LZ at cage angle ``psi``,
     from Eq. 22 solved there (kernels/equations.py picks them from the solution)."""
-    x, kb, ce, nlz, hs, fd, idx, s_cos = quasi_static(psi, k, x_guess, cosv, offv, knv)
+    return coefficients_at(psi, k, dyn, k.radial_load, x_guess, cosv, offv, knv)
+
+
+@njit(cache=True)
+def coefficients_at(psi, k, dyn, fr, x_guess, cosv, offv, knv):
+    """:func:`coefficients` from Eq. 22 under the radial load ``fr`` (N)."""
+    x, kb, ce, nlz, hs, fd, idx, s_cos = quasi_static_at(psi, k, fr, x_guess, cosv, offv,
+                                                         knv)
     c0, c1, c2 = equations.coefficients(dyn, x, kb, ce, nlz, s_cos)
     return c0, c1, c2, np.int64(nlz), x
 
@@ -403,3 +444,95 @@ def row_at(table, n_grid, u, col):
     ce = table[j, col + 2] + w * (table[j + 1, col + 2] - table[j, col + 2])
     nlz = table[j, col + 3] if w < 0.5 else table[j + 1, col + 3]
     return xq, kb, ce, np.int64(nlz)
+
+
+#: cage phases of the shift table (Tables.shift) per phase-table row: the shift is smooth in
+#: the phase but for a stationary defect's entry (its K_n), which it smears over this many
+#: rows (4 us at a 2 MHz step; the 3.25 kHz mode's period is 300 us)
+SHIFT_STRIDE = 4
+#: loads of the shift table, uniform over +- the share of the shaft force's amplitude
+#: (docs/validation.md: the table against Eq. 22 solved at the load)
+SHIFT_LOADS = 9
+
+
+@njit(cache=True, nogil=True)
+def build_shift_table(k, dyn, shift, n_shift, spacing, load_min, load_step, j0, j1):
+    """Rows j0 .. j1 - 1 of the shift table (n_shift + 1, n_loads, 3): at cage phase
+    j spacing / n_shift and the load F = F_r + load_min + i load_step, the formulation's
+    c0 (x_q), c1 (K_b) and c2 (C_e) under F minus those under F_r (Eq. 22 with the
+    stationary defects' sinks, both). Each load's Newton run warm-starts from the row before and
+    restarts every TABLE_BLOCK rows (the same table for any split)."""
+    n = k.n_balls
+    n_loads = shift.shape[1]
+    cosv = np.empty(n)
+    offv = np.empty(n)
+    knv = np.empty(n)
+    guess = np.full(n_loads + 1, -1.0)
+    fr = k.radial_load
+    for j in range(j0, j1):
+        if j % TABLE_BLOCK == 0:
+            guess[:] = -1.0
+        psi = j * spacing / n_shift
+        a0, a1, a2, nlz, x = coefficients_at(psi, k, dyn, fr, guess[n_loads], cosv, offv,
+                                             knv)
+        guess[n_loads] = x
+        for i in range(n_loads):
+            c0, c1, c2, nlz, x = coefficients_at(psi, k, dyn, fr + load_min + i * load_step,
+                                                 guess[i], cosv, offv, knv)
+            guess[i] = x
+            shift[j, i, 0] = c0 - a0
+            shift[j, i, 1] = c1 - a1
+            shift[j, i, 2] = c2 - a2
+
+
+@njit(cache=True)
+def shift_scales(n_shift, spacing, load_step, load_min):
+    """The quotients :func:`shift_at` reads: (n_shift / spacing, 1 / n_shift, load_min,
+    1 / load_step), once per loop."""
+    return np.array((n_shift / spacing, 1.0 / n_shift, load_min,
+                     1.0 / load_step if load_step > 0.0 else 0.0))
+
+
+@njit(cache=True)
+def _node(shift, j, i, c):
+    """shift[j, i, c], the loads beyond the grid's ends extended linearly."""
+    last = shift.shape[1] - 1
+    if i < 0:
+        return 2.0 * shift[j, 0, c] - shift[j, 1, c]
+    if i > last:
+        return 2.0 * shift[j, last, c] - shift[j, last - 1, c]
+    return shift[j, i, c]
+
+
+@njit(cache=True)
+def _cubic(shift, j, i, c, wa, wb, wc, wd):
+    return ((wa * _node(shift, j, i - 1, c) + wb * shift[j, i, c])
+            + (wc * shift[j, i + 1, c] + wd * _node(shift, j, i + 2, c)))
+
+
+@njit(cache=True)
+def shift_at(shift, sc, psi, load):
+    """(c0, c1, c2 shifts): the formulation's x_q (m), K_b (N/m) and C_e (N s/m) under
+    F_r + load minus those under F_r, from the shift table (n_shift + 1 rows): linear in
+    the phase, a Catmull-Rom cubic in the load (continuous in its slope, as x_q(F) is: a
+    piecewise-linear one put a kink in the force each time the load crossed a node, which
+    rang the housing at 1 kHz); ``sc`` from :func:`shift_scales`. A load beyond the
+    table's range extends its ends."""
+    n_shift = shift.shape[0] - 1
+    u = psi * sc[0]
+    u -= n_shift * math.floor(u * sc[1])
+    j, w = cell(n_shift, u)
+    i, z = cell(shift.shape[1] - 1, (load - sc[2]) * sc[3])
+    z2 = z * z
+    z3 = z2 * z
+    wa = 0.5 * (2.0 * z2 - z3 - z)
+    wb = 0.5 * (3.0 * z3 - 5.0 * z2 + 2.0)
+    wc = 0.5 * (4.0 * z2 - 3.0 * z3 + z)
+    wd = 0.5 * (z3 - z2)
+    a0 = _cubic(shift, j, i, 0, wa, wb, wc, wd)
+    b0 = _cubic(shift, j + 1, i, 0, wa, wb, wc, wd)
+    a1 = _cubic(shift, j, i, 1, wa, wb, wc, wd)
+    b1 = _cubic(shift, j + 1, i, 1, wa, wb, wc, wd)
+    a2 = _cubic(shift, j, i, 2, wa, wb, wc, wd)
+    b2 = _cubic(shift, j + 1, i, 2, wa, wb, wc, wd)
+    return a0 + w * (b0 - a0), a1 + w * (b1 - a1), a2 + w * (b2 - a2)

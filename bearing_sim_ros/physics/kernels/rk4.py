@@ -18,8 +18,11 @@ from ..schedule import half_step_angle
 from . import equations
 from .quasi_static import (
     coefficients,
+    coefficients_at,
     interpolate,
     shaft_force,
+    shift_at,
+    shift_scales,
     window_at,
     window_coefficients,
     window_row,
@@ -84,7 +87,11 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, ev, out, direct):
     are evaluated for a block of steps first, so that the latency-bound RK4 recurrence
     runs apart from the lookups. Inside a moving defect's window (``ev.windows``) Eq. 22 is
     solved with its sink (direct) or read from the window's table; ``ev.pulses`` are the
-    impact forces and the shaft force (forcing.*) enters at the stage times.
+    impact forces and the shaft force (forcing.*) enters at the stage times. With a load
+    that follows the shaft force (``dyn.share``) Eq. 22 is solved under F_r + share x the
+    force (direct), or the phase table's x_q and K_b moved by the shift table to their
+    values under it, and the shaft carries the rest of the force (docs/model.md, the load
+    that turns).
     """
     win = ev.windows
     i_t0, i_dur, i_peak = ev.pulses.t0, ev.pulses.duration, ev.pulses.peak  # out once
@@ -95,6 +102,9 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, ev, out, direct):
     w0 = 0
     has_windows = w_t0.shape[0] > 0
     forced = dyn.forced != 0
+    turning = dyn.share != 0.0
+    keep = 1.0 - dyn.share  # the shaft force's share on the shaft's support
+    sh, sc = tab.shift, shift_scales(tab.n_shift, spacing, tab.load_step, tab.load_min)
     plain = ph.w_acc == 0.0 and ph.slip == 0.0
     psi_ref, half_w, n_ref = ph.psi_ref, 0.5 * ph.w_dt, ph.n_ref
     n = brg.n_balls
@@ -120,15 +130,27 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, ev, out, direct):
             w = -1
             if has_windows:
                 w, w0 = window_at((2 * (n0 + done) + j) * half, w_t0, w_t1, w0)
+            load, fr = 0.0, brg.radial_load
+            if turning:  # the share of the shaft force the bearing's load follows
+                load = dyn.share * shaft_force(ph, dyn, (2 * (n0 + done) + j) * 0.5)
+                fr += load
             if w >= 0 and direct:
                 c0, c1, c2, nlz, xg = window_coefficients(
-                    psi, (2 * (n0 + done) + j) * half, brg, dyn, xg, cosv, offv, knv, win, w0)
+                    psi, (2 * (n0 + done) + j) * half, brg, dyn, fr, xg, cosv, offv, knv, win,
+                    w0)
             elif w >= 0:
                 c0, c1, c2, nlz = window_row((2 * (n0 + done) + j) * half, w_t0, w_t1, w_tab, w)
+            elif direct and turning:
+                c0, c1, c2, nlz, xg = coefficients_at(psi, brg, dyn, fr, xg, cosv, offv, knv)
             elif direct:
                 c0, c1, c2, nlz, xg = coefficients(psi, brg, dyn, xg, cosv, offv, knv)
             else:
                 c0, c1, c2, nlz = interpolate(table, n_grid, spacing, psi, 0)
+                if turning:  # the table's coefficients moved to those under the load
+                    d0, d1, d2 = shift_at(sh, sc, psi, load)
+                    c0 += d0
+                    c1 += d1
+                    c2 += d2
             cx[j] = c0
             ckb[j] = c1
             cce[j] = c2
@@ -136,7 +158,7 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, ev, out, direct):
         t_blk = (n0 + done) * dt
         f1, p = pulse_at(t_blk, p, i_t0, i_dur, i_peak)
         r1 = equations.rows(dyn, cx[0], ckb[0], cce[0], f1,
-                            shaft_force(ph, dyn, float(n0 + done)) if forced else 0.0)
+                            shaft_force(ph, dyn, float(n0 + done)) * keep if forced else 0.0)
         for b in range(nb):
             i = done + b
             t = (n0 + i) * dt
@@ -152,10 +174,11 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, ev, out, direct):
                 o_ce[i] = cce[2 * b]
             fm, p = pulse_at(t + half, p, i_t0, i_dur, i_peak)
             rm = equations.rows(dyn, cx[2 * b + 1], ckb[2 * b + 1], cce[2 * b + 1], fm,
-                                shaft_force(ph, dyn, n0 + i + 0.5) if forced else 0.0)
+                                shaft_force(ph, dyn, n0 + i + 0.5) * keep if forced else 0.0)
             fe, p = pulse_at((n0 + i + 1) * dt, p, i_t0, i_dur, i_peak)  # = next step's t
             re = equations.rows(dyn, cx[2 * b + 2], ckb[2 * b + 2], cce[2 * b + 2], fe,
-                                shaft_force(ph, dyn, float(n0 + i + 1)) if forced else 0.0)
+                                shaft_force(ph, dyn, float(n0 + i + 1)) * keep
+                                if forced else 0.0)
             xs, vs, xh, vh = step_linear(xs, vs, xh, vh, r1, rm, re, dt)
             r1 = re  # the next step's first stage
         done += nb

@@ -99,12 +99,13 @@ class _Emit:
 _FULL, _XS, _VS, _XH, _VH, _AS, _AH, _NLZ, _CE = range(9)
 
 
-def _codegen(forced: bool):
+def _codegen(forced: bool, loaded: bool = False):
     def codegen(context, builder, signature, args):
         sig_out = signature.args[6]
         data = [context.make_array(t)(context, builder, a).data if isinstance(t, types.Array)
                 else a for t, a in zip(signature.args, args)]
-        maps, rows, weights, nb, y, kc, out, off, fm, fb = data
+        maps, rows, weights, nb, y, kc, out, off, fm, fb = data[:10]
+        hm = data[10] if loaded else None
         b = builder
         fields = [b.extract_value(out, i) for i in range(len(sig_out.types))]
         o = [context.make_array(t)(context, builder, v).data if isinstance(t, types.Array)
@@ -128,18 +129,36 @@ def _codegen(forced: bool):
                 fsh = e.load(fb, k)
                 unit = e.lerp(fm, b.mul(j, _i64(4)), b.mul(b.add(j, _i64(1)), _i64(4)), w)
                 m[4] = e.fma(e.splat(e.load(fb, b.add(k, _i64(MAP_BLOCK)))), unit, m[4])
+            fh = None
+            if loaded:  # the force on the housing: fb[2] at the start, fb[3] at the middle
+                fh = e.load(fb, b.add(k, _i64(2 * MAP_BLOCK)))
+                hunit = e.lerp(hm, b.mul(j, _i64(4)), b.mul(b.add(j, _i64(1)), _i64(4)), w)
+                m[4] = e.fma(e.splat(e.load(fb, b.add(k, _i64(3 * MAP_BLOCK)))), hunit, m[4])
+                # between the rings (housing +, shaft -): fb[4] x (deflection - fb[5])
+                dk = e.load(fb, b.add(k, _i64(4 * MAP_BLOCK)))
+                dx = e.load(fb, b.add(k, _i64(5 * MAP_BLOCK)))
+                dc = e.load(fb, b.add(k, _i64(6 * MAP_BLOCK)))
+                dunit = b.fsub(hunit, unit)
             rot = [yv] + [b.shuffle_vector(yv, _UNDEF, _mask((r + q) % 4 for r in range(4)))
                           for q in (1, 2, 3)]
             lead = e.fma(m[1], rot[1], e.fma(m[0], rot[0], m[4]))
             tail = e.fma(m[3], rot[3], b.fmul(m[2], rot[2]))
-            b.store(b.fadd(lead, tail), cell)
-            # the outputs at the step start (the module's docstring)
             xs, vs, xh, vh = (e.lane(yv, i) for i in range(4))
             c0, c1, c2 = (e.lane(m[5], i) for i in range(3))
+            if loaded:  # the stiffness's shift on the deflection at the step start
+                r = b.fadd(b.fmul(dk, b.fsub(b.fsub(b.fsub(xs, xh), c0), dx)),
+                           b.fmul(dc, b.fsub(vs, vh)))
+                b.store(e.fma(e.splat(r), dunit, b.fadd(lead, tail)), cell)
+                fsh = b.fsub(fsh, r)
+                fh = b.fadd(fh, r)
+            else:
+                b.store(b.fadd(lead, tail), cell)
+            # the outputs at the step start (the module's docstring)
             force = b.fadd(b.fmul(c1, b.fsub(b.fsub(xs, xh), c0)), b.fmul(c2, b.fsub(vs, vh)))
             a_s = b.fmul(b.fsub(b.fsub(b.fadd(static_s, fsh),
                                        b.fadd(b.fmul(ks, xs), b.fmul(cs, vs))), force), inv_ms)
-            a_h = b.fmul(b.fsub(b.fadd(static_h, force),
+            lift = static_h if fh is None else b.fadd(static_h, fh)
+            a_h = b.fmul(b.fsub(b.fadd(lift, force),
                                 b.fadd(b.fmul(kh, xh), b.fmul(ch, vh))), inv_mh)
             at = b.add(off, k)
             b.store(a_s, e.at(o[_AS], at))
@@ -158,13 +177,27 @@ def _codegen(forced: bool):
 def _block(forced: bool):
     def typer(typingctx, maps, rows, weights, nb, y, kc, out, off, fm, fb):
         arrays = (maps, rows, weights, y, kc, fm, fb, *out.types[1:])
-        if not (isinstance(out, types.BaseNamedTuple) and out.types[_FULL] == types.boolean
-                and all(isinstance(a, types.Array) and a.layout == "C" for a in arrays)):
+        if not _typed(out, arrays):
             return None
         sig = types.void(maps, rows, weights, nb, y, kc, out, off, fm, fb)
         return sig, _codegen(forced)
     typer.__name__ = "advance_block_forced" if forced else "advance_block"
     return intrinsic(typer)
+
+
+def _typed(out, arrays) -> bool:
+    return (isinstance(out, types.BaseNamedTuple) and out.types[_FULL] == types.boolean
+            and all(isinstance(a, types.Array) and a.layout == "C" for a in arrays))
+
+
+def _loaded_typer(typingctx, maps, rows, weights, nb, y, kc, out, off, fm, fb, hm):
+    if not _typed(out, (maps, rows, weights, y, kc, fm, fb, hm, *out.types[1:])):
+        return None
+    return (types.void(maps, rows, weights, nb, y, kc, out, off, fm, fb, hm),
+            _codegen(True, loaded=True))
+
+
+_loaded_typer.__name__ = "advance_block_loaded"
 
 
 #: advance_block(maps, rows, weights, nb, y, kc, out, off, fm, fb): steps b = 0 .. nb - 1
@@ -177,3 +210,10 @@ def _block(forced: bool):
 #: at its middle.
 advance_block = _block(False)
 advance_block_forced = _block(True)
+#: advance_block_loaded(..., fm, fb, hm): the forced variant with a force on the housing too
+#: (a load that follows the shaft force, linear_map.map_run): fb (7, MAP_BLOCK), rows 2 and
+#: 3 the housing's force at the step start and middle, hm (n_map + 1, 4) its unit responses;
+#: and between the rings (on the housing, its opposite on the shaft) fb[4] x ((x_s - x_h) -
+#: c0 - fb[5]) + fb[6] x (v_s - v_h) from the step start's state, held over the step (the
+#: shifts of the ball springs' stiffness and damping)
+advance_block_loaded = intrinsic(_loaded_typer)

@@ -60,6 +60,9 @@ class DynamicsConstants(NamedTuple):
     f1_im: float
     f2_re: float      # 2X shaft force: Re(f2 e^(2 i theta)) N
     f2_im: float
+    #: share of the shaft force the bearing's quasi-static load follows (forcing.
+    #: load_following, rig only; 0: Eq. 22 at F_r): the load is F_r + share x the force
+    share: float
 
 
 class Phase(NamedTuple):
@@ -161,6 +164,16 @@ class Tables(NamedTuple):
     maps: np.ndarray        # (n_map + 1, MAP_COLUMNS)
     n_map: int
     forced: np.ndarray      # (n_map + 1, 4): the step's response to a unit shaft force
+    #: with a load that follows the shaft force (DynamicsConstants.share): the step's
+    #: response to a unit force on the housing (n_map + 1, 4), and the shifts of c0, c1, c2
+    #: (x_q, K_b, C_e) from F_r to F_r + L on a grid of n_shift + 1 cage phases over the
+    #: spacing x the loads L = load_min + i load_step, i = 0 .. n_loads - 1
+    #: (quasi_static.build_shift_table)
+    housing: np.ndarray
+    shift: np.ndarray       # (n_shift + 1, n_loads, 3)
+    n_shift: int
+    load_min: float
+    load_step: float
 
 
 class Outputs(NamedTuple):
