@@ -148,6 +148,11 @@ def shaft_angles(ph, first, stride, out):
 #: steps between exact evaluations of the shaft angle in :func:`block_forces`
 ANCHOR = 256
 
+#: the fast path reads the shift table at the absolute steps that are multiples of this,
+#: and interpolates linearly in between (the table's phases are 4 rows of the phase table,
+#: about 4 steps, apart: the same resolution, at a quarter of the lookups)
+SHIFT_EVERY = 4
+
 
 @njit(cache=True)
 def _rotations(ws_dt):
@@ -233,8 +238,8 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out, rot):
     O((omega_s dt)^2), 1e-9 of it at 2 MHz); ``rot`` the turns of its phasors
     (:func:`_rotations`, once per chunk). With a load that follows the shaft force
     (``dyn.share``, the load L = share x the force) the shaft keeps the rest of the force,
-    and the shift of the approach, x_q(psi, F_r + L) - x_q(psi, F_r) (the shift table),
-    times the step start's c1 acts between the rings (+ on the shaft, - on the housing):
+    and the shift of the approach, x_q(psi, F_r + L) - x_q(psi, F_r) (the shift table:
+    :func:`turned_shifts`), times the step start's c1 acts between the rings (+ on the shaft, - on the housing):
     the linearised equilibrium moved to Eq. 22's under the turned load; the shifts of K_b
     and C_e times the rings' deflection from it and their relative velocity at the step
     start act so too, held over the step
@@ -245,14 +250,21 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out, rot):
     inv = 1.0 / n_map
     forced = dyn.forced != 0
     turning = dyn.share != 0.0
-    share, keep, half_w = dyn.share, 1.0 - dyn.share, 0.5 * ph.w_dt
+    share, keep = dyn.share, 1.0 - dyn.share
     sh, sc = tab.shift, shift_scales(tab.n_shift, tab.spacing, tab.load_step, tab.load_min)
     rows = np.empty(MAP_BLOCK, dtype=np.int64)
     weights = np.empty(MAP_BLOCK)
     angs = np.empty(MAP_BLOCK)
-    ramp = np.arange(MAP_BLOCK).astype(np.float64)
+    ramp = np.arange(MAP_BLOCK + 2 * SHIFT_EVERY + 1).astype(np.float64)
     # the shaft force at the steps' start and at their middle (and the housing's, turning)
     fb = np.zeros((7 if turning else 2, MAP_BLOCK))
+    # turning: from the multiple of SHIFT_EVERY at or before the block to the one at or
+    # after its end, the cage angles, the shaft force and the shifts at the multiples
+    ext = MAP_BLOCK + 2 * SHIFT_EVERY + 1 if turning else 1
+    angx = np.empty(ext)
+    fbx = np.zeros((2, ext))
+    sx = np.zeros((3, ext // SHIFT_EVERY + 2))
+    dx = np.zeros(ext)
     kc = np.array((dyn.static_s, dyn.static_h, dyn.ks, dyn.cs, dyn.kh, dyn.ch, dyn.inv_ms,
                    dyn.inv_mh))
     i = i0
@@ -266,21 +278,8 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out, rot):
             rows[b] = j
             weights[b] = u - j
         if turning:
-            block_forces(ph, dyn, n0 + i, nb, rot, fb)
-            for b in range(nb):
-                j, w = rows[b], weights[b]
-                c1 = mp[j, 21] + w * (mp[j + 1, 21] - mp[j, 21])
-                f0, fm = fb[0, b], fb[1, b]
-                d0, d1, d2 = shift_at(sh, sc, angs[b], share * f0)
-                q0 = c1 * d0
-                qm = c1 * shift_at(sh, sc, angs[b] + half_w, share * fm)[0]
-                fb[0, b] = keep * f0 + q0
-                fb[1, b] = keep * fm + qm
-                fb[2, b] = -q0
-                fb[3, b] = -qm
-                fb[4, b] = d1
-                fb[5, b] = d0
-                fb[6, b] = d2
+            turned_shifts(ph, dyn, sh, sc, n0 + i, nb, angx, ramp, rot, fbx, sx, dx, mp,
+                          rows, weights, fb)
             advance_block_loaded(mp, rows, weights, nb, y, kc, out, i, tab.forced, fb,
                                  tab.housing)
         elif forced:
@@ -289,6 +288,52 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out, rot):
         else:
             advance_block(mp, rows, weights, nb, y, kc, out, i, tab.forced, fb)
         i += nb
+
+
+@njit(cache=True, nogil=True)
+def turned_shifts(ph, dyn, sh, sc, n_first, nb, angx, ramp, rot, fbx, sx, dx, mp, rows,
+                  weights, fb):
+    """The forces of a block of map steps n_first .. n_first + nb - 1 under a load that
+    follows the shaft force (map_run): fb[0], fb[1] the shaft's at the step start and
+    middle ((1 - share) of the force, plus c1 times the shift of x_q), fb[2], fb[3] the
+    housing's (minus that), fb[4..6] the shifts of K_b, x_q, C_e at the step start. The
+    shift table is read at the multiples of SHIFT_EVERY (absolute steps: any chunking gives
+    the same values) and interpolated linearly in between; the middle's shift is the mean
+    of the step's two ends."""
+    share, keep = dyn.share, 1.0 - dyn.share
+    s0 = n_first - n_first % SHIFT_EVERY
+    last = n_first + nb
+    e0 = last + (-last) % SHIFT_EVERY
+    count = e0 - s0 + 1
+    block_angles(ph, s0, count, angx, ramp)
+    block_forces(ph, dyn, s0, count, rot, fbx)
+    for k in range(0, count, SHIFT_EVERY):
+        d0, d1, d2 = shift_at(sh, sc, angx[k], share * fbx[0, k])
+        m = k // SHIFT_EVERY
+        sx[0, m] = d0
+        sx[1, m] = d1
+        sx[2, m] = d2
+    inv = 1.0 / SHIFT_EVERY
+    x0, x1, x2 = sx[0], sx[1], sx[2]
+    for b in range(nb + 1):  # the shifts at the steps' starts, and at the block's end
+        off = n_first + b - s0
+        m = off // SHIFT_EVERY
+        t = (off - m * SHIFT_EVERY) * inv
+        dx[b] = x0[m] + t * (x0[m + 1] - x0[m])
+        if b < nb:
+            fb[4, b] = x1[m] + t * (x1[m + 1] - x1[m])
+            fb[6, b] = x2[m] + t * (x2[m + 1] - x2[m])
+    for b in range(nb):
+        j, w = rows[b], weights[b]
+        c1 = mp[j, 21] + w * (mp[j + 1, 21] - mp[j, 21])
+        off = n_first + b - s0
+        q0 = c1 * dx[b]
+        qm = c1 * (0.5 * (dx[b] + dx[b + 1]))
+        fb[0, b] = keep * fbx[0, off] + q0
+        fb[1, b] = keep * fbx[1, off] + qm
+        fb[2, b] = -q0
+        fb[3, b] = -qm
+        fb[5, b] = dx[b]
 
 
 @njit(cache=True)

@@ -457,13 +457,15 @@ SHIFT_LOADS = 9
 
 @njit(cache=True, nogil=True)
 def build_shift_table(k, dyn, shift, n_shift, spacing, load_min, load_step, j0, j1):
-    """Rows j0 .. j1 - 1 of the shift table (n_shift + 1, n_loads, 3): at cage phase
-    j spacing / n_shift and the load F = F_r + load_min + i load_step, the formulation's
-    c0 (x_q), c1 (K_b) and c2 (C_e) under F minus those under F_r (Eq. 22 with the
-    stationary defects' sinks, both). Each load's Newton run warm-starts from the row before and
-    restarts every TABLE_BLOCK rows (the same table for any split)."""
+    """Rows j0 .. j1 - 1 of the shift table (n_shift + 1, n_loads + 2, 3): at cage phase
+    j spacing / n_shift and the load F = F_r + load_min + i load_step in column i + 1,
+    the formulation's c0 (x_q), c1 (K_b) and c2 (C_e) under F minus those under F_r
+    (Eq. 22 with the stationary defects' sinks, both); columns 0 and n_loads + 1 extend the
+    ends linearly (so that :func:`shift_at` reads four columns without a test). Each
+    load's Newton run warm-starts from the row before and restarts every TABLE_BLOCK rows
+    (the same table for any split)."""
     n = k.n_balls
-    n_loads = shift.shape[1]
+    n_loads = shift.shape[1] - 2
     cosv = np.empty(n)
     offv = np.empty(n)
     knv = np.empty(n)
@@ -480,9 +482,12 @@ def build_shift_table(k, dyn, shift, n_shift, spacing, load_min, load_step, j0, 
             c0, c1, c2, nlz, x = coefficients_at(psi, k, dyn, fr + load_min + i * load_step,
                                                  guess[i], cosv, offv, knv)
             guess[i] = x
-            shift[j, i, 0] = c0 - a0
-            shift[j, i, 1] = c1 - a1
-            shift[j, i, 2] = c2 - a2
+            shift[j, i + 1, 0] = c0 - a0
+            shift[j, i + 1, 1] = c1 - a1
+            shift[j, i + 1, 2] = c2 - a2
+        for c in range(3):
+            shift[j, 0, c] = 2.0 * shift[j, 1, c] - shift[j, 2, c]
+            shift[j, n_loads + 1, c] = 2.0 * shift[j, n_loads, c] - shift[j, n_loads - 1, c]
 
 
 @njit(cache=True)
@@ -491,23 +496,6 @@ def shift_scales(n_shift, spacing, load_step, load_min):
     1 / load_step), once per loop."""
     return np.array((n_shift / spacing, 1.0 / n_shift, load_min,
                      1.0 / load_step if load_step > 0.0 else 0.0))
-
-
-@njit(cache=True)
-def _node(shift, j, i, c):
-    """shift[j, i, c], the loads beyond the grid's ends extended linearly."""
-    last = shift.shape[1] - 1
-    if i < 0:
-        return 2.0 * shift[j, 0, c] - shift[j, 1, c]
-    if i > last:
-        return 2.0 * shift[j, last, c] - shift[j, last - 1, c]
-    return shift[j, i, c]
-
-
-@njit(cache=True)
-def _cubic(shift, j, i, c, wa, wb, wc, wd):
-    return ((wa * _node(shift, j, i - 1, c) + wb * shift[j, i, c])
-            + (wc * shift[j, i + 1, c] + wd * _node(shift, j, i + 2, c)))
 
 
 @njit(cache=True)
@@ -522,17 +510,24 @@ def shift_at(shift, sc, psi, load):
     u = psi * sc[0]
     u -= n_shift * math.floor(u * sc[1])
     j, w = cell(n_shift, u)
-    i, z = cell(shift.shape[1] - 1, (load - sc[2]) * sc[3])
+    i, z = cell(shift.shape[1] - 3, (load - sc[2]) * sc[3])  # columns i .. i + 3
     z2 = z * z
     z3 = z2 * z
     wa = 0.5 * (2.0 * z2 - z3 - z)
     wb = 0.5 * (3.0 * z3 - 5.0 * z2 + 2.0)
     wc = 0.5 * (4.0 * z2 - 3.0 * z3 + z)
     wd = 0.5 * (z3 - z2)
-    a0 = _cubic(shift, j, i, 0, wa, wb, wc, wd)
-    b0 = _cubic(shift, j + 1, i, 0, wa, wb, wc, wd)
-    a1 = _cubic(shift, j, i, 1, wa, wb, wc, wd)
-    b1 = _cubic(shift, j + 1, i, 1, wa, wb, wc, wd)
-    a2 = _cubic(shift, j, i, 2, wa, wb, wc, wd)
-    b2 = _cubic(shift, j + 1, i, 2, wa, wb, wc, wd)
-    return a0 + w * (b0 - a0), a1 + w * (b1 - a1), a2 + w * (b2 - a2)
+    out0, out1, out2 = 0.0, 0.0, 0.0
+    for c in range(3):
+        a = (wa * shift[j, i, c] + wb * shift[j, i + 1, c]) + (
+            wc * shift[j, i + 2, c] + wd * shift[j, i + 3, c])
+        b = (wa * shift[j + 1, i, c] + wb * shift[j + 1, i + 1, c]) + (
+            wc * shift[j + 1, i + 2, c] + wd * shift[j + 1, i + 3, c])
+        v = a + w * (b - a)
+        if c == 0:
+            out0 = v
+        elif c == 1:
+            out1 = v
+        else:
+            out2 = v
+    return out0, out1, out2

@@ -139,20 +139,29 @@ def _codegen(forced: bool, loaded: bool = False):
                 dx = e.load(fb, b.add(k, _i64(5 * MAP_BLOCK)))
                 dc = e.load(fb, b.add(k, _i64(6 * MAP_BLOCK)))
                 dunit = b.fsub(hunit, unit)
+                # as a rank-one change of the step's map, off the state's critical path:
+                # M + dunit v^T with v = (dk, dc, -dk, -dc), and g - dunit dk (c0 + dx)
+                v = _UNDEF
+                for i, x in enumerate((dk, dc, b.fneg(dk), b.fneg(dc))):
+                    v = b.insert_element(v, x, ir.Constant(_I32, i))
+                for q in range(4):
+                    vq = v if q == 0 else b.shuffle_vector(v, _UNDEF,
+                                                           _mask((r + q) % 4 for r in range(4)))
+                    m[q] = e.fma(dunit, vq, m[q])
+                shift0 = b.fmul(b.fneg(dk), b.fadd(e.lane(m[5], 0), dx))
+                m[4] = e.fma(e.splat(shift0), dunit, m[4])
             rot = [yv] + [b.shuffle_vector(yv, _UNDEF, _mask((r + q) % 4 for r in range(4)))
                           for q in (1, 2, 3)]
             lead = e.fma(m[1], rot[1], e.fma(m[0], rot[0], m[4]))
             tail = e.fma(m[3], rot[3], b.fmul(m[2], rot[2]))
             xs, vs, xh, vh = (e.lane(yv, i) for i in range(4))
             c0, c1, c2 = (e.lane(m[5], i) for i in range(3))
-            if loaded:  # the stiffness's shift on the deflection at the step start
+            b.store(b.fadd(lead, tail), cell)
+            if loaded:  # for the outputs: that force at the step start
                 r = b.fadd(b.fmul(dk, b.fsub(b.fsub(b.fsub(xs, xh), c0), dx)),
                            b.fmul(dc, b.fsub(vs, vh)))
-                b.store(e.fma(e.splat(r), dunit, b.fadd(lead, tail)), cell)
                 fsh = b.fsub(fsh, r)
                 fh = b.fadd(fh, r)
-            else:
-                b.store(b.fadd(lead, tail), cell)
             # the outputs at the step start (the module's docstring)
             force = b.fadd(b.fmul(c1, b.fsub(b.fsub(xs, xh), c0)), b.fmul(c2, b.fsub(vs, vh)))
             a_s = b.fmul(b.fsub(b.fsub(b.fadd(static_s, fsh),

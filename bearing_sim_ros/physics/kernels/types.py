@@ -170,7 +170,7 @@ class Tables(NamedTuple):
     #: spacing x the loads L = load_min + i load_step, i = 0 .. n_loads - 1
     #: (quasi_static.build_shift_table)
     housing: np.ndarray
-    shift: np.ndarray       # (n_shift + 1, n_loads, 3)
+    shift: np.ndarray       # (n_shift + 1, n_loads + 2, 3): the ends extended
     n_shift: int
     load_min: float
     load_step: float
