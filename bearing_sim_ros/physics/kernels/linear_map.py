@@ -239,10 +239,10 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out, rot):
     (:func:`_rotations`, once per chunk). With a load that follows the shaft force
     (``dyn.share``, the load L = share x the force) the shaft keeps the rest of the force,
     and the shift of the approach, x_q(psi, F_r + L) - x_q(psi, F_r) (the shift table:
-    :func:`turned_shifts`), times the step start's c1 acts between the rings (+ on the shaft, - on the housing):
-    the linearised equilibrium moved to Eq. 22's under the turned load; the shifts of K_b
-    and C_e times the rings' deflection from it and their relative velocity at the step
-    start act so too, held over the step
+    :func:`turned_shifts`), times the step start's c1 acts between the rings (+ on the
+    shaft, - on the housing): the linearised equilibrium moved to Eq. 22's under the
+    turned load; the shifts of K_b and C_e times the rings' deflection from it and their
+    relative velocity act so too, as a rank-one change of the step's map
     (simd.advance_block_loaded): the ball springs' stiffness under the turned load
     (docs/model.md)."""
     mp, n_map = tab.maps, tab.n_map
@@ -250,7 +250,6 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out, rot):
     inv = 1.0 / n_map
     forced = dyn.forced != 0
     turning = dyn.share != 0.0
-    share, keep = dyn.share, 1.0 - dyn.share
     sh, sc = tab.shift, shift_scales(tab.n_shift, tab.spacing, tab.load_step, tab.load_min)
     rows = np.empty(MAP_BLOCK, dtype=np.int64)
     weights = np.empty(MAP_BLOCK)
