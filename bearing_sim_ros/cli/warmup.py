@@ -3,8 +3,9 @@
 Two stages, each of two groups in forked processes (``--jobs`` at a time, the cores by
 default): first what every method's step calls (the default machine's phase table and step
 map) beside the realistic machine's DAQ (resampler, transmission path and its noise,
-sensor) and its faults (every fault type at once, slip, unbalance, ball-size spread: the
-impacts, the moving defects' windows); then the linear map's step and the explicit ones'.
+sensor) and its faults (every fault type at once, slip, unbalance with a load that follows
+it, ball-size spread: the impacts, the moving defects' windows, the shift table); then the
+linear map's step and the explicit ones'.
 numba writes each function's cache file on its own (atomically), so the processes fill one
 cache and the second stage loads what the first compiled (a function compiled twice is
 only time lost). The modules are imported before the fork, nothing compiled: numba starts
@@ -24,7 +25,8 @@ from multiprocessing import get_context
 REALISTIC = {
     "defect.enabled": True, "inner_defect.enabled": True, "ball_defect.enabled": True,
     "ball_defect.axis_sweep": 1.0, "ball_defect.roughness": 0.01,
-    "slip.std": 0.001, "forcing.unbalance": 1e-4, "bearing.ball_size_spread": 1e-6,
+    "slip.std": 0.001, "forcing.unbalance": 1e-4, "forcing.bearing_share": 0.5,
+    "bearing.ball_size_spread": 1e-6,
     "sensor.enabled": True, "transmission.mode1_hz": 3000.0,
     "transmission.machine_noise": 1e-4, "transmission.noise_modulation": 0.2,
     "transmission.band_noise": 0.01, "transmission.rotor_harmonics": 0.01,

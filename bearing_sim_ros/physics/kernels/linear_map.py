@@ -254,16 +254,14 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out, rot):
     rows = np.empty(MAP_BLOCK, dtype=np.int64)
     weights = np.empty(MAP_BLOCK)
     angs = np.empty(MAP_BLOCK)
-    ramp = np.arange(MAP_BLOCK + 2 * SHIFT_EVERY + 1).astype(np.float64)
+    ramp = np.arange(MAP_BLOCK).astype(np.float64)
     # the shaft force at the steps' start and at their middle (and the housing's, turning)
     fb = np.zeros((7 if turning else 2, MAP_BLOCK))
-    # turning: from the multiple of SHIFT_EVERY at or before the block to the one at or
-    # after its end, the cage angles, the shaft force and the shifts at the multiples
-    ext = MAP_BLOCK + 2 * SHIFT_EVERY + 1 if turning else 1
-    angx = np.empty(ext)
-    fbx = np.zeros((2, ext))
-    sx = np.zeros((3, ext // SHIFT_EVERY + 2))
-    dx = np.zeros(ext)
+    # turning (turned_shifts): the shifts at the multiples of SHIFT_EVERY from the one at or
+    # before the block to the one at or after its end, and at the steps
+    one_a, one_f = np.zeros(1), np.zeros((2, 1))
+    sx = np.zeros((3, MAP_BLOCK // SHIFT_EVERY + 3 if turning else 1))
+    dx = np.zeros(MAP_BLOCK + 1 if turning else 1)
     kc = np.array((dyn.static_s, dyn.static_h, dyn.ks, dyn.cs, dyn.kh, dyn.ch, dyn.inv_ms,
                    dyn.inv_mh))
     i = i0
@@ -277,8 +275,9 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out, rot):
             rows[b] = j
             weights[b] = u - j
         if turning:
-            turned_shifts(ph, dyn, sh, sc, n0 + i, nb, angx, ramp, rot, fbx, sx, dx, mp,
-                          rows, weights, fb)
+            block_forces(ph, dyn, n0 + i, nb, rot, fb)
+            turned_shifts(ph, dyn, sh, sc, n0 + i, nb, angs, ramp, rot, one_a, one_f, sx, dx,
+                          mp, rows, weights, fb)
             advance_block_loaded(mp, rows, weights, nb, y, kc, out, i, tab.forced, fb,
                                  tab.housing)
         elif forced:
@@ -290,25 +289,30 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out, rot):
 
 
 @njit(cache=True, nogil=True)
-def turned_shifts(ph, dyn, sh, sc, n_first, nb, angx, ramp, rot, fbx, sx, dx, mp, rows,
-                  weights, fb):
+def turned_shifts(ph, dyn, sh, sc, n_first, nb, angs, ramp, rot, one_a, one_f, sx, dx, mp,
+                  rows, weights, fb):
     """The forces of a block of map steps n_first .. n_first + nb - 1 under a load that
-    follows the shaft force (map_run): fb[0], fb[1] the shaft's at the step start and
-    middle ((1 - share) of the force, plus c1 times the shift of x_q), fb[2], fb[3] the
-    housing's (minus that), fb[4..6] the shifts of K_b, x_q, C_e at the step start. The
-    shift table is read at the multiples of SHIFT_EVERY (absolute steps: any chunking gives
-    the same values) and interpolated linearly in between; the middle's shift is the mean
-    of the step's two ends."""
+    follows the shaft force (map_run; ``angs`` their cage angles, fb[0], fb[1] the shaft
+    force at their start and middle, replaced): fb[0], fb[1] the shaft's force ((1 -
+    share) of the shaft force, plus c1 times the shift of x_q), fb[2], fb[3] the housing's
+    (minus that), fb[4..6] the shifts of K_b, x_q, C_e at the step start. The shift table
+    is read at the multiples of SHIFT_EVERY (absolute steps, their angle and force as a
+    block computes them wherever they fall: any chunking gives the same values) and
+    interpolated linearly in between; the middle's shift is the mean of the step's ends."""
     share, keep = dyn.share, 1.0 - dyn.share
     s0 = n_first - n_first % SHIFT_EVERY
     last = n_first + nb
     e0 = last + (-last) % SHIFT_EVERY
-    count = e0 - s0 + 1
-    block_angles(ph, s0, count, angx, ramp)
-    block_forces(ph, dyn, s0, count, rot, fbx)
-    for k in range(0, count, SHIFT_EVERY):
-        d0, d1, d2 = shift_at(sh, sc, angx[k], share * fbx[0, k])
-        m = k // SHIFT_EVERY
+    for m in range((e0 - s0) // SHIFT_EVERY + 1):
+        n = s0 + m * SHIFT_EVERY
+        b = n - n_first
+        if 0 <= b < nb:
+            psi, force = angs[b], fb[0, b]
+        else:  # before or after the block: the same values a block there gives
+            block_angles(ph, n, 1, one_a, ramp)
+            block_forces(ph, dyn, n, 1, rot, one_f)
+            psi, force = one_a[0], one_f[0, 0]
+        d0, d1, d2 = shift_at(sh, sc, psi, share * force)
         sx[0, m] = d0
         sx[1, m] = d1
         sx[2, m] = d2
@@ -325,11 +329,10 @@ def turned_shifts(ph, dyn, sh, sc, n_first, nb, angx, ramp, rot, fbx, sx, dx, mp
     for b in range(nb):
         j, w = rows[b], weights[b]
         c1 = mp[j, 21] + w * (mp[j + 1, 21] - mp[j, 21])
-        off = n_first + b - s0
         q0 = c1 * dx[b]
         qm = c1 * (0.5 * (dx[b] + dx[b + 1]))
-        fb[0, b] = keep * fbx[0, off] + q0
-        fb[1, b] = keep * fbx[1, off] + qm
+        fb[0, b] = keep * fb[0, b] + q0
+        fb[1, b] = keep * fb[1, b] + qm
         fb[2, b] = -q0
         fb[3, b] = -qm
         fb[5, b] = dx[b]
