@@ -189,17 +189,19 @@ def _housing(files, assignments, seconds=1.0, margin=None, monkeypatch=None):
 @pytest.mark.parametrize("daq_rate", [12000.0, 51200.0])
 def test_samples_at_the_tap_equal_those_of_the_simulation_rate(daq_rate, monkeypatch):
     """The CWRU outer race with its noises off, the path at the tap against the path at
-    2 MHz (bilinear, before issue 27): after the first 200 samples within 3e-5 of the peak
-    (measured 1.5-1.7e-5, of which 8.8e-6 is the bilinear sections' own deviation from
-    R(s) at 2 MHz); the first 200 (16 ms at 12 kHz) differ by up to 6e-4, the start-up of a
-    signal that begins at t = 0: the decimator before the tap drops its outputs before
-    t = 0, which the path at 2 MHz sees as zeros."""
+    2 MHz (bilinear, before issue 27): after the first 16 ms within 3e-5 of the peak
+    (measured 1.5-1.75e-5, of which 8.8e-6 is the bilinear sections' own deviation from
+    R(s) at 2 MHz); the first 16 ms (200 samples at 12 kHz) differ by up to 6e-4, the
+    start-up of a signal that begins at t = 0: the decimator before the tap drops its
+    outputs before t = 0, which the path at 2 MHz sees as zeros. (Since the rotor's force
+    reached the sink, 2026-12-21, the start-up lasts longer than 200 samples at 51.2 kHz,
+    3.9 ms: 3.0e-5 there.)"""
     quiet = [f"daq_rate={daq_rate}", "transmission.machine_noise=0",
              "transmission.band_noise=0", "sensor.enabled=false"]
     tap = _housing([CWRU], quiet)
     ref = _housing([CWRU], quiet, margin=1e12, monkeypatch=monkeypatch)
     assert tap.shape == ref.shape
-    d = np.abs(tap - ref)[200:]
+    d = np.abs(tap - ref)[int(round(0.016 * daq_rate)):]
     assert d.max() <= 3e-5 * np.abs(ref).max(), d.max() / np.abs(ref).max()
 
 
