@@ -33,7 +33,9 @@ from .kernels.quasi_static import (
     build_shift_table,
     build_table,
     coefficients,
+    coefficients_at,
     fill_window_tables,
+    shaft_force,
 )
 from .kernels.rk4 import integrate_explicit
 from .kernels.simd import MAP_COLUMNS
@@ -270,13 +272,26 @@ class Simulator:
                                                 tab.n_map, MAP_TASK)])
 
     def _equilibrium(self, psi: float) -> np.ndarray:
-        """[x_s, v_s, x_h, v_h, x_q] at rest at cage angle ``psi`` (the formulation's)."""
+        """[x_s, v_s, x_h, v_h, x_q] at rest at cage angle ``psi`` (the formulation's); with a
+        load that follows the shaft force (the rig), at rest under the turned load of the
+        current step (Eq. 22 under it, the shaft's support carrying the rest of the force):
+        the start-up from F_r's rest rang at 400x the running rms under a strong rotor force."""
         d = self._derived
         n = d.bearing.n_balls
-        c0, c1, _, _, x = coefficients(psi, d.bearing, d.dynamics, -1.0, np.empty(n),
-                                       np.empty(n), np.empty(n))
-        xs, xh = MODULES[d.formulation.name].equilibrium(d.dynamics, c0, c1)
-        return np.array([xs, 0.0, xh, 0.0, x])
+        dyn = d.dynamics
+        if dyn.share == 0.0:
+            c0, c1, _, _, x = coefficients(psi, d.bearing, dyn, -1.0, np.empty(n),
+                                           np.empty(n), np.empty(n))
+            xs, xh = MODULES[d.formulation.name].equilibrium(dyn, c0, c1)
+            return np.array([xs, 0.0, xh, 0.0, x])
+        s = float(self._step)
+        force = shaft_force(self._schedule.phase(self._step, self._step), dyn, s)
+        c0, c1, _, _, x = coefficients_at(psi, d.bearing, dyn,
+                                          d.bearing.radial_load + dyn.share * force, -1.0,
+                                          np.empty(n), np.empty(n), np.empty(n))
+        xs, xh = MODULES[d.formulation.name].equilibrium(dyn, c0, c1)
+        shift = (1.0 - dyn.share) * force / dyn.ks  # the support's share of the force
+        return np.array([xs + shift, 0.0, xh + shift, 0.0, x])
 
     # -- stepping -----------------------------------------------------------
     def advance(self, duration: float) -> Chunk:

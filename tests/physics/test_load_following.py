@@ -162,3 +162,16 @@ def test_turned_load_samples_do_not_depend_on_the_chunks():
     cut = np.concatenate(parts)
     assert cut.size == one.size
     assert np.array_equal(cut, one)
+
+
+def test_the_start_is_at_rest_under_the_turned_load():
+    """The healthy rig under the strong rotor force starts at rest under F_r + share x the
+    force at step 0 (Eq. 22 under it, the support carrying the rest): its first 10 ms ring
+    as the running signal does. Measured 2026-12-21: 0.038 against 0.036 m/s^2 rms; from
+    F_r's rest it was 14.0, 390x. Tolerance: 1.5x."""
+    model = _model(*STRONG, "defect.enabled=false", "slip.std=0")
+    a = Simulator(model, record="accel").advance(0.12).housing_accel
+    n = int(round(0.01 / model.dt))
+    first, running = (np.sqrt(np.mean(x ** 2)) for x in (a[:n], a[-2 * n:]))
+    assert running > 0.0
+    assert first < 1.5 * running
