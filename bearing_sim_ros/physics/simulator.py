@@ -32,7 +32,6 @@ from .kernels.quasi_static import (
     TABLE_BLOCK,
     build_shift_table,
     build_table,
-    coefficients,
     coefficients_at,
     fill_window_tables,
     shaft_force,
@@ -55,9 +54,10 @@ MAP_TASK = 512
 #: integration paths (Simulator(method=...)): the fast path first
 METHODS = (LINEAR_MAP, EXPLICIT, DIRECT)
 _UNFORCED = np.zeros((2, 4))
-_NO_SHIFT = np.zeros((2, 4, 3))
+#: Tables' shift fields without a load that follows the shaft force
+_NO_SHIFT = dict(shift=np.zeros((2, 4, 3)), n_shift=1, load_min=0.0, load_step=0.0)
 _NO_TABLES = Tables(1.0, np.zeros((2, 4)), 1, np.zeros((2, MAP_COLUMNS)), 1, _UNFORCED,
-                    _UNFORCED, _NO_SHIFT, 1, 0.0, 0.0)
+                    _UNFORCED, **_NO_SHIFT)
 
 
 class Simulator:
@@ -234,21 +234,17 @@ class Simulator:
             return tab, fill
         table = _rows((n_grid + 1, 4))
         fill = None
-        shift = _shift_table(k, d.dynamics, n_grid) if self._method != DIRECT else ()
+        turning = d.dynamics.share != 0.0
+        shift = _shift_table(k, d.dynamics, n_grid)
         if self._method == LINEAR_MAP:
             n_map = int(min(MAX_GRID, max(MIN_GRID // 2, math.ceil(period / self._dt))))
-            turning = d.dynamics.share != 0.0
             tab = Tables(k.spacing, table, n_grid, _rows((n_map + 1, MAP_COLUMNS)), n_map,
                          np.zeros((n_map + 1, 4)) if forced else _UNFORCED,
-                         np.zeros((n_map + 1, 4)) if turning else _UNFORCED,
-                         *(shift or (_NO_SHIFT, 1, 0.0, 0.0)))
+                         np.zeros((n_map + 1, 4)) if turning else _UNFORCED, **shift)
             fill = _fill_from(tab, k, d.dynamics, w_dt, self._dt, psi)
         else:  # the explicit loop reads the phase table (and the shift table) only
             fill_rows(build_table, n_grid + 1, TABLE_BLOCK, k, d.dynamics, n_grid, table)
-            tab = _NO_TABLES._replace(table=table, n_grid=n_grid, spacing=k.spacing)
-            if shift:
-                tab = tab._replace(shift=shift[0], n_shift=shift[1], load_min=shift[2],
-                                   load_step=shift[3])
+            tab = _NO_TABLES._replace(table=table, n_grid=n_grid, spacing=k.spacing, **shift)
         self._tables[key] = (tab, fill)
         while len(self._tables) > 8:
             self._tables.popitem(last=False)
@@ -273,25 +269,21 @@ class Simulator:
 
     def _equilibrium(self, psi: float) -> np.ndarray:
         """[x_s, v_s, x_h, v_h, x_q] at rest at cage angle ``psi`` (the formulation's); with a
-        load that follows the shaft force (the rig), at rest under the turned load of the
-        current step (Eq. 22 under it, the shaft's support carrying the rest of the force):
-        the start-up from F_r's rest rang at 400x the running rms under a strong rotor force."""
+        load that follows the shaft force (dyn.share), at rest under the turned load of the
+        current step (Eq. 22 under it): the start-up from F_r's rest rang at 390x the running
+        rms under a strong rotor force."""
         d = self._derived
         n = d.bearing.n_balls
         dyn = d.dynamics
-        if dyn.share == 0.0:
-            c0, c1, _, _, x = coefficients(psi, d.bearing, dyn, -1.0, np.empty(n),
-                                           np.empty(n), np.empty(n))
-            xs, xh = MODULES[d.formulation.name].equilibrium(dyn, c0, c1)
-            return np.array([xs, 0.0, xh, 0.0, x])
-        s = float(self._step)
-        force = shaft_force(self._schedule.phase(self._step, self._step), dyn, s)
+        force = 0.0
+        if dyn.share != 0.0:
+            force = shaft_force(self._schedule.phase(self._step, self._step), dyn,
+                                float(self._step))
         c0, c1, _, _, x = coefficients_at(psi, d.bearing, dyn,
                                           d.bearing.radial_load + dyn.share * force, -1.0,
                                           np.empty(n), np.empty(n), np.empty(n))
-        xs, xh = MODULES[d.formulation.name].equilibrium(dyn, c0, c1)
-        shift = (1.0 - dyn.share) * force / dyn.ks  # the support's share of the force
-        return np.array([xs + shift, 0.0, xh + shift, 0.0, x])
+        xs, xh = MODULES[d.formulation.name].equilibrium(dyn, c0, c1, force)
+        return np.array([xs, 0.0, xh, 0.0, x])
 
     # -- stepping -----------------------------------------------------------
     def advance(self, duration: float) -> Chunk:
@@ -469,16 +461,17 @@ def _rows(shape: tuple[int, int]) -> np.ndarray:
 
 
 #: the last shift tables built in this process (a dataset's runs of one fault share them)
-_SHIFTS: "OrderedDict[tuple, tuple]" = OrderedDict()
+_SHIFTS: "OrderedDict[tuple, dict]" = OrderedDict()
 
 
-def _shift_table(k, dyn, n_grid: int) -> tuple:
-    """(shift, n_shift, load_min, load_step) of Tables for a load that follows the shaft
-    force (dyn.share), filled now (quasi_static.build_shift_table: SHIFT_LOADS loads over
-    +- the share of the force's amplitude, a row per SHIFT_STRIDE phase-table rows; the
-    last 8 kept: the kernels only read them); () without."""
+def _shift_table(k, dyn, n_grid: int) -> dict:
+    """The shift table's fields of Tables (shift, n_shift, load_min, load_step) for a load
+    that follows the shaft force (dyn.share), filled now (quasi_static.build_shift_table:
+    SHIFT_LOADS loads over +- the share of the force's amplitude, a row per SHIFT_STRIDE
+    phase-table rows; the last 8 kept: the kernels only read them); without, an empty
+    table no kernel reads."""
     if dyn.share == 0.0:
-        return ()
+        return _NO_SHIFT
     key = (k, dyn, n_grid)
     if key in _SHIFTS:
         _SHIFTS.move_to_end(key)
@@ -489,7 +482,7 @@ def _shift_table(k, dyn, n_grid: int) -> tuple:
     step = 2.0 * amp / (SHIFT_LOADS - 1)
     fill_rows(build_shift_table, n_shift + 1, TABLE_BLOCK, k, dyn, shift, n_shift, k.spacing,
               -amp, step)
-    _SHIFTS[key] = (shift, n_shift, -amp, step)
+    _SHIFTS[key] = dict(shift=shift, n_shift=n_shift, load_min=-amp, load_step=step)
     while len(_SHIFTS) > 8:
         _SHIFTS.popitem(last=False)
     return _SHIFTS[key]

@@ -67,7 +67,8 @@ def test_shift_table_against_eq22_at_the_load():
     0.13 % rms; K_b's 1.7 % rms of its largest shift. Tolerances: 1 %, 3 %, 0.3 %, 3 %."""
     d = derive(_model(*STRONG))
     k, dyn = d.bearing, d.dynamics
-    shift, n_shift, lmin, lstep = _shift_table(k, dyn, 18600)
+    t = _shift_table(k, dyn, 18600)
+    shift, n_shift, lmin, lstep = t["shift"], t["n_shift"], t["load_min"], t["load_step"]
     assert lmin == pytest.approx(-0.5 * 3e-3 * (2 * np.pi * 1797 / 60) ** 2, rel=1e-12)
     sc = shift_scales(n_shift, k.spacing, lstep, lmin)
     rng = np.random.default_rng(7)

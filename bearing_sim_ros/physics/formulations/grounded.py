@@ -36,8 +36,9 @@ def load_path(fr: float, ks: float, kh: float, x_q0: float) -> tuple[float, floa
     return kh, ks * (x_q0 + fr / kh), fr, 1.0
 
 
-def equilibrium(dyn, c0: float, c1: float) -> tuple[float, float]:
-    """(x_s, x_h) at rest: the housing support carries F_r."""
+def equilibrium(dyn, c0: float, c1: float, force: float = 0.0) -> tuple[float, float]:
+    """(x_s, x_h) at rest: the housing support carries F_r. (``force``,
+    the shaft force a load may follow, is the rig's: no load follows it here)."""
     xh = dyn.fr / dyn.kh
     return c0 + xh, xh  # x_s = x_ref
 

@@ -49,7 +49,8 @@ def stiffness(dyn, c1: float) -> np.ndarray:
     return np.array([[dyn.ks + c1, -c1], [-c1, dyn.kh + c1]])
 
 
-def equilibrium(dyn, c0: float, c1: float) -> tuple[float, float]:
-    """(x_s, x_h) at rest: the static solve of the two springs' system under F_r."""
+def equilibrium(dyn, c0: float, c1: float, force: float = 0.0) -> tuple[float, float]:
+    """(x_s, x_h) at rest: the static solve of the two springs' system under F_r. (``force``,
+    the shaft force a load may follow, is the rig's: no load follows it here)."""
     xs, xh = np.linalg.solve(stiffness(dyn, c1), np.array([0.0, -dyn.fr]))
     return float(xs), float(xh)

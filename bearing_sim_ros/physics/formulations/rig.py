@@ -42,10 +42,15 @@ def load_path(fr: float, ks: float, kh: float, x_q0: float) -> tuple[float, floa
     return 0.0, -fr, 0.0, 1.0
 
 
-def equilibrium(dyn, c0: float, c1: float) -> tuple[float, float]:
-    """(x_s, x_h) at rest: the shaft support carries F_r, the rings at x_q."""
+def equilibrium(dyn, c0: float, c1: float, force: float = 0.0) -> tuple[float, float]:
+    """(x_s, x_h) at rest: the shaft support carries F_r, the rings at x_q; with a load that
+    follows the shaft force ``force`` (dyn.share, c0 then Eq. 22's under the turned load),
+    the support carries the rest of that force too."""
     xs = -dyn.fr / dyn.ks
-    return xs, xs - c0
+    if dyn.share == 0.0:
+        return xs, xs - c0
+    rest = (1.0 - dyn.share) * force / dyn.ks
+    return xs + rest, (xs - c0) + rest
 
 
 def stiffness(dyn, c1: float) -> np.ndarray:

@@ -499,6 +499,17 @@ def shift_scales(n_shift, spacing, load_step, load_min):
 
 
 @njit(cache=True)
+def _shifted(shift, j, i, c, w, wa, wb, wc, wd):
+    """Column c of the shift table at rows j, j + 1 (weight w), its load columns i .. i + 3
+    weighted by wa .. wd."""
+    a = (wa * shift[j, i, c] + wb * shift[j, i + 1, c]) + (
+        wc * shift[j, i + 2, c] + wd * shift[j, i + 3, c])
+    b = (wa * shift[j + 1, i, c] + wb * shift[j + 1, i + 1, c]) + (
+        wc * shift[j + 1, i + 2, c] + wd * shift[j + 1, i + 3, c])
+    return a + w * (b - a)
+
+
+@njit(cache=True)
 def shift_at(shift, sc, psi, load):
     """(c0, c1, c2 shifts): the formulation's x_q (m), K_b (N/m) and C_e (N s/m) under
     F_r + load minus those under F_r, from the shift table (n_shift + 1 rows): linear in
@@ -517,17 +528,6 @@ def shift_at(shift, sc, psi, load):
     wb = 0.5 * (3.0 * z3 - 5.0 * z2 + 2.0)
     wc = 0.5 * (4.0 * z2 - 3.0 * z3 + z)
     wd = 0.5 * (z3 - z2)
-    out0, out1, out2 = 0.0, 0.0, 0.0
-    for c in range(3):
-        a = (wa * shift[j, i, c] + wb * shift[j, i + 1, c]) + (
-            wc * shift[j, i + 2, c] + wd * shift[j, i + 3, c])
-        b = (wa * shift[j + 1, i, c] + wb * shift[j + 1, i + 1, c]) + (
-            wc * shift[j + 1, i + 2, c] + wd * shift[j + 1, i + 3, c])
-        v = a + w * (b - a)
-        if c == 0:
-            out0 = v
-        elif c == 1:
-            out1 = v
-        else:
-            out2 = v
-    return out0, out1, out2
+    return (_shifted(shift, j, i, 0, w, wa, wb, wc, wd),
+            _shifted(shift, j, i, 1, w, wa, wb, wc, wd),
+            _shifted(shift, j, i, 2, w, wa, wb, wc, wd))

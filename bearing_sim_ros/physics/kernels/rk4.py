@@ -17,7 +17,6 @@ from numba import njit
 from ..schedule import half_step_angle
 from . import equations
 from .quasi_static import (
-    coefficients,
     coefficients_at,
     interpolate,
     shaft_force,
@@ -116,6 +115,7 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, ev, out, direct):
     ckb = np.empty(2 * BLOCK + 1)
     cce = np.empty(2 * BLOCK + 1)
     cnlz = np.empty(2 * BLOCK + 1, dtype=np.int64)
+    cfs = np.zeros(2 * BLOCK + 1)  # the shaft force at the stages (0 without forcing)
     xs, vs, xh, vh, xg = state[0], state[1], state[2], state[3], state[4]  # xg: Eq. 22 guess
     half = 0.5 * dt
     p = 0
@@ -130,9 +130,11 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, ev, out, direct):
             w = -1
             if has_windows:
                 w, w0 = window_at((2 * (n0 + done) + j) * half, w_t0, w_t1, w0)
+            if forced:  # the stage's shaft force, for its load and its rows
+                cfs[j] = shaft_force(ph, dyn, (2 * (n0 + done) + j) * 0.5)
             load, fr = 0.0, brg.radial_load
             if turning:  # the share of the shaft force the bearing's load follows
-                load = dyn.share * shaft_force(ph, dyn, (2 * (n0 + done) + j) * 0.5)
+                load = dyn.share * cfs[j]
                 fr += load
             if w >= 0 and direct:
                 c0, c1, c2, nlz, xg = window_coefficients(
@@ -140,10 +142,8 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, ev, out, direct):
                     w0)
             elif w >= 0:
                 c0, c1, c2, nlz = window_row((2 * (n0 + done) + j) * half, w_t0, w_t1, w_tab, w)
-            elif direct and turning:
-                c0, c1, c2, nlz, xg = coefficients_at(psi, brg, dyn, fr, xg, cosv, offv, knv)
             elif direct:
-                c0, c1, c2, nlz, xg = coefficients(psi, brg, dyn, xg, cosv, offv, knv)
+                c0, c1, c2, nlz, xg = coefficients_at(psi, brg, dyn, fr, xg, cosv, offv, knv)
             else:
                 c0, c1, c2, nlz = interpolate(table, n_grid, spacing, psi, 0)
                 if turning:  # the table's coefficients moved to those under the load
@@ -157,8 +157,7 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, ev, out, direct):
             cnlz[j] = nlz
         t_blk = (n0 + done) * dt
         f1, p = pulse_at(t_blk, p, i_t0, i_dur, i_peak)
-        r1 = equations.rows(dyn, cx[0], ckb[0], cce[0], f1,
-                            shaft_force(ph, dyn, float(n0 + done)) * keep if forced else 0.0)
+        r1 = equations.rows(dyn, cx[0], ckb[0], cce[0], f1, cfs[0] * keep)
         for b in range(nb):
             i = done + b
             t = (n0 + i) * dt
@@ -174,11 +173,10 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, ev, out, direct):
                 o_ce[i] = cce[2 * b]
             fm, p = pulse_at(t + half, p, i_t0, i_dur, i_peak)
             rm = equations.rows(dyn, cx[2 * b + 1], ckb[2 * b + 1], cce[2 * b + 1], fm,
-                                shaft_force(ph, dyn, n0 + i + 0.5) * keep if forced else 0.0)
+                                cfs[2 * b + 1] * keep)
             fe, p = pulse_at((n0 + i + 1) * dt, p, i_t0, i_dur, i_peak)  # = next step's t
             re = equations.rows(dyn, cx[2 * b + 2], ckb[2 * b + 2], cce[2 * b + 2], fe,
-                                shaft_force(ph, dyn, float(n0 + i + 1)) * keep
-                                if forced else 0.0)
+                                cfs[2 * b + 2] * keep)
             xs, vs, xh, vh = step_linear(xs, vs, xh, vh, r1, rm, re, dt)
             r1 = re  # the next step's first stage
         done += nb

@@ -90,6 +90,12 @@ class _Emit:
     def fma(self, a, x, c):
         return self.b.call(self.fma4, [a, x, c])
 
+    def rotate(self, v, q):
+        """rot_q(v)[r] = v[(r + q) % 4] (v itself for q = 0)."""
+        if q == 0:
+            return v
+        return self.b.shuffle_vector(v, _UNDEF, _mask((r + q) % 4 for r in range(4)))
+
     def lerp(self, ptr, off_lo, off_hi, w):
         lo, hi = self.vload(ptr, off_lo), self.vload(ptr, off_hi)
         return self.fma(w, self.b.fsub(hi, lo), lo)
@@ -134,7 +140,8 @@ def _codegen(forced: bool, loaded: bool = False):
                 fh = e.load(fb, b.add(k, _i64(2 * MAP_BLOCK)))
                 hunit = e.lerp(hm, b.mul(j, _i64(4)), b.mul(b.add(j, _i64(1)), _i64(4)), w)
                 m[4] = e.fma(e.splat(e.load(fb, b.add(k, _i64(3 * MAP_BLOCK)))), hunit, m[4])
-                # between the rings (housing +, shaft -): fb[4] x (deflection - fb[5])
+                # between the rings (housing +, shaft -): fb[4] x (deflection - c0 - fb[5])
+                # + fb[6] x (v_s - v_h), the springs' stiffness and damping shifts
                 dk = e.load(fb, b.add(k, _i64(4 * MAP_BLOCK)))
                 dx = e.load(fb, b.add(k, _i64(5 * MAP_BLOCK)))
                 dc = e.load(fb, b.add(k, _i64(6 * MAP_BLOCK)))
@@ -145,13 +152,10 @@ def _codegen(forced: bool, loaded: bool = False):
                 for i, x in enumerate((dk, dc, b.fneg(dk), b.fneg(dc))):
                     v = b.insert_element(v, x, ir.Constant(_I32, i))
                 for q in range(4):
-                    vq = v if q == 0 else b.shuffle_vector(v, _UNDEF,
-                                                           _mask((r + q) % 4 for r in range(4)))
-                    m[q] = e.fma(dunit, vq, m[q])
+                    m[q] = e.fma(dunit, e.rotate(v, q), m[q])
                 shift0 = b.fmul(b.fneg(dk), b.fadd(e.lane(m[5], 0), dx))
                 m[4] = e.fma(e.splat(shift0), dunit, m[4])
-            rot = [yv] + [b.shuffle_vector(yv, _UNDEF, _mask((r + q) % 4 for r in range(4)))
-                          for q in (1, 2, 3)]
+            rot = [e.rotate(yv, q) for q in range(4)]
             lead = e.fma(m[1], rot[1], e.fma(m[0], rot[0], m[4]))
             tail = e.fma(m[3], rot[3], b.fmul(m[2], rot[2]))
             xs, vs, xh, vh = (e.lane(yv, i) for i in range(4))
