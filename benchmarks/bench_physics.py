@@ -4,6 +4,8 @@
     .venv/bin/python benchmarks/bench_physics.py --params config/cwru_6205_outer_race.yaml \
         [--kernels]                        # a scenario beside the default, one run
     .venv/bin/python benchmarks/bench_physics.py --in-a-row 4 [--params FILE]
+    .venv/bin/python benchmarks/bench_physics.py --reference REV --reference-only \
+        [--params config/cwru_6205_outer_race.yaml]   # this tree against REV, alternating
 
 Prints, for the default defective case (Table 1/2, 1500 rpm, 100 N, dt = 5e-7 s):
 - the table path in node-sized chunks (50 ms), recording accelerations only and all outputs;
@@ -20,6 +22,8 @@ with ``--kernels`` the map kernel of each, side by side with their ratios to the
 and of each file without its slip, its load that turns and its shaft force (WITHOUT).
 With ``--in-a-row N``, N simulators built one after the other in one process against a
 fresh process for each (alternated): the speed of the k-th simulator of a process.
+With ``--reference REV``, this tree's simulator against revision REV's, alternating in
+child processes: the ``--case`` on the default scenario, or the ``--params`` scenario.
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ import os
 import platform
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 from scipy import integrate, optimize
@@ -113,11 +118,13 @@ def print_kernels(params: ModelParameters) -> None:
           f"{ns_explicit:.1f} ns/step ({500 / ns_explicit:.1f}x)")
 
 
+#: argv: chunks, updates (JSON), parameter files (JSON; none: the default scenario)
 _CHILD = """
 import json, sys, time
-from bearing_sim_ros.physics.parameters import ModelParameters
+from bearing_sim_ros.config.scenario import load_scenario
 from bearing_sim_ros.physics.simulator import Simulator
-sim = Simulator(ModelParameters().with_updates(json.loads(sys.argv[2])), record="accel")
+params = load_scenario(json.loads(sys.argv[3])).model.with_updates(json.loads(sys.argv[2]))
+sim = Simulator(params, record="accel")
 sim.advance(0.05)
 n = int(sys.argv[1])
 t0 = time.perf_counter()
@@ -205,6 +212,51 @@ WITHOUT = {
 }
 
 
+def lookup_ns(params: ModelParameters, steps: int = 2_000_000, rounds: int = 9
+              ) -> tuple[float, float] | None:
+    """ns per map step of the shift lookups of a load that follows the shaft force (one
+    every SHIFT_EVERY steps, at the scenario's own phases and loads): quasi_static.shift_at
+    column by column (the map kernel's lookups before 2026-12-21) and simd.shift_row (the
+    three columns as one vector, the same bits), alternated ``rounds`` times, the best of
+    each; None without such a load."""
+    from numba import njit
+
+    from bearing_sim_ros.physics.kernels.linear_map import _rotations, block_angles, block_forces
+    from bearing_sim_ros.physics.kernels.quasi_static import shift_at, shift_scales, shift_weights
+    from bearing_sim_ros.physics.kernels.simd import SHIFT_EVERY, shift_row
+
+    sim = Simulator(params, record="accel")
+    dyn, tab = sim.derived.dynamics, sim.tables
+    if dyn.share == 0.0:
+        return None
+    ph = sim.schedule.phase(0, steps)
+    psi, fb = np.empty(steps), np.zeros((2, steps))
+    block_angles(ph, 0, steps, psi, np.arange(steps).astype(np.float64))
+    block_forces(ph, dyn, 0, steps, _rotations(ph.ws_dt), fb)
+    psi, load = psi[::SHIFT_EVERY].copy(), dyn.share * fb[0, ::SHIFT_EVERY]
+    sc = shift_scales(tab.n_shift, tab.spacing, tab.load_step, tab.load_min)
+
+    @njit(cache=False)
+    def lookups(vector, sh, sc, psi, load, sx):
+        for m in range(psi.shape[0]):
+            if vector:
+                j, w, i, wa, wb, wc, wd = shift_weights(sh, sc, psi[m], load[m])
+                shift_row(sh, j, i, w, wa, wb, wc, wd, sx, m % 64)
+            else:
+                d0, d1, d2 = shift_at(sh, sc, psi[m], load[m])
+                r = m % 64
+                sx[r, 0], sx[r, 1], sx[r, 2] = d0, d1, d2
+
+    sx = np.zeros((64, 4))
+    best = [math.inf, math.inf]
+    for _ in range(rounds):
+        for v in (0, 1):
+            t0 = time.perf_counter()
+            lookups(v == 1, tab.shift, sc, psi, load, sx)
+            best[v] = min(best[v], (time.perf_counter() - t0) / steps * 1e9)
+    return best[0], best[1]
+
+
 def _applies(params: ModelParameters, upd: dict) -> bool:
     """Whether ``upd`` changes ``params`` (a scenario without slip has none to remove)."""
     flat = params.to_flat()
@@ -236,6 +288,11 @@ def side_by_side(a) -> None:
         # where a realistic machine's map kernel spends its time: the same scenario without
         # each imperfection (slip, the load that turns, the shaft force), in this run
         for label, params in cases[1:]:
+            ns = lookup_ns(params)
+            if ns is not None:
+                print(f"  {label}, the load's shift lookups: {ns[0]:.1f} ns a map step "
+                      f"column by column (shift_at), {ns[1]:.1f} as one vector (shift_row, "
+                      f"the kernel's)")
             for name, upd in WITHOUT.items():
                 if not _applies(params, upd):
                     continue
@@ -245,10 +302,11 @@ def side_by_side(a) -> None:
 
 
 def against_reference(ref: str, seconds: float, rounds: int = 3,
-                      case: str = "outer race") -> tuple[list, list]:
+                      case: str = "outer race", files: list[str] = ()) -> tuple[list, list]:
     """Real-time factors (default path, 50 ms chunks, accelerations only; the fault case
-    ``case`` of FAULT_CASES) of this tree and of git revision ``ref``, alternating in child
-    processes within this one run."""
+    ``case`` of FAULT_CASES on the default scenario, or the scenario of parameter ``files``
+    as it is) of this tree and of git revision ``ref``, alternating in child processes
+    within this one run."""
     import json
     import subprocess
 
@@ -256,13 +314,15 @@ def against_reference(ref: str, seconds: float, rounds: int = 3,
     here, there = [], []
     with reference_tree(ref) as wt:
         n = str(max(1, int(round(seconds / 0.05))))
-        upd = json.dumps(FAULT_CASES[case])
+        upd = json.dumps({} if files else FAULT_CASES[case])
+        paths = json.dumps([str(Path(f).resolve()) for f in files])
         for tree in (root, wt):  # compile both numba caches first
-            subprocess.run([sys.executable, "-c", _CHILD, "1", upd], cwd=tree, check=True,
+            subprocess.run([sys.executable, "-c", _CHILD, "1", upd, paths], cwd=tree,
+                           check=True,
                            capture_output=True, env={**os.environ, "PYTHONPATH": str(tree)})
         for _ in range(rounds):
             for tree, got in ((wt, there), (root, here)):
-                r = subprocess.run([sys.executable, "-c", _CHILD, n, upd], cwd=tree,
+                r = subprocess.run([sys.executable, "-c", _CHILD, n, upd, paths], cwd=tree,
                                    check=True,
                                    capture_output=True, text=True,
                                    env={**os.environ, "PYTHONPATH": str(tree)})
@@ -359,14 +419,14 @@ def main() -> None:
         for _, files in measured(a):
             in_a_row(a.in_a_row, a.seconds / 3, files, a.rounds)
         return
+    if a.reference and a.reference_only:
+        print_reference(a)
+        return
     if a.params:
         side_by_side(a)
         return
     if a.kernels:
         print_kernels(params)
-        return
-    if a.reference and a.reference_only:
-        print_reference(a)
         return
     t0 = time.perf_counter()
     Simulator(params)
@@ -406,8 +466,10 @@ def main() -> None:
 
 
 def print_reference(a) -> None:
-    here, there = against_reference(a.reference, a.seconds, a.rounds, a.case)
-    print(f"this tree vs {a.reference}, alternating, {a.case} (x real time): this "
+    files = list(a.params or ())
+    here, there = against_reference(a.reference, a.seconds, a.rounds, a.case, files)
+    what = ", ".join(Path(f).stem for f in files) if files else a.case
+    print(f"this tree vs {a.reference}, alternating, {what} (x real time): this "
           + ", ".join(f"{v:.2f}" for v in here) + f"; {a.reference} "
           + ", ".join(f"{v:.2f}" for v in there)
           + f"; best/best {max(here) / max(there):.3f}, "

@@ -55,7 +55,7 @@ MAP_TASK = 512
 METHODS = (LINEAR_MAP, EXPLICIT, DIRECT)
 _UNFORCED = np.zeros((2, 4))
 #: Tables' shift fields without a load that follows the shaft force
-_NO_SHIFT = dict(shift=np.zeros((2, 4, 3)), n_shift=1, load_min=0.0, load_step=0.0)
+_NO_SHIFT = dict(shift=np.zeros((2, 4, 4)), n_shift=1, load_min=0.0, load_step=0.0)
 _NO_TABLES = Tables(1.0, np.zeros((2, 4)), 1, np.zeros((2, MAP_COLUMNS)), 1, _UNFORCED,
                     _UNFORCED, **_NO_SHIFT)
 
@@ -478,7 +478,7 @@ def _shift_table(k, dyn, n_grid: int) -> dict:
         return _SHIFTS[key]
     amp = dyn.share * (math.hypot(dyn.f1_re, dyn.f1_im) + math.hypot(dyn.f2_re, dyn.f2_im))
     n_shift = -(-n_grid // SHIFT_STRIDE)
-    shift = np.empty((n_shift + 1, SHIFT_LOADS + 2, 3))
+    shift = np.zeros((n_shift + 1, SHIFT_LOADS + 2, 4))
     step = 2.0 * amp / (SHIFT_LOADS - 1)
     fill_rows(build_shift_table, n_shift + 1, TABLE_BLOCK, k, dyn, shift, n_shift, k.spacing,
               -amp, step)

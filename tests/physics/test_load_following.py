@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from numba import njit
 from scipy import signal
 
 from bearing_sim_ros.config.scenario import load_scenario
@@ -15,7 +16,9 @@ from bearing_sim_ros.physics.kernels.quasi_static import (
     quasi_static_at,
     shift_at,
     shift_scales,
+    shift_weights,
 )
+from bearing_sim_ros.physics.kernels.simd import shift_row
 from bearing_sim_ros.physics.simulator import Simulator, _shift_table
 
 CONFIG = Path(__file__).resolve().parents[2] / "config"
@@ -91,6 +94,34 @@ def test_shift_table_against_eq22_at_the_load():
     assert np.abs(ins[:, 0] - ins[:, 1]).max() < 0.03 * big_x
     assert np.sqrt(np.mean((both[:, 0] - both[:, 1]) ** 2)) < 0.003 * big_x
     assert np.sqrt(np.mean((both[:, 2] - both[:, 3]) ** 2)) < 0.03 * big_k
+
+
+@njit(cache=False)
+def _both_lookups(shift, sc, psis, loads, scalar, vector):
+    for m in range(psis.shape[0]):
+        d0, d1, d2 = shift_at(shift, sc, psis[m], loads[m])
+        scalar[m, 0], scalar[m, 1], scalar[m, 2] = d0, d1, d2
+        j, w, i, wa, wb, wc, wd = shift_weights(shift, sc, psis[m], loads[m])
+        shift_row(shift, j, i, w, wa, wb, wc, wd, vector, m)
+
+
+def test_the_map_kernels_vector_lookup_is_shift_at_bit_for_bit():
+    """simd.shift_row (the map kernel's lookups, linear_map.turned_shifts) against
+    shift_at (the explicit steps'): the same operations on the table's three columns at
+    once, so the same bits, at 20000 random phases and loads over and beyond the table's
+    range (its ends extended); the fourth column stays 0."""
+    d = derive(_model(*STRONG))
+    t = _shift_table(d.bearing, d.dynamics, 18600)
+    sc = shift_scales(t["n_shift"], d.bearing.spacing, t["load_step"], t["load_min"])
+    rng = np.random.default_rng(3)
+    n = 20000
+    psis = rng.uniform(-1.0, 2.0 * np.pi + 1.0, n)
+    loads = rng.uniform(1.2 * t["load_min"], -1.2 * t["load_min"], n)
+    scalar, vector = np.zeros((n, 4)), np.full((n, 4), np.nan)
+    _both_lookups(t["shift"], sc, psis, loads, scalar, vector)
+    assert np.abs(scalar[:, 0]).max() > 1e-6  # shifts of a micrometre: not an empty test
+    assert np.array_equal(vector[:, :3], scalar[:, :3])
+    assert np.all(vector[:, 3] == 0.0)
 
 
 def _run(model, method, seconds, record="accel"):

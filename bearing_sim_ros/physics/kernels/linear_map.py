@@ -21,6 +21,7 @@ from .quasi_static import (
     interpolate_scaled,
     shift_at,
     shift_scales,
+    shift_weights,
     window_at,
     window_row,
 )
@@ -31,6 +32,7 @@ from .simd import (
     advance_block,
     advance_block_forced,
     advance_block_loaded,
+    shift_row,
 )
 
 #: fast-math of the loops around the vector block (simd.py): no reassociation
@@ -298,9 +300,11 @@ def turned_shifts(ph, dyn, sh, sc, n_first, nb, angs, ramp, rot, one_a, one_f, s
     ``angs`` their cage angles, fb[0] the shaft force at their start): sx[m] the shifts of
     x_q, K_b, C_e (and 0) from the shift table at the absolute step s0 + m SHIFT_EVERY, s0
     the multiple at or before the block, up to the one at or after its end (their angle and
-    force as a block computes them wherever they fall: any chunking gives the same values).
-    Returns n_first - s0: the block interpolates each step's shifts linearly between those
-    rows (and the middle's at half a step further)."""
+    force as a block computes them wherever they fall: any chunking gives the same values),
+    each row read as one 4-vector (simd.shift_row: shift_at's bits, 5 against 13 ns a map
+    step for the scalar lookups, docs/benchmarks.md). Returns n_first - s0: the block
+    interpolates each step's shifts linearly between those rows (and the middle's at half
+    a step further)."""
     share = dyn.share
     one = np.int64(1)  # not the literal 1: the callees compiled once, for any count
     s0 = n_first - n_first % SHIFT_EVERY
@@ -315,10 +319,8 @@ def turned_shifts(ph, dyn, sh, sc, n_first, nb, angs, ramp, rot, one_a, one_f, s
             block_angles(ph, n, one, one_a, ramp)
             block_forces(ph, dyn, n, one, rot, one_f)
             psi, force = one_a[0], one_f[0, 0]
-        d0, d1, d2 = shift_at(sh, sc, psi, share * force)
-        sx[m, 0] = d0
-        sx[m, 1] = d1
-        sx[m, 2] = d2
+        j, w, c, wa, wb, wc, wd = shift_weights(sh, sc, psi, share * force)
+        shift_row(sh, j, c, w, wa, wb, wc, wd, sx, m)
     return n_first - s0
 
 

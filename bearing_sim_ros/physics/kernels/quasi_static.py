@@ -458,10 +458,11 @@ SHIFT_LOADS = 9
 
 @njit(cache=True, nogil=True)
 def build_shift_table(k, dyn, shift, n_shift, spacing, load_min, load_step, j0, j1):
-    """Rows j0 .. j1 - 1 of the shift table (n_shift + 1, n_loads + 2, 3): at cage phase
+    """Rows j0 .. j1 - 1 of the shift table (n_shift + 1, n_loads + 2, 4): at cage phase
     j spacing / n_shift and the load F = F_r + load_min + i load_step in column i + 1,
     the formulation's c0 (x_q), c1 (K_b) and c2 (C_e) under F minus those under F_r
-    (Eq. 22 with the stationary defects' sinks, both); columns 0 and n_loads + 1 extend the
+    (Eq. 22 with the stationary defects' sinks, both; the fourth, 0, left as the caller's
+    zeros: a row of a load is one 4-vector); columns 0 and n_loads + 1 extend the
     ends linearly (so that :func:`shift_at` reads four columns without a test). Each
     load's Newton run warm-starts from the row before and restarts every TABLE_BLOCK rows
     (the same table for any split)."""
@@ -511,13 +512,10 @@ def _shifted(shift, j, i, c, w, wa, wb, wc, wd):
 
 
 @njit(cache=True)
-def shift_at(shift, sc, psi, load):
-    """(c0, c1, c2 shifts): the formulation's x_q (m), K_b (N/m) and C_e (N s/m) under
-    F_r + load minus those under F_r, from the shift table (n_shift + 1 rows): linear in
-    the phase, a Catmull-Rom cubic in the load (continuous in its slope, as x_q(F) is: a
-    piecewise-linear one put a kink in the force each time the load crossed a node, which
-    rang the housing at 1 kHz); ``sc`` from :func:`shift_scales`. A load beyond the
-    table's range extends its ends."""
+def shift_weights(shift, sc, psi, load):
+    """Where :func:`shift_at` reads the shift table at phase psi and that load: (row j, its
+    weight w against row j + 1, the first of the four load columns i, and their
+    Catmull-Rom weights wa .. wd)."""
     n_shift = shift.shape[0] - 1
     u = psi * sc[0]
     u -= n_shift * math.floor(u * sc[1])
@@ -529,6 +527,20 @@ def shift_at(shift, sc, psi, load):
     wb = 0.5 * (3.0 * z3 - 5.0 * z2 + 2.0)
     wc = 0.5 * (4.0 * z2 - 3.0 * z3 + z)
     wd = 0.5 * (z3 - z2)
+    return j, w, i, wa, wb, wc, wd
+
+
+@njit(cache=True)
+def shift_at(shift, sc, psi, load):
+    """(c0, c1, c2 shifts): the formulation's x_q (m), K_b (N/m) and C_e (N s/m) under
+    F_r + load minus those under F_r, from the shift table (n_shift + 1 rows): linear in
+    the phase, a Catmull-Rom cubic in the load (continuous in its slope, as x_q(F) is: a
+    piecewise-linear one put a kink in the force each time the load crossed a node, which
+    rang the housing at 1 kHz); ``sc`` from :func:`shift_scales`. A load beyond the
+    table's range extends its ends. The map kernel's lookups read the same weights and
+    apply them to the three columns at once (simd.shift_row: the same operations, the same
+    bits)."""
+    j, w, i, wa, wb, wc, wd = shift_weights(shift, sc, psi, load)
     c = np.int64(0)  # the column as an int64, not a literal: _shifted compiled once
     return (_shifted(shift, j, i, c, w, wa, wb, wc, wd),
             _shifted(shift, j, i, c + 1, w, wa, wb, wc, wd),

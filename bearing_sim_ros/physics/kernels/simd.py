@@ -260,3 +260,42 @@ advance_block_forced = _block(True)
 #: step start's state, held over the step (the shifts of the ball springs' stiffness and
 #: damping) as a rank-one change of the step's map
 advance_block_loaded = intrinsic(_loaded_typer)
+
+
+def _shift_row_typer(typingctx, shift, j, i, w, wa, wb, wc, wd, sx, m):
+    arrays = (shift, sx)
+    if not (all(isinstance(a, types.Array) and a.layout == "C" and a.dtype == types.float64
+                for a in arrays) and shift.ndim == 3 and sx.ndim == 2):
+        return None
+    f, n = types.float64, types.int64
+    return types.void(shift, n, n, f, f, f, f, f, sx, n), _shift_row_codegen
+
+
+def _shift_row_codegen(context, builder, signature, args):
+    b = builder
+    table = context.make_array(signature.args[0])(context, builder, args[0])
+    rows = context.make_array(signature.args[8])(context, builder, args[8])
+    j, i = args[1], args[2]
+    e = _Emit(builder)
+    w, wa, wb, wc, wd = (e.splat(x) for x in args[3:8])
+    loads = b.extract_value(table.shape, 1)
+
+    def weighted(jj):  # wa s[jj, i] + wb s[jj, i + 1] + wc s[jj, i + 2] + wd s[jj, i + 3]
+        off = b.mul(b.add(b.mul(jj, loads), i), _i64(4))
+        v = [e.vload(table.data, b.add(off, _i64(4 * q))) for q in range(4)]
+        return b.fadd(b.fadd(b.fmul(wa, v[0]), b.fmul(wb, v[1])),
+                      b.fadd(b.fmul(wc, v[2]), b.fmul(wd, v[3])))
+
+    lo, hi = weighted(j), weighted(b.add(j, _i64(1)))
+    e.vstore(b.fadd(lo, b.fmul(w, b.fsub(hi, lo))), rows.data, b.mul(args[9], _i64(4)))
+    return context.get_dummy_value()
+
+
+_shift_row_typer.__name__ = "shift_row"
+
+#: shift_row(shift, j, i, w, wa, wb, wc, wd, sx, m): sx[m, 0:4] = the shift table's rows j
+#: and j + 1 (weight w), each its load columns i .. i + 3 weighted by wa .. wd
+#: (quasi_static.shift_weights): quasi_static.shift_at's operations, in its order and
+#: without fused multiply-adds, on the table's four columns (x_q, K_b, C_e, 0) at once
+#: (the same bits: tested). shift (rows, loads, 4) and sx (rows, 4) C-contiguous float64.
+shift_row = intrinsic(_shift_row_typer)
