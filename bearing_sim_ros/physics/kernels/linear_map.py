@@ -62,7 +62,8 @@ def build_map(dyn, tab, w_dt, dt, j0, j1):
     the RK4 step applied to the unit vectors and to zero; M by its diagonals, the layout of
     simd.py), and c0, c1, c2, N_LZ at the step start; with a shaft force, ``tab.forced`` the
     step's response to a unit force on the shaft held over the step (and with a load that
-    follows it, ``tab.housing`` the same on the housing). Without impact force:
+    follows it, ``tab.between`` the same for a unit force between the rings: + on the
+    housing, - on the shaft). Without impact force:
     steps with a pulse are integrated explicitly."""
     out, n_map, forced = tab.maps, tab.n_map, tab.forced
     table, n_grid, spacing = tab.table, tab.n_grid, tab.spacing
@@ -82,11 +83,12 @@ def build_map(dyn, tab, w_dt, dt, j0, j1):
                              _unit_shaft_force(dyn, um), _unit_shaft_force(dyn, ue), dt)
             for r in range(4):
                 forced[j, r] = bf[r]
-        if dyn.share != 0.0:
-            bh = step_linear(0.0, 0.0, 0.0, 0.0, _unit_housing_force(dyn, u1),
-                             _unit_housing_force(dyn, um), _unit_housing_force(dyn, ue), dt)
-            for r in range(4):
-                tab.housing[j, r] = bh[r]
+            if dyn.share != 0.0:  # a load that follows the shaft force (only with one)
+                bh = step_linear(0.0, 0.0, 0.0, 0.0, _unit_housing_force(dyn, u1),
+                                 _unit_housing_force(dyn, um), _unit_housing_force(dyn, ue),
+                                 dt)
+                for r in range(4):
+                    tab.between[j, r] = bh[r] - bf[r]
         for i in range(4):
             e = step_linear(1.0 if i == 0 else 0.0, 1.0 if i == 1 else 0.0,
                             1.0 if i == 2 else 0.0, 1.0 if i == 3 else 0.0, u1, um, ue, dt)
@@ -246,7 +248,7 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out, rot):
     :func:`turned_shifts`), times the step start's c1 acts between the rings (+ on the
     shaft, - on the housing): the linearised equilibrium moved to Eq. 22's under the
     turned load; the shifts of K_b and C_e times the rings' deflection from it and their
-    relative velocity act so too, as a rank-one change of the step's map
+    relative velocity act so too, a rank-one change of the step's map applied to the state
     (simd.advance_block_loaded): the ball springs' stiffness under the turned load
     (docs/model.md)."""
     mp, n_map = tab.maps, tab.n_map
@@ -284,7 +286,7 @@ def map_run(y, i0, i1, n0, ph, dyn, tab, out, rot):
             base = turned_shifts(ph, dyn, sh, sc, n0 + i, nb, angs, ramp, rot, one_a, one_f, sx,
                                  fb)
             advance_block_loaded(mp, rows, weights, nb, y, kc, out, i, tab.forced, fb,
-                                 tab.housing, sx, base)
+                                 tab.between, sx, base)
         elif forced:
             block_forces(ph, dyn, n0 + i, nb, rot, fb)
             advance_block_forced(mp, rows, weights, nb, y, kc, out, i, tab.forced, fb)

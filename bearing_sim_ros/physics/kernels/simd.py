@@ -159,38 +159,34 @@ def _codegen(forced: bool, loaded: bool = False):
             if forced:  # the shaft's force: fb[0] at the start, fb[1] at the middle
                 fsh = e.load(fb, k)
                 fmid = e.load(fb, b.add(k, _i64(MAP_BLOCK)))
-                if loaded:  # the shaft's share of it (keep = 1 - share), and c1 dx
+                if loaded:  # the shaft's share of it (keep = 1 - share), and c1 dx at the
+                    # start (the middle's c1 dx acts between the rings, below)
                     fsh = b.fadd(b.fmul(keep, fsh), q0)
-                    fmid = b.fadd(b.fmul(keep, fmid), qm)
+                    fmid = b.fmul(keep, fmid)
                 unit = e.lerp(fm, b.mul(j, _i64(4)), b.mul(b.add(j, _i64(1)), _i64(4)), w)
                 m[4] = e.fma(e.splat(fmid), unit, m[4])
-            if loaded:  # the force on the housing, at the start and the middle
+            if loaded:  # the force on the housing at the start; the step's response to a
+                # unit force between the rings (+ on the housing, - on the shaft)
                 fh = b.fneg(q0)
-                hunit = e.lerp(hm, b.mul(j, _i64(4)), b.mul(b.add(j, _i64(1)), _i64(4)), w)
-                m[4] = e.fma(e.splat(b.fneg(qm)), hunit, m[4])
-                # between the rings (housing +, shaft -): dk x (deflection - c0 - dx)
-                # + dc x (v_s - v_h), the springs' stiffness and damping shifts
-                dunit = b.fsub(hunit, unit)
-                # as a rank-one change of the step's map, off the state's critical path:
-                # M + dunit v^T with v = (dk, dc, -dk, -dc), and g - dunit dk (c0 + dx)
-                v = _UNDEF
-                for i, x in enumerate((dk, dc, b.fneg(dk), b.fneg(dc))):
-                    v = b.insert_element(v, x, ir.Constant(_I32, i))
-                for q in range(4):
-                    m[q] = e.fma(dunit, e.rotate(v, q), m[q])
-                shift0 = b.fmul(b.fneg(dk), b.fadd(e.lane(m[5], 0), dx))
-                m[4] = e.fma(e.splat(shift0), dunit, m[4])
+                between = e.lerp(hm, b.mul(j, _i64(4)), b.mul(b.add(j, _i64(1)), _i64(4)), w)
             rot = [e.rotate(yv, q) for q in range(4)]
             lead = e.fma(m[1], rot[1], e.fma(m[0], rot[0], m[4]))
             tail = e.fma(m[3], rot[3], b.fmul(m[2], rot[2]))
             xs, vs, xh, vh = (e.lane(yv, i) for i in range(4))
             c0, c1, c2 = (e.lane(m[5], i) for i in range(3))
-            b.store(b.fadd(lead, tail), cell)
-            if loaded:  # for the outputs: that force at the step start
+            nxt = b.fadd(lead, tail)
+            if loaded:
+                # between the rings: the springs' stiffness and damping shifts, r = dk x
+                # (deflection - c0 - dx) + dc x (v_s - v_h) from the step start's state
+                # (held over the step), less the middle's c1 dx: a rank-one change of the
+                # map applied to the state (fewer operations than on the map's diagonals;
+                # the same samples but for their last bits)
                 r = b.fadd(b.fmul(dk, b.fsub(b.fsub(b.fsub(xs, xh), c0), dx)),
                            b.fmul(dc, b.fsub(vs, vh)))
-                fsh = b.fsub(fsh, r)
+                nxt = e.fma(e.splat(b.fsub(r, qm)), between, nxt)
+                fsh = b.fsub(fsh, r)  # for the outputs: that force at the step start
                 fh = b.fadd(fh, r)
+            b.store(nxt, cell)
             # the outputs at the step start (the module's docstring)
             force = b.fadd(b.fmul(c1, b.fsub(b.fsub(xs, xh), c0)), b.fmul(c2, b.fsub(vs, vh)))
             a_s = b.fmul(b.fsub(b.fsub(b.fadd(static_s, fsh),
@@ -255,10 +251,11 @@ advance_block_forced = _block(True)
 #: 0) under the turned load at the absolute steps s0, s0 + SHIFT_EVERY, ..., ``base`` (int64)
 #: the block's first step minus s0: step k's shifts are linear between rows (base + k) //
 #: SHIFT_EVERY and the next. From them, per step: c1 x the shift of x_q between the rings
-#: (+ on the shaft, - on the housing, at the start and the middle: hm (n_map + 1, 4) the
-#: housing's unit responses), and dK x ((x_s - x_h) - c0 - dx) + dC x (v_s - v_h) from the
-#: step start's state, held over the step (the shifts of the ball springs' stiffness and
-#: damping) as a rank-one change of the step's map
+#: (+ on the shaft, - on the housing, at the start and the middle), and dK x ((x_s - x_h) -
+#: c0 - dx) + dC x (v_s - v_h) from the step start's state, held over the step (the shifts
+#: of the ball springs' stiffness and damping; + on the housing), the middle's total
+#: through hm (n_map + 1, 4), the step's responses to a unit force between the rings (+ on
+#: the housing, - on the shaft): a rank-one change of the step's map applied to the state
 advance_block_loaded = intrinsic(_loaded_typer)
 
 

@@ -165,12 +165,13 @@ class Tables(NamedTuple):
     n_map: int
     forced: np.ndarray      # (n_map + 1, 4): the step's response to a unit shaft force
     #: with a load that follows the shaft force (DynamicsConstants.share): the step's
-    #: response to a unit force on the housing (n_map + 1, 4), and the shifts of c0, c1, c2
+    #: response to a unit force between the rings (+1 on the housing, -1 on the shaft;
+    #: n_map + 1, 4), and the shifts of c0, c1, c2
     #: (x_q, K_b, C_e) from F_r to F_r + L on a grid of n_shift + 1 cage phases over the
     #: spacing x the loads L = load_min + i load_step, i = 0 .. n_loads - 1
     #: (quasi_static.build_shift_table)
-    housing: np.ndarray
-    shift: np.ndarray       # (n_shift + 1, n_loads + 2, 3): the ends extended
+    between: np.ndarray
+    shift: np.ndarray       # (n_shift + 1, n_loads + 2, 4): the ends extended
     n_shift: int
     load_min: float
     load_step: float
