@@ -25,6 +25,7 @@ from .faults.base import merge
 from .faults.impact import warm as warm_impacts
 from .formulations import DIRECT, EXPLICIT, LINEAR_MAP, MODULES
 from .kernels.blocks import BlockFill, fill_rows
+from .kernels.finite import sum_of_squares
 from .kernels.linear_map import block_angles, build_map, integrate_map, shaft_angles
 from .kernels.quasi_static import (
     SHIFT_LOADS,
@@ -395,6 +396,7 @@ class Simulator:
                         _busy(self._pending, self._pending_windows))
             self._integrate(n, 0, ev, self._outputs(0))
         block_angles(self._schedule.phase(n, n), n, 0, np.empty(0), np.empty(0))
+        self._guard(self._outputs(0))
         if self.shaft_angle_output:
             shaft_angles(self._schedule.phase(n, n), n, 1, np.empty(0))
         if d.faults:
@@ -410,8 +412,9 @@ class Simulator:
         """No non-finite sample leaves the simulator: should the integration ever diverge,
         the bad steps read 0 (rest), the state restarts at equilibrium at the current cage
         angle and the count is returned (reported by the node on /diagnostics)."""
-        # one pass each: a sum of finite accelerations (|a| << 1e300) is finite
-        if math.isfinite(float(np.sum(out.a_s)) + float(np.sum(out.a_h))) and (
+        # one pass: a finite sum of squares (compiled, kernels/finite.py) means every sample
+        # is finite (and below 1e154 m/s^2); anything else takes the exact test
+        if math.isfinite(sum_of_squares(out.a_s, out.a_h)) and (
                 np.isfinite(self._state[:4]).all()):
             return 0
         ok = np.isfinite(out.a_s) & np.isfinite(out.a_h)

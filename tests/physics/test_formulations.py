@@ -172,6 +172,20 @@ def test_a_diverging_integration_is_caught_and_restarted():
     assert sim.nonfinite_steps == c.nonfinite
 
 
+def test_the_guard_passes_huge_finite_samples_and_catches_one_nan():
+    """The guard's one-pass test (a sum of squares) overflows for finite samples above
+    1e154: those take its exact test and pass untouched; a single NaN among 2000 finite
+    samples is caught and set to 0."""
+    sim = Simulator(ModelParameters(), record="accel")
+    out = sim._outputs(2000)
+    out.a_s[:], out.a_h[:] = 1.0, -2.0
+    out.a_s[7] = 1e200
+    assert sim._guard(out) == 0 and out.a_s[7] == 1e200 and sim.nonfinite_steps == 0
+    out.a_h[1234] = np.nan
+    assert sim._guard(out) == 1 and out.a_h[1234] == 0.0 and out.a_s[7] == 1e200
+    assert np.isfinite(out.a_h).all() and sim.nonfinite_steps == 1
+
+
 def test_the_load_path_is_fixed_while_running():
     sim = Simulator(ModelParameters())
     sim.advance(0.001)
