@@ -212,51 +212,6 @@ WITHOUT = {
 }
 
 
-def lookup_ns(params: ModelParameters, steps: int = 2_000_000, rounds: int = 9
-              ) -> tuple[float, float] | None:
-    """ns per map step of the shift lookups of a load that follows the shaft force (one
-    every SHIFT_EVERY steps, at the scenario's own phases and loads): quasi_static.shift_at
-    column by column (the map kernel's lookups before 2026-12-21) and simd.shift_row (the
-    three columns as one vector, the same bits), alternated ``rounds`` times, the best of
-    each; None without such a load."""
-    from numba import njit
-
-    from bearing_sim_ros.physics.kernels.linear_map import _rotations, block_angles, block_forces
-    from bearing_sim_ros.physics.kernels.quasi_static import shift_at, shift_scales, shift_weights
-    from bearing_sim_ros.physics.kernels.simd import SHIFT_EVERY, shift_row
-
-    sim = Simulator(params, record="accel")
-    dyn, tab = sim.derived.dynamics, sim.tables
-    if dyn.share == 0.0:
-        return None
-    ph = sim.schedule.phase(0, steps)
-    psi, fb = np.empty(steps), np.zeros((2, steps))
-    block_angles(ph, 0, steps, psi, np.arange(steps).astype(np.float64))
-    block_forces(ph, dyn, 0, steps, _rotations(ph.ws_dt), fb)
-    psi, load = psi[::SHIFT_EVERY].copy(), dyn.share * fb[0, ::SHIFT_EVERY]
-    sc = shift_scales(tab.n_shift, tab.spacing, tab.load_step, tab.load_min)
-
-    @njit(cache=False)
-    def lookups(vector, sh, sc, psi, load, sx):
-        for m in range(psi.shape[0]):
-            if vector:
-                j, w, i, wa, wb, wc, wd = shift_weights(sh, sc, psi[m], load[m])
-                shift_row(sh, j, i, w, wa, wb, wc, wd, sx, m % 64)
-            else:
-                d0, d1, d2 = shift_at(sh, sc, psi[m], load[m])
-                r = m % 64
-                sx[r, 0], sx[r, 1], sx[r, 2] = d0, d1, d2
-
-    sx = np.zeros((64, 4))
-    best = [math.inf, math.inf]
-    for _ in range(rounds):
-        for v in (0, 1):
-            t0 = time.perf_counter()
-            lookups(v == 1, tab.shift, sc, psi, load, sx)
-            best[v] = min(best[v], (time.perf_counter() - t0) / steps * 1e9)
-    return best[0], best[1]
-
-
 def _applies(params: ModelParameters, upd: dict) -> bool:
     """Whether ``upd`` changes ``params`` (a scenario without slip has none to remove)."""
     flat = params.to_flat()
@@ -288,11 +243,6 @@ def side_by_side(a) -> None:
         # where a realistic machine's map kernel spends its time: the same scenario without
         # each imperfection (slip, the load that turns, the shaft force), in this run
         for label, params in cases[1:]:
-            ns = lookup_ns(params)
-            if ns is not None:
-                print(f"  {label}, the load's shift lookups: {ns[0]:.1f} ns a map step "
-                      f"column by column (shift_at), {ns[1]:.1f} as one vector (shift_row, "
-                      f"the kernel's)")
             for name, upd in WITHOUT.items():
                 if not _applies(params, upd):
                     continue

@@ -77,6 +77,7 @@ def test_shift_table_against_eq22_at_the_load():
     rng = np.random.default_rng(7)
     n = k.n_balls
     rows = {False: [], True: []}
+    row = np.zeros((1, 4))
     for trial in range(1200):
         inside = bool(trial % 2)
         psi = ((k.outer.entry[0] + rng.uniform(0.0, k.outer.theta_d)) % k.spacing if inside
@@ -84,7 +85,7 @@ def test_shift_table_against_eq22_at_the_load():
         load = rng.uniform(lmin, -lmin)
         at = coefficients_at(psi, k, dyn, k.radial_load + load, -1.0, *_scratch(n))
         base = coefficients_at(psi, k, dyn, k.radial_load, -1.0, *_scratch(n))
-        got = shift_at(shift, sc, psi, load)
+        got = shift_at(shift, sc, psi, load, row)
         rows[inside].append((got[0], at[0] - base[0], got[1], at[1] - base[1]))
     out, ins = np.array(rows[False]), np.array(rows[True])
     both = np.concatenate([out, ins])
@@ -97,28 +98,39 @@ def test_shift_table_against_eq22_at_the_load():
 
 
 @njit(cache=False)
-def _both_lookups(shift, sc, psis, loads, scalar, vector):
+def _vector_lookups(shift, sc, psis, loads, weights, vector):
     for m in range(psis.shape[0]):
-        d0, d1, d2 = shift_at(shift, sc, psis[m], loads[m])
-        scalar[m, 0], scalar[m, 1], scalar[m, 2] = d0, d1, d2
         j, w, i, wa, wb, wc, wd = shift_weights(shift, sc, psis[m], loads[m])
+        weights[m, 0], weights[m, 1], weights[m, 2] = j, i, w
+        weights[m, 3], weights[m, 4], weights[m, 5], weights[m, 6] = wa, wb, wc, wd
         shift_row(shift, j, i, w, wa, wb, wc, wd, vector, m)
 
 
-def test_the_map_kernels_vector_lookup_is_shift_at_bit_for_bit():
-    """simd.shift_row (the map kernel's lookups, linear_map.turned_shifts) against
-    shift_at (the explicit steps'): the same operations on the table's three columns at
-    once, so the same bits, at 20000 random phases and loads over and beyond the table's
-    range (its ends extended); the fourth column stays 0."""
+def test_the_vector_lookup_is_the_scalar_formula_bit_for_bit():
+    """simd.shift_row (every lookup of the shift table: the map kernel's and shift_at's)
+    against the Catmull-Rom formula column by column in numpy, in the same order and
+    without fused multiply-adds: (wa s[j, i] + wb s[j, i + 1]) + (wc s[j, i + 2] + wd s[j,
+    i + 3]) at rows j and j + 1, then a + w (b - a); the same bits at 20000 random phases
+    and loads over and beyond the table's range (its ends extended); the fourth column
+    stays 0."""
     d = derive(_model(*STRONG))
     t = _shift_table(d.bearing, d.dynamics, 18600)
+    sh = t["shift"]
     sc = shift_scales(t["n_shift"], d.bearing.spacing, t["load_step"], t["load_min"])
     rng = np.random.default_rng(3)
     n = 20000
     psis = rng.uniform(-1.0, 2.0 * np.pi + 1.0, n)
     loads = rng.uniform(1.2 * t["load_min"], -1.2 * t["load_min"], n)
-    scalar, vector = np.zeros((n, 4)), np.full((n, 4), np.nan)
-    _both_lookups(t["shift"], sc, psis, loads, scalar, vector)
+    weights, vector = np.zeros((n, 7)), np.full((n, 4), np.nan)
+    _vector_lookups(sh, sc, psis, loads, weights, vector)
+    j, i = weights[:, 0].astype(int), weights[:, 1].astype(int)
+    w, wa, wb, wc, wd = (weights[:, q, None] for q in range(2, 7))
+
+    def weighted(r):
+        return (wa * sh[r, i] + wb * sh[r, i + 1]) + (wc * sh[r, i + 2] + wd * sh[r, i + 3])
+
+    a, b = weighted(j), weighted(j + 1)
+    scalar = a + w * (b - a)
     assert np.abs(scalar[:, 0]).max() > 1e-6  # shifts of a micrometre: not an empty test
     assert np.array_equal(vector[:, :3], scalar[:, :3])
     assert np.all(vector[:, 3] == 0.0)

@@ -367,6 +367,7 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
     turning = dyn.share != 0.0
     share, keep = dyn.share, 1.0 - dyn.share
     sh, sc = tab.shift, shift_scales(tab.n_shift, spacing, tab.load_step, tab.load_min)
+    srow = np.zeros((1, 4))  # shift_at's scratch row
     rot = _rotations(ph.ws_dt) if forced else np.zeros((8, 1))
     anchor = np.full(5, -1.0)  # the explicit steps' shaft force (anchored_force)
     shaft = (ph.th_ref, ph.ws_dt, ph.ws_acc, ph.n_ref)
@@ -417,7 +418,7 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
             a0, a1, a2, nlz1 = interpolate_scaled(maps, n_map, map_scale, map_inv, psi,
                                                   np.int64(20))
             if turning:
-                d0, d1, d2 = shift_at(sh, sc, psi, share * fs1)
+                d0, d1, d2 = shift_at(sh, sc, psi, share * fs1, srow)
                 a0 += d0
                 a1 += d1
                 a2 += d2
@@ -440,12 +441,12 @@ def integrate_map(state, n0, n_steps, ph, dyn, tab, brg, ev, out):
                                                       w0)
         if turning:  # outside a window: the coefficients under the turned load
             if wm < 0:
-                d0, d1, d2 = shift_at(sh, sc, psi + 0.5 * w_dt, share * fsm)
+                d0, d1, d2 = shift_at(sh, sc, psi + 0.5 * w_dt, share * fsm, srow)
                 cm0 += d0
                 cm1 += d1
                 cm2 += d2
             if we < 0:
-                d0, d1, d2 = shift_at(sh, sc, psi + w_dt, share * fse)
+                d0, d1, d2 = shift_at(sh, sc, psi + w_dt, share * fse, srow)
                 ce0 += d0
                 ce1 += d1
                 ce2 += d2

@@ -15,6 +15,7 @@ from ..faults.outer_race import ball_in_defect
 from ..faults.sink import sink_depth
 from ..schedule import half_step_angle, shaft_angle
 from . import equations
+from .simd import shift_row
 
 
 @njit(cache=True)
@@ -501,17 +502,6 @@ def shift_scales(n_shift, spacing, load_step, load_min):
 
 
 @njit(cache=True)
-def _shifted(shift, j, i, c, w, wa, wb, wc, wd):
-    """Column c of the shift table at rows j, j + 1 (weight w), its load columns i .. i + 3
-    weighted by wa .. wd."""
-    a = (wa * shift[j, i, c] + wb * shift[j, i + 1, c]) + (
-        wc * shift[j, i + 2, c] + wd * shift[j, i + 3, c])
-    b = (wa * shift[j + 1, i, c] + wb * shift[j + 1, i + 1, c]) + (
-        wc * shift[j + 1, i + 2, c] + wd * shift[j + 1, i + 3, c])
-    return a + w * (b - a)
-
-
-@njit(cache=True)
 def shift_weights(shift, sc, psi, load):
     """Where :func:`shift_at` reads the shift table at phase psi and that load: (row j, its
     weight w against row j + 1, the first of the four load columns i, and their
@@ -531,17 +521,14 @@ def shift_weights(shift, sc, psi, load):
 
 
 @njit(cache=True)
-def shift_at(shift, sc, psi, load):
+def shift_at(shift, sc, psi, load, row):
     """(c0, c1, c2 shifts): the formulation's x_q (m), K_b (N/m) and C_e (N s/m) under
     F_r + load minus those under F_r, from the shift table (n_shift + 1 rows): linear in
     the phase, a Catmull-Rom cubic in the load (continuous in its slope, as x_q(F) is: a
     piecewise-linear one put a kink in the force each time the load crossed a node, which
     rang the housing at 1 kHz); ``sc`` from :func:`shift_scales`. A load beyond the
-    table's range extends its ends. The map kernel's lookups read the same weights and
-    apply them to the three columns at once (simd.shift_row: the same operations, the same
-    bits)."""
+    table's range extends its ends. Read as the map kernel reads it (simd.shift_row, the
+    three columns at once), through ``row``, a (1, 4) scratch the caller allocates once."""
     j, w, i, wa, wb, wc, wd = shift_weights(shift, sc, psi, load)
-    c = np.int64(0)  # the column as an int64, not a literal: _shifted compiled once
-    return (_shifted(shift, j, i, c, w, wa, wb, wc, wd),
-            _shifted(shift, j, i, c + 1, w, wa, wb, wc, wd),
-            _shifted(shift, j, i, c + 2, w, wa, wb, wc, wd))
+    shift_row(shift, j, i, w, wa, wb, wc, wd, row, np.int64(0))
+    return row[0, 0], row[0, 1], row[0, 2]

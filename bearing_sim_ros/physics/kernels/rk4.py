@@ -104,6 +104,7 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, ev, out, direct):
     turning = dyn.share != 0.0
     keep = 1.0 - dyn.share  # the shaft force's share on the shaft's support
     sh, sc = tab.shift, shift_scales(tab.n_shift, spacing, tab.load_step, tab.load_min)
+    srow = np.zeros((1, 4))  # shift_at's scratch row
     plain = ph.w_acc == 0.0 and ph.slip == 0.0
     psi_ref, half_w, n_ref = ph.psi_ref, 0.5 * ph.w_dt, ph.n_ref
     n = brg.n_balls
@@ -147,7 +148,7 @@ def integrate_explicit(state, n0, n_steps, ph, dyn, brg, tab, ev, out, direct):
             else:
                 c0, c1, c2, nlz = interpolate(table, n_grid, spacing, psi, np.int64(0))
                 if turning:  # the table's coefficients moved to those under the load
-                    d0, d1, d2 = shift_at(sh, sc, psi, load)
+                    d0, d1, d2 = shift_at(sh, sc, psi, load, srow)
                     c0 += d0
                     c1 += d1
                     c2 += d2
