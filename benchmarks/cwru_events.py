@@ -2,7 +2,7 @@
 impulsiveness grows with the defect's size and the simulated one does not).
 
     .venv/bin/python benchmarks/cwru_events.py [--sim] [--seconds 5] [--set NAME=VALUE ...]
-                                               [--fold | --cage]
+                                               [--fold | --cage | --decay]
 
 For each of the fourteen records (offline.cwru.RECORDS; with ``--sim`` also its scenario,
 ``--seconds`` long): the housing signal band-passed over 2-4.5 kHz (the rig's resonance band,
@@ -31,6 +31,18 @@ figures) at k f_set for k = 1, 2,
 3 and Z - 3 .. Z - 1 (k = 4 and 5 of the 9-ball 6205 fall on shaft lines: BPFO - 2X and 2X,
 BPFI - 3X and 3X), and at 1X.
 
+With ``--decay``: how an impact's ring dies away. The envelope (as above) from each event
+over one fault period, the median over the events, sample by sample: the time after the
+peak at which it first falls to 1/e of its height over the period's last 40 % (the floor
+between impacts), the time from there to 1/e^2 (the ring's e-folding time in its tail), the
+peak over that floor, and the band's rms in the second half of each period (but its last
+eighth, where the next strike's band-limited onset is) over its rms in the first quarter
+after each impact (how much of the ringing goes on between the strikes). A single mode of
+damping ratio zeta at f_n rings down in 1 / (zeta 2 pi f_n) (1.6 ms for zeta = 0.03 at
+3.3 kHz); the band's own resolution is about 0.4 ms, a ring longer than about a quarter of
+the period reads short (the floor is then part of it), and the rms between the strikes of a
+ring that has died reads about 0.05 (the band's sharp edges): tests/offline/test_cwru_path.py.
+
 What it showed on 2026-12-20 (docs/validation.md, fault size and location): the 0.021 in
 outer-race records at 6:00 and 12:00 and the 0.014 in inner race have about one strong
 impact per revolution (23-26 % and 16 % of the events above three medians, the 1X
@@ -58,11 +70,18 @@ CONFIG = ROOT / "config"
 BAND = (2000.0, 4500.0)
 
 
-def events(x: np.ndarray, rate: float, fault_hz: float) -> tuple[np.ndarray, np.ndarray]:
-    """(times s, peaks m/s^2) of one envelope maximum per fault period (the monitor's
-    envelope of the band)."""
+def event_index(x: np.ndarray, rate: float, fault_hz: float
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """(the envelope of the band (the monitor's), the samples of its largest maximum per
+    fault period)."""
     env = envelope(x, rate, BAND)
     idx, _ = signal.find_peaks(env, distance=max(int(0.7 * rate / fault_hz), 1))
+    return env, idx
+
+
+def events(x: np.ndarray, rate: float, fault_hz: float) -> tuple[np.ndarray, np.ndarray]:
+    """(times s, peaks m/s^2) of one envelope maximum per fault period."""
+    env, idx = event_index(x, rate, fault_hz)
     return idx / rate, env[idx]
 
 
@@ -96,6 +115,33 @@ def fold_row(label: str, x: np.ndarray, rate: float, fault_hz: float, shaft_hz: 
     t, pk = events(x, rate, fault_hz)
     v = fold(t, pk, shaft_hz)
     return f"{label:24s} " + " ".join(f"{c:5.2f}" for c in v) + f"   {v.max() / v.min():6.1f}"
+
+
+def decay(x: np.ndarray, rate: float, fault_hz: float
+          ) -> tuple[float, float, float, float]:
+    """(ms to the first 1/e, ms from there to 1/e^2, peak over floor) of the median envelope
+    of one fault period after each event, and the band's rms over the second half of the
+    periods over its rms over their first quarter (the module's ``--decay``)."""
+    env, idx = event_index(x, rate, fault_hz)
+    n = int(rate / fault_hz)
+    idx = idx[idx + n < env.size]
+    periods = env[idx[:, None] + np.arange(n)]
+    ring = np.median(periods, axis=0)
+    # the second half but its last eighth, where the next strike's band-limited onset is
+    between = float(np.sqrt(np.mean(periods[:, n // 2:n - n // 8] ** 2)
+                            / np.mean(periods[:, :n // 4] ** 2)))
+    floor = float(np.median(ring[int(0.6 * n):]))
+    over = ring - floor
+    first = int(np.argmax(over < over[0] / np.e))
+    second = int(np.argmax(over < over[0] / np.e ** 2))
+    return (1e3 * first / rate, 1e3 * max(second - first, 0) / rate, float(ring[0] / floor),
+            between)
+
+
+def decay_row(label: str, x: np.ndarray, rate: float, fault_hz: float, shaft_hz: float,
+              ftf_hz: float) -> str:
+    first, tail, contrast, between = decay(x, rate, fault_hz)
+    return f"{label:24s} {first:8.2f} {tail:8.2f} {contrast:10.1f} {between:8.2f}"
 
 
 def set_rate(fault: str, fr: FaultFrequencies) -> float:
@@ -134,29 +180,42 @@ def row(label: str, x: np.ndarray, rate: float, fault_hz: float, shaft_hz: float
             f"{mods[0]:5.2f} {mods[1]:5.2f} {mods[2]:5.2f} {kurt:6.1f}")
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+def record_arguments(doc: str, seconds: float) -> argparse.ArgumentParser:
+    """The parser of a script over the fourteen records: its docstring's first line, and
+    ``--sim``, ``--seconds`` (default ``seconds``), ``--set`` (benchmarks/cwru_floor.py too)."""
+    ap = argparse.ArgumentParser(description=doc.split("\n")[0])
     ap.add_argument("--sim", action="store_true", help="also each record's scenario")
-    ap.add_argument("--seconds", type=float, default=5.0, help="simulated seconds per case")
+    ap.add_argument("--seconds", type=float, default=seconds,
+                    help="simulated seconds per case")
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                     help="change a shared parameter of the scenarios")
+    return ap
+
+
+def main() -> None:
+    ap = record_arguments(__doc__, 5.0)
     mode = ap.add_mutually_exclusive_group()
     mode.add_argument("--fold", action="store_true",
                       help="the peaks folded on the shaft's turn, twelve sectors")
     mode.add_argument("--cage", action="store_true",
                       help="the envelope lines at the ball set's harmonics")
+    mode.add_argument("--decay", action="store_true",
+                      help="how an impact's ring dies away (the median envelope after it)")
     a = ap.parse_args()
     overrides = dict(parse_assignment(s) for s in a.set)
     if a.cage:
         print(f"{'record':24s} {'f_set':>6s}  lines over the floor at k f_set, "
               "k = 1 2 3 | Z-3 Z-2 Z-1   and 1X")
+    elif a.decay:
+        print(f"{'record':24s} {'1/e ms':>8s} {'tail ms':>8s} {'peak/floor':>10s} "
+              f"{'between':>8s}")
     elif a.fold:
         print(f"{'record':24s} median peak per 30 degrees of the shaft's turn / the "
               "record's median" + " " * 23 + "max/min")
     else:
         print(f"{'record':24s} {'n':>5s} {'cv':>5s} {'p10':>6s} {'p50':>6s} {'p90':>6s} "
               f"{'strong':>6s} {'1X':>5s} {'2X':>5s} {'FTF':>5s} {'kurt':>6s}")
-    show = fold_row if a.fold else row
+    show = fold_row if a.fold else decay_row if a.decay else row
     for case in RECORDS[1:]:
         flat = {**scenario_parameters(case, CONFIG, overrides), "daq_rate": case.rate}
         kin, fr = frequencies(flat)
