@@ -28,10 +28,15 @@ bearing_sim:
     transmission:
       direct: 0.0
       mode1_hz: 3251.0
+      # a quarter of the records' (their rings die in 0.5 ms; docs/validation.md, the path
+      # measured from the records): with the spread above, it stands in for the variety of
+      # the records' strikes and what rings between them
       mode1_damping: 0.0127
       mode1_participation: 0.183
       machine_noise: 0.000554
       noise_modulation: 0.2
+      # the normal record's four lines at 4.0-4.4 kHz (electrical, that record's own) as
+      # broadband noise: 6x every record's floor there (docs/validation.md, as above)
       band_noise: 0.0423
     daq_rate: 48000.0
     defect:

@@ -83,13 +83,15 @@ class Transmission:
                            "2 zeta_n w_n s + w_n^2)); modulated like machine_noise",
                            "(m/s^2)/sqrt(Hz)", 0.0, 10.0,
                            "off; components elsewhere in the machine ring through their own "
-                           "path (the CWRU normal record: 4.1-4.4 kHz, docs/validation.md)")
+                           "path. The CWRU files' value stands in for the normal record's "
+                           "four lines at 4.0-4.4 kHz, 6x its broadband floor there "
+                           "(docs/validation.md, the path measured from the records)")
     band_noise_hz: float = _p(4200.0, "Centre f_n of the band of band_noise", "Hz", 10.0, 1e6,
-                              "no source: the CWRU normal record's 4.1-4.4 kHz band",
+                              "no source: where the CWRU normal record's lines are (4.0-4.4 kHz)",
                               lo_open=True)
     band_noise_damping: float = _p(0.03, "Damping ratio zeta_n of the band (its noise "
                                    "bandwidth is pi zeta_n f_n)", "1", 1e-4, 1.0,
-                                   "no source: the CWRU normal record's band, 250 Hz wide")
+                                   "no source: the CWRU normal record's lines span 360 Hz")
     rotor_harmonics: float = _p(
         0.0, "The machine's rotor-borne harmonics at the sensor: the rms of sum_k A_k "
         "cos(k theta_s + phi_k) over the orders rotor_harmonics_low .. _high, the A_k and "
