@@ -19,7 +19,13 @@ bearing_sim:
     structure:
       cross_axis: 0.75
     slip:
-      std: 0.001
+      # the cage speed a new random value every 1 ms: each impact interval varies by about
+      # 0.33 % at BPFO (1 % / sqrt(9.3 ms / 1 ms)), the random slip of Randall & Antoni
+      # (2011, Sec. 2.1: 1-2 %), identified on the fourteen records (std 0.005-0.03 tried;
+      # 0.02 and 0.03 lose the 0.007 in outer race's 1X line; docs/validation.md, random
+      # slip); 0.1 % held for 0.1 s before 2026-12-21
+      std: 0.01
+      correlation_time: 0.001
     forcing:
       unbalance: 6.1e-4
       bearing_share: 0.5
