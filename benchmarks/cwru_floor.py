@@ -13,7 +13,7 @@ hundreds), so it is the measure of the machine's floor that the records' tones a
 faults' harmonics do not move, where the band's power (docs/validation.md, the baseline's
 power in bands) is the lines'.
 
-With ``--tones``: the baseline's strongest lines instead (1 s Welch segments, 0.5 Hz bins;
+With ``--tones``: the baseline's strongest lines instead (2 s Welch segments, 0.5 Hz bins;
 each line the power within +-1.5 Hz), their share of the record's power, and every record's
 rms in the same +-1.5 Hz around the baseline's four strongest lines in 3.9-4.5 kHz: whether
 the other records carry them.
@@ -56,11 +56,11 @@ def floor(x: np.ndarray, rate: float) -> list[float]:
             for lo, hi in BANDS if hi <= 0.5 * rate]
 
 
-def lines(x: np.ndarray, rate: float, lo: float, hi: float, count: int
+def lines(f: np.ndarray, p: np.ndarray, lo: float, hi: float, count: int
           ) -> list[tuple[float, float]]:
-    """The ``count`` strongest lines in lo..hi: (frequency Hz, share of the power), each the
-    power within +-LINE of a local maximum, 0.5 Hz bins."""
-    f, p = spectrum(x, rate, 0.5)
+    """The ``count`` strongest lines in lo..hi of the spectrum (f, p) (:func:`spectrum`, 0.5
+    Hz bins), strongest first: (frequency Hz, share of the power), each the power within
+    +-LINE of a local maximum."""
     total = float(p.sum())
     band = np.flatnonzero((f >= lo) & (f < hi))
     peaks, _ = signal.find_peaks(p[band], distance=int(4 * LINE / (f[1] - f[0])))
@@ -68,12 +68,11 @@ def lines(x: np.ndarray, rate: float, lo: float, hi: float, count: int
     for k in band[peaks][np.argsort(p[band][peaks])[::-1][:count]]:
         near = np.abs(f - f[k]) <= LINE
         out.append((float(f[k]), float(p[near].sum() / total)))
-    return sorted(out)
+    return out
 
 
-def line_rms(x: np.ndarray, rate: float, at: list[float]) -> float:
-    """The rms (m/s^2) within +-LINE of each frequency of ``at``."""
-    f, p = spectrum(x, rate, 0.5)
+def line_rms(f: np.ndarray, p: np.ndarray, at: list[float]) -> float:
+    """The rms (m/s^2) of the spectrum (f, p) within +-LINE of each frequency of ``at``."""
     near = np.zeros(f.shape, dtype=bool)
     for c in at:
         near |= np.abs(f - c) <= LINE
@@ -85,19 +84,22 @@ def show_tones() -> None:
     x = read_recording(DATA / base.record, rate=base.rate).accel
     print(f"the baseline ({base.record}, {base.rate / 1e3:g} kHz, rms {x.std():.3f} m/s^2): "
           "its strongest lines, frequency (Hz) and share of its power")
+    f, p = spectrum(x, base.rate, 0.5)
+    found = {}
     for lo, hi, n in ((100.0, 1500.0, 8), (3900.0, 4500.0, 6), (8000.0, 9000.0, 2)):
-        found = lines(x, base.rate, lo, hi, n)
+        found[lo] = lines(f, p, lo, hi, n)
         print(f"  {lo / 1e3:g}-{hi / 1e3:g} kHz: "
-              + "  ".join(f"{hz:.1f} {100 * s:.1f} %" for hz, s in found)
-              + f"   (together {100 * sum(s for _, s in found):.1f} %)")
-    four = [hz for hz, _ in sorted(lines(x, base.rate, 3900.0, 4500.0, 4))]
+              + "  ".join(f"{hz:.1f} {100 * s:.1f} %" for hz, s in sorted(found[lo]))
+              + f"   (together {100 * sum(s for _, s in found[lo]):.1f} %)")
+    four = sorted(hz for hz, _ in found[3900.0][:4])
     gaps = np.diff(four)
     print(f"  the four in 3.9-4.5 kHz: {', '.join(f'{hz:.1f}' for hz in four)} Hz, "
           f"spaced {', '.join(f'{g:.1f}' for g in gaps)} Hz")
     print("every record's rms within +-1.5 Hz of those four (m/s^2), and its rms:")
     for case in RECORDS:
         y = read_recording(DATA / case.record, rate=case.rate).accel
-        print(f"  {case.name:22s} {line_rms(y, case.rate, four):7.3f}   rms {y.std():6.3f}")
+        rms = line_rms(*spectrum(y, case.rate, 0.5), four)
+        print(f"  {case.name:22s} {rms:7.3f}   rms {y.std():6.3f}")
 
 
 def main() -> None:

@@ -5,7 +5,8 @@ pulses of every fault replaced by another law (docs/validation.md, "Impact laws,
     .venv/bin/python benchmarks/impact_laws.py --law none|static|unloaded|paper [--sectors]
                                                [--set NAME=VALUE ...]
 
-Laws (each pulse keeps its time and duration; only its peak changes):
+Laws (each pulse keeps its time; but for ``unloaded`` also its duration, only its peak
+changes):
 
 - ``paper``: the pulses as the scenario's `contact.impact_load` computes them (the model);
 - ``none``: no pulses: the defect acts only as its sink, the ball's unload into it and reload

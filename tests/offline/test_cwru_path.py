@@ -48,10 +48,11 @@ def test_the_strongest_lines_are_found_with_their_share_of_the_power():
     t = np.arange(n) / RATE
     x = (2.0 * np.sin(2 * np.pi * 4144.5 * t) + math.sqrt(2.0) * np.sin(2 * np.pi * 4264.0 * t)
          + rng.normal(0.0, 1e-3, n))
-    found = cwru_floor.lines(x, RATE, 3900.0, 4500.0, 2)
+    f, p = cwru_floor.spectrum(x, RATE, 0.5)
+    found = sorted(cwru_floor.lines(f, p, 3900.0, 4500.0, 2))
     assert [round(hz * 2) / 2 for hz, _ in found] == [4144.5, 4264.0]
     assert abs(found[0][1] - 2.0 / 3.0) < 0.02 and abs(found[1][1] - 1.0 / 3.0) < 0.02
-    assert abs(cwru_floor.line_rms(x, RATE, [4144.5, 4264.0]) / math.sqrt(3.0) - 1.0) < 0.02
+    assert abs(cwru_floor.line_rms(f, p, [4144.5, 4264.0]) / math.sqrt(3.0) - 1.0) < 0.02
 
 
 def test_the_ring_dies_in_the_modes_time():
