@@ -2,7 +2,7 @@
 impulsiveness grows with the defect's size and the simulated one does not).
 
     .venv/bin/python benchmarks/cwru_events.py [--sim] [--seconds 5] [--set NAME=VALUE ...]
-                                               [--fold | --cage | --decay]
+                                               [--fold | --cage | --decay | --lock]
 
 For each of the fourteen records (offline.cwru.RECORDS; with ``--sim`` also its scenario,
 ``--seconds`` long): the housing signal band-passed over 2-4.5 kHz (the rig's resonance band,
@@ -43,6 +43,14 @@ damping ratio zeta at f_n rings down in 1 / (zeta 2 pi f_n) (1.6 ms for zeta = 0
 the period reads short (the floor is then part of it), and the rms between the strikes of a
 ring that has died reads about 0.05 (the band's sharp edges): tests/offline/test_cwru_path.py.
 
+With ``--lock``: what the strong impacts keep time with. The envelope's maxima at least 1 ms
+apart that stand above LOCK times its median, and their phase coherence (the length of the
+mean of e^(-2 pi i f t) over their times, searched within +-2 % of the line: 1 when every
+one comes at the same phase of the line, about 2/sqrt(n) for n times at random, the largest
+over the search's some 40 independent frequencies in 10 s) at the fault
+frequency, 1X and FTF: a strike of the defect keeps time with the fault frequency, one
+chosen by the shaft's turn with 1X as well, one chosen by the ball set's round with FTF.
+
 What it showed on 2026-12-20 (docs/validation.md, fault size and location): the 0.021 in
 outer-race records at 6:00 and 12:00 and the 0.014 in inner race have about one strong
 impact per revolution (23-26 % and 16 % of the events above three medians, the 1X
@@ -68,6 +76,8 @@ ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT.parent / "shared" / "data" / "cwru"
 CONFIG = ROOT / "config"
 BAND = (2000.0, 4500.0)
+#: --lock: the impacts counted, envelope maxima above this many times its median
+LOCK = 6.0
 
 
 def event_index(x: np.ndarray, rate: float, fault_hz: float
@@ -144,6 +154,26 @@ def decay_row(label: str, x: np.ndarray, rate: float, fault_hz: float, shaft_hz:
     return f"{label:24s} {first:8.2f} {tail:8.2f} {contrast:10.1f} {between:8.2f}"
 
 
+def coherence(t: np.ndarray, line_hz: float) -> tuple[float, float]:
+    """(frequency, phase coherence) of the times ``t`` (s): the largest |mean of
+    e^(-2 pi i f t)| for f within +-2 % of ``line_hz``."""
+    f = np.linspace(0.98 * line_hz, 1.02 * line_hz, 4001)
+    a = np.abs(np.exp(-2j * np.pi * np.outer(f, t)).mean(axis=1))
+    i = int(a.argmax())
+    return float(f[i]), float(a[i])
+
+
+def lock_row(label: str, x: np.ndarray, rate: float, fault_hz: float, shaft_hz: float,
+             ftf_hz: float) -> str:
+    env = envelope(x, rate, BAND)
+    idx, _ = signal.find_peaks(env, distance=max(int(1e-3 * rate), 1))
+    t = idx[env[idx] > LOCK * np.median(env)] / rate
+    if t.size < 10:
+        return f"{label:24s} {t.size / (x.size / rate):7.1f}      (fewer than 10)"
+    cells = " ".join(f"{coherence(t, hz)[1]:6.2f}" for hz in (fault_hz, shaft_hz, ftf_hz))
+    return f"{label:24s} {t.size / (x.size / rate):7.1f} {cells}"
+
+
 def set_rate(fault: str, fr: FaultFrequencies) -> float:
     """The rate (Hz) at which the ball set goes once past the defect of a case's fault."""
     return fr.shaft - fr.ftf if fault == "bpfi" else fr.ftf
@@ -201,6 +231,8 @@ def main() -> None:
                       help="the envelope lines at the ball set's harmonics")
     mode.add_argument("--decay", action="store_true",
                       help="how an impact's ring dies away (the median envelope after it)")
+    mode.add_argument("--lock", action="store_true",
+                      help="what the strong impacts keep time with (fault, 1X, FTF)")
     a = ap.parse_args()
     overrides = dict(parse_assignment(s) for s in a.set)
     if a.cage:
@@ -209,13 +241,17 @@ def main() -> None:
     elif a.decay:
         print(f"{'record':24s} {'1/e ms':>8s} {'tail ms':>8s} {'peak/floor':>10s} "
               f"{'between':>8s}")
+    elif a.lock:
+        print(f"{'record':24s} {'per s':>7s} coherence at {'fault':>6s} {'1X':>6s} "
+              f"{'FTF':>6s}   (impacts above {LOCK:g} medians of the envelope)")
     elif a.fold:
         print(f"{'record':24s} median peak per 30 degrees of the shaft's turn / the "
               "record's median" + " " * 23 + "max/min")
     else:
         print(f"{'record':24s} {'n':>5s} {'cv':>5s} {'p10':>6s} {'p50':>6s} {'p90':>6s} "
               f"{'strong':>6s} {'1X':>5s} {'2X':>5s} {'FTF':>5s} {'kurt':>6s}")
-    show = fold_row if a.fold else decay_row if a.decay else row
+    show = (fold_row if a.fold else decay_row if a.decay else lock_row if a.lock
+            else row)
     for case in RECORDS[1:]:
         flat = {**scenario_parameters(case, CONFIG, overrides), "daq_rate": case.rate}
         kin, fr = frequencies(flat)

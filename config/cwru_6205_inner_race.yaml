@@ -34,9 +34,9 @@ bearing_sim:
     transmission:
       direct: 0.0
       mode1_hz: 3251.0
-      # a quarter of the records' (their rings die in 0.5 ms; docs/validation.md, the path
-      # measured from the records): with the spread above, it stands in for the variety of
-      # the records' strikes and what rings between them
+      # one mode between the records' two (2.6-2.9 and 3.45-3.6 kHz), with the damping of
+      # the upper one (0.006-0.026 at 6:00 and 12:00, fitted on the fault's comb); their
+      # rings fall fast because the two modes beat (docs/validation.md, the path's modes)
       mode1_damping: 0.0127
       mode1_participation: 0.183
       machine_noise: 0.000554

@@ -1,8 +1,11 @@
-"""The measures of the rig's path in benchmarks/cwru_floor.py and cwru_events.py --decay
-(docs/validation.md, "The path and the floor measured from the records"), on signals whose
-answer is known: a band's median density is its broadband level whatever lines stand in it,
-the strongest lines are found at their frequencies with their share of the power, and a
-single mode's ring dies in 1 / (zeta 2 pi f_n)."""
+"""The measures of the rig's path in benchmarks/cwru_floor.py, cwru_events.py --decay and
+--lock, and cwru_modes.py (docs/validation.md, "The path and the floor measured from the
+records", "The path's modes, measured on the comb"), on signals whose answer is known: a
+band's median density is its broadband level whatever lines stand in it, the strongest lines
+are found at their frequencies with their share of the power, a single mode's ring dies in
+1 / (zeta 2 pi f_n), the fault's comb gives back the modes and damping of the path it went
+through where two beating modes make the ring's decay read fast, and impacts that keep time
+with a line are told from impacts at random."""
 
 from __future__ import annotations
 
@@ -16,6 +19,7 @@ from scipy import signal
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
 import cwru_events  # noqa: E402
 import cwru_floor  # noqa: E402
+import cwru_modes  # noqa: E402
 
 RATE = 12000.0
 
@@ -93,3 +97,70 @@ def test_the_ring_dies_in_the_modes_time():
             assert abs(tail / (1e3 / (zeta * w)) - 1.0) < 0.15
     assert tails[0.01] < 3.0
     assert tails[0.05] < tails[0.03] < tails[0.01]
+
+
+def _strikes_through(modes, seconds: float = 10.0, seed: int = 6) -> np.ndarray:
+    """Impacts at 107.4 Hz (amplitudes 1 +- 0.2, times +- 20 us) through base-excited modes
+    (f_n, zeta, a: a s^2 / (s^2 + 2 zeta w s + w^2) each, the form of daq/transmission.py),
+    computed at 8 x RATE (the bilinear transform's warp under 0.5 % at 3.5 kHz) and
+    decimated to RATE, with a floor 1 % of the rms."""
+    rng = np.random.default_rng(seed)
+    fast = 8 * RATE
+    n = int(seconds * fast)
+    t = np.arange(0.005, seconds - 0.01, 1.0 / 107.4)
+    t = t + rng.normal(0.0, 2e-5, t.size)
+    pulses = np.zeros(n)
+    pulses[(t * fast).astype(int)] = fast * rng.normal(1.0, 0.2, t.size)
+    x = np.zeros(n)
+    for fn, zeta, a in modes:
+        w = 2 * np.pi * fn
+        b, den = signal.bilinear([a, 0.0, 0.0], [1.0, 2 * zeta * w, w * w], fast)
+        x += signal.lfilter(b, den, pulses)
+    y = signal.decimate(x, 8, ftype="fir", zero_phase=True)
+    return y + rng.normal(0.0, 0.01 * y.std(), y.size)
+
+
+def test_the_comb_gives_back_two_beating_modes_whose_ring_reads_fast():
+    """Two modes (3450 Hz, zeta 0.015; 2800 Hz, zeta 0.025; the second at -0.8 or +0.8 of
+    the first): the two-mode fit of the comb within 1 % of each frequency and 15 % of each
+    damping ratio, the second's amplitude ratio within 0.1; a single-mode fit of the same
+    comb reads more damping than either mode has, and the median ring falls to 1/e in under
+    0.8 ms where each mode alone takes 1 / (zeta w) = 3.1 and 2.3 ms (the beat's first
+    null, 1 / (2 x 650 Hz) = 0.77 ms). One mode (3300 Hz, zeta 0.0127) comes back alone,
+    and its ring reads slow (over 2 ms)."""
+    for sign in (-1.0, 1.0):
+        modes = [(3450.0, 0.015, 1.0), (2800.0, 0.025, 0.8 * sign)]
+        y = _strikes_through(modes)
+        hz, power = cwru_modes.comb(y, RATE, 107.4)
+        two, residual = cwru_modes.fit(hz, power, 2)
+        got = np.reshape(two, (-1, 3))
+        for (fn, zeta, _), (gf, gz, _) in zip(modes, got):
+            assert abs(gf / fn - 1.0) < 0.01 and abs(gz / zeta - 1.0) < 0.15
+        assert abs(got[1, 2] / got[0, 2] - 0.8 * sign) < 0.1
+        assert residual < 0.5
+        one, _ = cwru_modes.fit(hz, power, 1)
+        assert one[1] > 0.025
+        first, _, _, _ = cwru_events.decay(y, RATE, 107.4)
+        assert first < 0.8
+    y = _strikes_through([(3300.0, 0.0127, 1.0)])
+    one, residual = cwru_modes.fit(*cwru_modes.comb(y, RATE, 107.4), 1)
+    assert abs(one[0] / 3300.0 - 1.0) < 0.01 and abs(one[1] / 0.0127 - 1.0) < 0.15
+    assert residual < 0.5
+    assert cwru_events.decay(y, RATE, 107.4)[0] > 2.0
+
+
+def test_impacts_that_keep_time_with_a_line_are_told_from_impacts_at_random():
+    """Times on a 107.4 Hz grid, one in four kept by a 29.9 Hz turn's phase (a strike chosen
+    by the shaft): coherence over 0.9 at the fault frequency and over 0.5 at 1X; the same
+    number of times drawn at random (n = 272): under 0.2 at both (about 2/sqrt(n), the
+    largest over the search's +-2 %, some 40 independent frequencies over 10 s)."""
+    rng = np.random.default_rng(7)
+    grid = np.arange(0.0, 10.0, 1.0 / 107.4) + rng.normal(0.0, 2e-5, 1075)
+    chosen = grid[np.cos(2 * np.pi * 29.9 * grid) > 0.7]
+    assert abs(cwru_events.coherence(chosen, 107.4)[0] / 107.4 - 1.0) < 1e-3
+    assert cwru_events.coherence(chosen, 107.4)[1] > 0.9
+    assert cwru_events.coherence(chosen, 29.9)[1] > 0.5
+    scattered = np.sort(rng.uniform(0.0, 10.0, chosen.size))
+    assert chosen.size == 272
+    assert cwru_events.coherence(scattered, 107.4)[1] < 0.2
+    assert cwru_events.coherence(scattered, 29.9)[1] < 0.2
