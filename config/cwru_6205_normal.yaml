@@ -34,7 +34,7 @@ bearing_sim:
     transmission:
       direct: 0.0
       mode1_hz: 3251.0
-      # one mode between the records' two (2.6-2.9 and 3.45-3.6 kHz), with the damping of
+      # one mode between the records' two (2.5-2.9 and 3.45-3.6 kHz), with the damping of
       # the upper one (0.006-0.026 at 6:00 and 12:00, fitted on the fault's comb); their
       # rings fall fast because the two modes beat (docs/validation.md, the path's modes)
       mode1_damping: 0.0127
