@@ -3,7 +3,7 @@
 
     .venv/bin/python benchmarks/sim_to_real.py [--spec config/datasets/cwru_sim_to_real.yaml]
         [--out datasets/sim_to_real] [--workers 2] [--window 4096] [--data ../shared/data/cwru]
-        [--high-pass HZ]
+        [--high-pass HZ] [--draws N]
 
 1. builds the labelled dataset of the calibrated CWRU rig with `bearing-sim dataset` (the
    spec: fault type x size x location x speed, repeats with their own seeds; a dataset
@@ -15,7 +15,15 @@
    simulated windows only: first on every repeat but the last and scores the last (the
    simulator against itself), then on all of them;
 4. classifies every window of the real records in ``--data``: window accuracy, each
-   record's vote (the majority of its windows) and the confusion matrix, printed.
+   record's vote (the majority of its windows) and the confusion matrix, printed; and the
+   window accuracy without the record that item 1 shows to be unlike every other (UNLIKE:
+   OR@6_14, docs/validation.md "Fault size and location"), the exception the issue's goal
+   makes for the votes, beside the figure over all.
+
+``--draws N``: the same for N datasets, the spec's seed and the N - 1 after it (each in
+``--out``/draw_SEED, resumed if there), one line each and their mean, least and most: the
+benchmark's figure is one draw of the simulated rig, and a forest's vote on a record the
+simulation does not cover moves with it.
 
 scikit-learn is a benchmark dependency (the extra 'benchmark', pinned in requirements.txt),
 not one of the package's. docs/validation.md records a run.
@@ -47,6 +55,9 @@ LABEL = {"healthy": "healthy", **{name: cls.label for name, cls in REGISTRY.item
 #: the real records: file -> class (offline/cwru.RECORDS; ../shared/data/cwru/README.md)
 RECORDS = {case.record: case.kind for case in CWRU_RECORDS}
 RATE = 12000.0
+#: the records item 1 shows to be unlike every other (docs/validation.md, "Fault size and
+#: location": OR@6_14's rms, kurtosis and BPFO line against the other outer races')
+UNLIKE = ("1797_OR@6_14_DE12.npz",)
 
 
 def build_dataset(spec: Path, out: Path, workers: int) -> None:
@@ -150,13 +161,59 @@ def evaluate(X, y, rep, records, quiet: bool = False) -> dict:
         say(f"  {name:<24} {cls:<16} vote {vote:<16} {count[cls]:3d}/{len(p)} windows right"
             + ("" if vote == cls else "   <- WRONG") + "   "
             + ", ".join(f"{k} {v}" for k, v in count.most_common()))
-    acc = float(np.mean(np.array(truth) == np.array(pred)))
+    hit = np.array(truth) == np.array(pred)
+    acc = float(np.mean(hit))
+    counted = np.concatenate([np.full(len(records[name][0]), name not in UNLIKE)
+                              for name in records])
+    acc_like = float(np.mean(hit[counted])) if counted.any() else acc
     right = sum(1 for c, v, _ in votes.values() if c == v)
     say(f"\nwindow accuracy on the real records: {acc * 100:.1f} % of {len(truth)}; "
         f"records voted right: {right} of {len(votes)}")
+    say(f"without {', '.join(UNLIKE)} (unlike every other record): {acc_like * 100:.1f} % of "
+        f"{int(counted.sum())} windows")
     say(confusion(truth, pred))
-    return {"sim_accuracy": sim_acc, "real_accuracy": acc, "votes": votes,
+    return {"sim_accuracy": sim_acc, "real_accuracy": acc, "real_accuracy_like": acc_like,
+            "votes": votes,
             "importances": dict(zip(range(X.shape[1]), clf.feature_importances_))}
+
+
+def draw_spec(spec: Path, seed: int, out: Path) -> Path:
+    """The spec with ``seed`` and its base made absolute, written to ``out``."""
+    import yaml
+
+    doc = yaml.safe_load(spec.read_text())
+    doc["seed"] = int(seed)
+    doc["base"] = str((spec.parent / doc["base"]).resolve())
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "spec.yaml"
+    path.write_text(yaml.safe_dump(doc, sort_keys=False))
+    return path
+
+
+def draws(a, n: int) -> None:
+    """The benchmark over ``n`` datasets, seeds the spec's and the n - 1 after it."""
+    import yaml
+
+    first = int(yaml.safe_load(Path(a.spec).read_text())["seed"])
+    records = real(Path(a.data), a.window, a.high_pass)
+    rows = []
+    for seed in range(first, first + n):
+        out = Path(a.out) / f"draw_{seed}"
+        build_dataset(draw_spec(Path(a.spec), seed, out), out / "dataset", a.workers)
+        X, y, rep, _ = simulated(out / "dataset", a.window, a.high_pass)
+        res = evaluate(X, y, rep, records, quiet=True)
+        wrong = [name for name, (c, v, _) in res["votes"].items() if c != v]
+        rows.append((res["real_accuracy"], res["real_accuracy_like"],
+                     len(res["votes"]) - len(wrong)))
+        print(f"seed {seed}: {res['real_accuracy'] * 100:.1f} % of the windows, "
+              f"{res['real_accuracy_like'] * 100:.1f} % without {', '.join(UNLIKE)}; "
+              f"{rows[-1][2]} of {len(res['votes'])} records voted right"
+              + (f" (wrong: {', '.join(wrong)})" if wrong else ""), flush=True)
+    acc, like, right = (np.array(c, dtype=np.float64) for c in zip(*rows))
+    print(f"over {n} draws: {acc.mean() * 100:.1f} % of the windows ({acc.min() * 100:.1f}-"
+          f"{acc.max() * 100:.1f}), {like.mean() * 100:.1f} % without {', '.join(UNLIKE)} "
+          f"({like.min() * 100:.1f}-{like.max() * 100:.1f}); records voted right "
+          f"{right.min():.0f}-{right.max():.0f}")
 
 
 def main() -> None:
@@ -169,8 +226,13 @@ def main() -> None:
     p.add_argument("--high-pass", type=float, default=HIGH_PASS_HZ, metavar="HZ",
                    help="the features' high-pass (default: monitor/features.HIGH_PASS_HZ, "
                         "0: the raw windows)")
+    p.add_argument("--draws", type=int, default=0, metavar="N",
+                   help="the benchmark over N datasets, the spec's seed and the N - 1 after")
     a = p.parse_args()
     print(f"{time.strftime('%Y-%m-%d %H:%M')}, {platform.node()}, {os.cpu_count()} cores")
+    if a.draws > 0:
+        draws(a, a.draws)
+        return
     build_dataset(Path(a.spec), Path(a.out), a.workers)
     t0 = time.monotonic()
     X, y, rep, _ = simulated(Path(a.out), a.window, a.high_pass)

@@ -50,3 +50,26 @@ def test_the_pipeline_trains_on_the_simulator_and_votes_every_real_record(tmp_pa
     assert res["sim_accuracy"] >= 0.75
     assert set(res["votes"]) == set(s2r.RECORDS)
     assert 0.0 <= res["real_accuracy"] <= 1.0
+    # the figure without the record unlike every other: the other records' windows right
+    # over their windows, from each record's share right
+    n = {name: len(F) for name, (F, _) in records.items()}
+    like = [name for name in records if name not in s2r.UNLIKE]
+    assert set(s2r.UNLIKE) <= set(records)
+    expected = sum(res["votes"][k][2] * n[k] for k in like) / sum(n[k] for k in like)
+    assert abs(res["real_accuracy_like"] - expected) < 1e-12
+
+
+def test_a_draw_is_the_spec_with_its_seed_and_an_absolute_base(tmp_path):
+    """--draws: each dataset's spec is the benchmark's with another seed, its base made
+    absolute so that it can be written elsewhere; everything else as it was."""
+    import sim_to_real as s2r
+    import yaml
+
+    spec = ROOT / "config" / "datasets" / "cwru_sim_to_real.yaml"
+    path = s2r.draw_spec(spec, 2031, tmp_path / "draw")
+    got, given = yaml.safe_load(path.read_text()), yaml.safe_load(spec.read_text())
+    assert got["seed"] == 2031 and Path(got["base"]).is_absolute()
+    assert Path(got["base"]) == (spec.parent / given["base"]).resolve()
+    assert Path(got["base"]).is_file()
+    assert {k: v for k, v in got.items() if k not in ("seed", "base")} == {
+        k: v for k, v in given.items() if k not in ("seed", "base")}
