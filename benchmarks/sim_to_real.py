@@ -178,12 +178,14 @@ def evaluate(X, y, rep, records, quiet: bool = False) -> dict:
 
 
 def draw_spec(spec: Path, seed: int, out: Path) -> Path:
-    """The spec with ``seed`` and its base made absolute, written to ``out``."""
+    """The spec with ``seed`` and its base (if it names one) made absolute, written to
+    ``out``."""
     import yaml
 
     doc = yaml.safe_load(spec.read_text())
     doc["seed"] = int(seed)
-    doc["base"] = str((spec.parent / doc["base"]).resolve())
+    if doc.get("base"):
+        doc["base"] = str((spec.parent / doc["base"]).resolve())
     out.mkdir(parents=True, exist_ok=True)
     path = out / "spec.yaml"
     path.write_text(yaml.safe_dump(doc, sort_keys=False))
@@ -194,11 +196,11 @@ def draws(a, n: int) -> None:
     """The benchmark over ``n`` datasets, seeds the spec's and the n - 1 after it."""
     import yaml
 
-    first = int(yaml.safe_load(Path(a.spec).read_text())["seed"])
+    first = int(yaml.safe_load(Path(a.spec).read_text()).get("seed", 0))
     records = real(Path(a.data), a.window, a.high_pass)
     rows = []
     for seed in range(first, first + n):
-        out = Path(a.out) / f"draw_{seed}"
+        out = Path(a.out).resolve() / f"draw_{seed}"
         build_dataset(draw_spec(Path(a.spec), seed, out), out / "dataset", a.workers)
         X, y, rep, _ = simulated(out / "dataset", a.window, a.high_pass)
         res = evaluate(X, y, rep, records, quiet=True)
