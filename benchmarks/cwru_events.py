@@ -69,7 +69,13 @@ from bearing_sim_ros.config.files import parse_assignment
 from bearing_sim_ros.monitor.analysis import envelope, kurtosis
 from bearing_sim_ros.monitor.diagnosis import FaultFrequencies
 from bearing_sim_ros.monitor.signature import envelope_lines
-from bearing_sim_ros.offline.cwru import RECORDS, frequencies, scenario_parameters, simulate
+from bearing_sim_ros.offline.cwru import (
+    RECORDS,
+    fault_frequency,
+    frequencies,
+    scenario_parameters,
+    simulate,
+)
 from bearing_sim_ros.offline.recordings import read_recording
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -95,17 +101,17 @@ def events(x: np.ndarray, rate: float, fault_hz: float) -> tuple[np.ndarray, np.
     return idx / rate, env[idx]
 
 
-def scan(t: np.ndarray, peaks: np.ndarray, line_hz: float, points: int
+def scan(t: np.ndarray, weights: np.ndarray, line_hz: float, points: int
          ) -> tuple[np.ndarray, np.ndarray]:
-    """(frequencies, |sum of (peak - mean) e^(-2 pi i f t)|) at ``points`` frequencies
-    within +-2 % of ``line_hz``."""
+    """(frequencies, |sum of weight e^(-2 pi i f t)| over the times ``t``) at ``points``
+    frequencies within +-2 % of ``line_hz``."""
     f = np.linspace(0.98 * line_hz, 1.02 * line_hz, points)
-    return f, np.abs(np.exp(-2j * np.pi * np.outer(f, t)) @ (peaks - peaks.mean()))
+    return f, np.abs(np.exp(-2j * np.pi * np.outer(f, t)) @ weights)
 
 
 def modulation(t: np.ndarray, peaks: np.ndarray, line_hz: float) -> float:
     """The event sequence's modulation depth at ``line_hz`` (searched within +-2 %)."""
-    a = scan(t, peaks, line_hz, 401)[1] / len(peaks)
+    a = scan(t, peaks - peaks.mean(), line_hz, 401)[1] / len(peaks)
     return float(a.max() / peaks.mean())
 
 
@@ -113,7 +119,7 @@ def fold(t: np.ndarray, peaks: np.ndarray, shaft_hz: float, sectors: int = 12
          ) -> np.ndarray:
     """Each of ``sectors`` equal sectors of the shaft's turn: the median peak of the events
     in it over the median of all (the turn's rate: the largest modulation within +-2 %)."""
-    f, a = scan(t, peaks, shaft_hz, 2001)
+    f, a = scan(t, peaks - peaks.mean(), shaft_hz, 2001)
     sector = np.minimum(((t * f[int(a.argmax())]) % 1.0 * sectors).astype(int), sectors - 1)
     med = float(np.median(peaks))
     return np.array([np.median(peaks[sector == i]) / med if np.any(sector == i) else 0.0
@@ -157,8 +163,7 @@ def decay_row(label: str, x: np.ndarray, rate: float, fault_hz: float, shaft_hz:
 def coherence(t: np.ndarray, line_hz: float) -> tuple[float, float]:
     """(frequency, phase coherence) of the times ``t`` (s): the largest |mean of
     e^(-2 pi i f t)| for f within +-2 % of ``line_hz``."""
-    f = np.linspace(0.98 * line_hz, 1.02 * line_hz, 4001)
-    a = np.abs(np.exp(-2j * np.pi * np.outer(f, t)).mean(axis=1))
+    f, a = scan(t, np.full(t.size, 1.0 / t.size), line_hz, 4001)
     i = int(a.argmax())
     return float(f[i]), float(a[i])
 
@@ -222,6 +227,21 @@ def record_arguments(doc: str, seconds: float) -> argparse.ArgumentParser:
     return ap
 
 
+def record_signals(a, records=RECORDS[1:]):
+    """For each of ``records``: (its case, flat parameters with ``a.set``, kinematics,
+    fault frequencies, the rate its fault strikes at, [("real", the record), and with
+    ``a.sim`` ("sim", ``a.seconds`` of its scenario)]): the loop of the scripts over the
+    records made by :func:`record_arguments` (benchmarks/cwru_floor.py, cwru_modes.py)."""
+    overrides = dict(parse_assignment(s) for s in a.set)
+    for case in records:
+        flat = {**scenario_parameters(case, CONFIG, overrides), "daq_rate": case.rate}
+        kin, fr = frequencies(flat)
+        rows = [("real", read_recording(DATA / case.record, rate=case.rate).accel)]
+        if a.sim:
+            rows.append(("sim", simulate(flat, a.seconds)))
+        yield case, flat, kin, fr, fault_frequency(case, kin), rows
+
+
 def main() -> None:
     ap = record_arguments(__doc__, 5.0)
     mode = ap.add_mutually_exclusive_group()
@@ -234,7 +254,6 @@ def main() -> None:
     mode.add_argument("--lock", action="store_true",
                       help="what the strong impacts keep time with (fault, 1X, FTF)")
     a = ap.parse_args()
-    overrides = dict(parse_assignment(s) for s in a.set)
     if a.cage:
         print(f"{'record':24s} {'f_set':>6s}  lines over the floor at k f_set, "
               "k = 1 2 3 | Z-3 Z-2 Z-1   and 1X")
@@ -252,13 +271,8 @@ def main() -> None:
               f"{'strong':>6s} {'1X':>5s} {'2X':>5s} {'FTF':>5s} {'kurt':>6s}")
     show = (fold_row if a.fold else decay_row if a.decay else lock_row if a.lock
             else row)
-    for case in RECORDS[1:]:
-        flat = {**scenario_parameters(case, CONFIG, overrides), "daq_rate": case.rate}
-        kin, fr = frequencies(flat)
-        fault_hz = {"bpfo": kin.bpfo, "bpfi": kin.bpfi, "2bsf": 2.0 * kin.bsf}[case.fault]
+    for case, flat, kin, fr, fault_hz, signals in record_signals(a):
         lines = (fault_hz, kin.shaft_hz, kin.ftf)
-        real = read_recording(DATA / case.record, rate=case.rate).accel
-        signals = [("real", real)] + ([("sim", simulate(flat, a.seconds))] if a.sim else [])
         for label, x in signals:
             if a.cage:
                 text = cage_row(f"{case.name} {label}", x, case.rate, case.fault, fr,

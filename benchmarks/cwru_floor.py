@@ -28,10 +28,9 @@ import numpy as np
 from scipy import signal
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cwru_events import CONFIG, DATA, record_arguments  # noqa: E402
+from cwru_events import DATA, record_arguments, record_signals  # noqa: E402
 
-from bearing_sim_ros.config.files import parse_assignment  # noqa: E402
-from bearing_sim_ros.offline.cwru import RECORDS, scenario_parameters, simulate  # noqa: E402
+from bearing_sim_ros.offline.cwru import RECORDS  # noqa: E402
 from bearing_sim_ros.offline.recordings import read_recording  # noqa: E402
 
 #: the bands of the floor (Hz); a record at 12 kHz shows those below 6 kHz
@@ -109,15 +108,9 @@ def main() -> None:
     if a.tones:
         show_tones()
         return
-    overrides = dict(parse_assignment(s) for s in a.set)
     print("median density per band, (m/s^2)/sqrt(Hz); kHz: "
           + " ".join(f"{lo / 1e3:g}-{hi / 1e3:g}" for lo, hi in BANDS))
-    for case in RECORDS:
-        real = read_recording(DATA / case.record, rate=case.rate).accel
-        rows = [("real", real)]
-        if a.sim:
-            flat = {**scenario_parameters(case, CONFIG, overrides), "daq_rate": case.rate}
-            rows.append(("sim", simulate(flat, a.seconds)))
+    for case, _, _, _, _, rows in record_signals(a, RECORDS):
         for label, x in rows:
             print(f"{case.name:19s} {label:4s} "
                   + " ".join(f"{v:8.2e}" for v in floor(x, case.rate)), flush=True)

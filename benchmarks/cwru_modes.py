@@ -32,19 +32,11 @@ import os
 import sys
 
 import numpy as np
-from scipy import optimize, signal
+from scipy import optimize
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cwru_events import CONFIG, DATA, record_arguments  # noqa: E402
-
-from bearing_sim_ros.config.files import parse_assignment  # noqa: E402
-from bearing_sim_ros.offline.cwru import (  # noqa: E402
-    RECORDS,
-    frequencies,
-    scenario_parameters,
-    simulate,
-)
-from bearing_sim_ros.offline.recordings import read_recording  # noqa: E402
+from cwru_events import record_arguments, record_signals  # noqa: E402
+from cwru_floor import spectrum  # noqa: E402
 
 #: the resonance band the comb is read in (Hz)
 BAND = (2000.0, 4500.0)
@@ -56,7 +48,7 @@ def comb(x: np.ndarray, rate: float, fault_hz: float, band=BAND
          ) -> tuple[np.ndarray, np.ndarray]:
     """(frequencies, powers) of the harmonics of ``fault_hz`` in ``band``: each the power of
     a 1 Hz Welch spectrum within +-(0.3 % + 2 Hz) of k fault_hz."""
-    f, p = signal.welch(np.asarray(x, np.float64) - np.mean(x), rate, nperseg=int(rate))
+    f, p = spectrum(np.asarray(x, np.float64), rate, 1.0)
     ks = np.arange(int(np.ceil(band[0] / fault_hz)), int(band[1] / fault_hz) + 1)
     hz = ks * fault_hz
     power = np.array([p[np.abs(f - h) <= 0.003 * h + 2.0].sum() for h in hz])
@@ -109,16 +101,9 @@ def describe(theta: np.ndarray, rms_db: float) -> str:
 def main() -> None:
     ap = record_arguments(__doc__, 10.0)
     a = ap.parse_args()
-    overrides = dict(parse_assignment(s) for s in a.set)
     print(f"{'record':24s} {'one mode: Hz, zeta':>28s}    two modes: Hz, zeta; a2/a1 "
           "(rms residual)")
-    for case in RECORDS[1:]:
-        flat = {**scenario_parameters(case, CONFIG, overrides), "daq_rate": case.rate}
-        kin, _ = frequencies(flat)
-        fault_hz = {"bpfo": kin.bpfo, "bpfi": kin.bpfi, "2bsf": 2.0 * kin.bsf}[case.fault]
-        rows = [("real", read_recording(DATA / case.record, rate=case.rate).accel)]
-        if a.sim:
-            rows.append(("sim", simulate(flat, a.seconds)))
+    for case, _, _, _, fault_hz, rows in record_signals(a):
         for label, x in rows:
             hz, power = comb(x, case.rate, fault_hz)
             one, two = fit(hz, power, 1), fit(hz, power, 2)

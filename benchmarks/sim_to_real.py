@@ -41,6 +41,7 @@ from collections import Counter
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from bearing_sim_ros.monitor.diagnosis import FAULT_TYPES
 from bearing_sim_ros.monitor.features import HIGH_PASS_HZ
@@ -180,8 +181,6 @@ def evaluate(X, y, rep, records, quiet: bool = False) -> dict:
 def draw_spec(spec: Path, seed: int, out: Path) -> Path:
     """The spec with ``seed`` and its base (if it names one) made absolute, written to
     ``out``."""
-    import yaml
-
     doc = yaml.safe_load(spec.read_text())
     doc["seed"] = int(seed)
     if doc.get("base"):
@@ -194,8 +193,6 @@ def draw_spec(spec: Path, seed: int, out: Path) -> Path:
 
 def draws(a, n: int) -> None:
     """The benchmark over ``n`` datasets, seeds the spec's and the n - 1 after it."""
-    import yaml
-
     first = int(yaml.safe_load(Path(a.spec).read_text()).get("seed", 0))
     records = real(Path(a.data), a.window, a.high_pass)
     rows = []

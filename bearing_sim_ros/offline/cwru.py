@@ -147,6 +147,12 @@ def frequencies(flat: Mapping[str, Any]) -> tuple[Kinematics, FaultFrequencies]:
 SETTLE = 0.1
 
 
+def fault_frequency(case: Case, kin) -> float:
+    """The rate (Hz) at which ``case``'s fault strikes, of the bearing's kinematics ``kin``
+    (physics/kinematics.Kinematics): BPFO, BPFI or 2 x BSF."""
+    return {"bpfo": kin.bpfo, "bpfi": kin.bpfi, "2bsf": 2.0 * kin.bsf}[case.fault]
+
+
 def simulate(flat: Mapping[str, Any], seconds: float, settle: float = SETTLE) -> np.ndarray:
     """The housing channel of ``seconds`` of the scenario (m/s^2), as a bag would hold it,
     after ``settle`` seconds of running."""
@@ -165,7 +171,7 @@ def compare_case(case: Case, data_dir: Path, config_dir: Path,
     ``seconds``) at the record's rate."""
     flat = {**scenario_parameters(case, config_dir, overrides), "daq_rate": case.rate}
     kin, fr = frequencies(flat)
-    fault_hz = {"bpfo": kin.bpfo, "bpfi": kin.bpfi, "2bsf": 2.0 * kin.bsf}[case.fault]
+    fault_hz = fault_frequency(case, kin)
     real = read_recording(Path(data_dir) / case.record, rate=case.rate)
     sim = simulate(flat, seconds or real.accel.size / case.rate)
     return Comparison(case, signature(real.accel, case.rate, fr, fault_hz),
@@ -216,5 +222,5 @@ def shared_parameters(config_dir: Path) -> dict[str, Any]:
 
 
 __all__ = ["CASES", "RECORDS", "Case", "Comparison", "FAULT_GROUPS", "FIGURES", "OWN", "compare",
-           "compare_case", "error", "figures", "frequencies", "process_pool",
+           "compare_case", "error", "fault_frequency", "figures", "frequencies", "process_pool",
            "scenario_parameters", "seed_set", "shared_parameters", "simulate"]
