@@ -5,8 +5,8 @@ pulses of every fault replaced by another law (docs/validation.md, "Impact laws,
     .venv/bin/python benchmarks/impact_laws.py --law none|static|unloaded|paper [--sectors]
                                                [--set NAME=VALUE ...]
 
-Laws (each pulse keeps its time; but for ``unloaded`` also its duration, only its peak
-changes):
+Laws (each pulse keeps its time and its duration, only its peak changes; but ``paper`` and
+``unloaded``, the model's own readings):
 
 - ``paper``: the pulses as the scenario's `contact.impact_load` computes them (the model);
 - ``none``: no pulses: the defect acts only as its sink, the ball's unload into it and reload
@@ -16,31 +16,28 @@ changes):
   limit for a striking velocity of zero (x_cmax = (A/B)^(2/3), so k_c x_cmax^1.5 = 2.5 F_co
   cos eta; cos eta >= 0.997 for the rig's three sizes): an impact that vanishes with the
   ball's load, as McFadden & Smith's (JSV 96 (1984) 69-82) load-modulated impulses do.
-- ``unloaded``: the static law on the load the defect takes off the ball rather than its
-  whole load (2026-12-21): with the rings held, a ball of load F_co and Hertz approach
-  delta = (F_co / K_n)^(2/3) keeps K_d (delta - h)^1.5 at the sink's depth h (K_n, K_d: the
-  ball's constants on the race and in the defect, physics/derived.py), so the pulse's peak
-  is 2.5 (F_co - K_d (delta - h)_+^1.5) cos(eta), its duration the static law's for that
-  load; F_co's own pivot (Eq. 5-9) is kept. A defect shallower than the approach strikes
-  with a load that grows as F_co^(1/3) h, a wider one with the whole F_co. K_n and K_d are
-  those of the first record's scenario (the fourteen share the bearing).
+- ``unloaded``: the model's own reading ``contact.impact_load=unloaded`` (physics/faults/
+  impact.py, docs/model.md; this script's experiment of 2026-12-21 before it became one):
+  the static law on the load the defect takes off the ball rather than its whole load,
+  2.5 (F_co - K_d (delta - h)_+^1.5) cos(eta) with delta = (F_co / K_n)^(2/3), each fault
+  with its own constants. A defect shallower than the approach strikes with a load that
+  grows as F_co^(1/3) h, a wider one with the whole F_co.
 
-The law is set by replacing physics/faults/base.struck (``unloaded``: faults/impact.impact)
-in this process for the outer race and the moving defects, and everything is simulated
+The law is set by replacing physics/faults/base.struck in this process for the outer race
+and the moving defects (``unloaded`` by the parameter), and everything is simulated
 here (no process pool). Without ``--sectors``: every record against its scenario
 (benchmarks/cwru_compare.py --all, the files' seeds); with it:
 config/cwru_6205_outer_race.yaml (and ``--set``) as benchmarks/sink_sectors.py measures it.
-This is evidence for the docs, not a reading of the model: no parameter selects these laws.
+This is evidence for the docs: no parameter selects ``none`` or ``static`` on the pulses'
+times of the printed Eq. 16.
 """
 
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import importlib
 import os
 import sys
-from pathlib import Path
 
 import numpy as np
 
@@ -49,17 +46,12 @@ import cwru_compare  # noqa: E402
 import sink_sectors  # noqa: E402
 
 from bearing_sim_ros.config.files import parse_assignment  # noqa: E402
-from bearing_sim_ros.config.scenario import scenario_from_flat  # noqa: E402
-from bearing_sim_ros.offline.cwru import RECORDS, compare, scenario_parameters  # noqa: E402
-from bearing_sim_ros.physics.derived import derive  # noqa: E402
+from bearing_sim_ros.offline.cwru import RECORDS, compare  # noqa: E402
 from bearing_sim_ros.physics.faults import base  # noqa: E402
-from bearing_sim_ros.physics.faults import impact as impact_module  # noqa: E402
 from bearing_sim_ros.physics.kernels.types import Pulses  # noqa: E402
 
 #: the modules that call struck for their trailing-edge impacts
 STRIKING = ("outer_race", "moving")
-#: the modules that compute their impacts with faults/impact.impact
-IMPACTING = ("outer_race", "inner_race", "rolling_element")
 
 
 def law(name: str):
@@ -80,35 +72,10 @@ def law(name: str):
     return struck
 
 
-def unloaded(kn: float, kn_defect: float):
-    """faults/impact.impact with the static law on the load the defect takes off."""
-    original = impact_module.impact
-
-    def impact(contact_force, ball_mass, ball_radius, pivot_radius, v2, omega_b, geometry,
-               edge_constant, reading="paper"):
-        args = (ball_mass, ball_radius, pivot_radius, v2, omega_b, geometry, edge_constant)
-        whole = original(contact_force, *args, reading="static")
-        if contact_force <= 0.0:
-            return whole
-        approach = (contact_force / kn) ** (2.0 / 3.0)
-        lost = contact_force - kn_defect * max(approach - geometry.max_sink, 0.0) ** 1.5
-        if lost <= 0.0:
-            return dataclasses.replace(whole, x_cmax=0.0, force=0.0, duration=0.0)
-        part = original(lost, *args, reading="static")
-        return dataclasses.replace(whole, x_cmax=part.x_cmax, force=part.force,
-                                   duration=part.duration)
-
-    return impact
-
-
-def install(name: str, assignments: list[str]) -> None:
-    if name == "unloaded":
-        flat = {**scenario_parameters(RECORDS[1], Path(cwru_compare.CONFIG)),
-                **dict(parse_assignment(s) for s in assignments)}
-        d = derive(scenario_from_flat(flat).model)
-        patched = unloaded(d.kn, d.kn_defect)
-        for module in IMPACTING:
-            importlib.import_module(f"bearing_sim_ros.physics.faults.{module}").impact = patched
+def install(name: str) -> None:
+    """base.struck replaced by the law ``name`` in the striking modules (``unloaded`` and
+    ``paper`` are the model's own readings: nothing to replace)."""
+    if name in ("unloaded", "paper"):
         return
     patched = law(name)
     for module in STRIKING:
@@ -123,7 +90,9 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=1.0, help="with --sectors")
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
     a = ap.parse_args()
-    install(a.law, a.set)
+    install(a.law)
+    if a.law == "unloaded":
+        a.set.append("contact.impact_load=unloaded")
     print(f"# impact_laws  law {a.law}  set: {', '.join(a.set) or 'nothing'}")
     if a.sectors:
         for follow in ("true", "false"):

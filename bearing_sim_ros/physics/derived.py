@@ -122,7 +122,7 @@ def derive(params: ModelParameters) -> DerivedConstants:
         deltas = ball_deviations(params)
         outer = OuterRaceDefect(params, kin, kn_def, kn_edge,
                                 lambda psi, i=0, load=None: _ball_force(healthy, psi, deltas, i,
-                                                                        load))
+                                                                        load), kn)
         faults = (outer,)
         bearing = healthy._replace(outer=outer.constants)
     faults += _moving_faults(params, kin, e_eff, kn_i, kn_o, kn, bearing)
@@ -167,7 +167,7 @@ def _moving_faults(params: ModelParameters, kin: Kinematics, e_eff: float, kn_i:
         kd = PAPER_KN if paper else contact.series_constant(ke, kn_o)
         if params.contact.edge_load_deflection_constant > 0.0:
             ke = params.contact.edge_load_deflection_constant
-        out.append(InnerRaceDefect(params, kin, kd, ke, force))
+        out.append(InnerRaceDefect(params, kin, kd, ke, force, kn))
     if ball.enabled:
         if paper or params.contact.edge_load_deflection_constant > 0.0:
             ke = params.contact.edge_load_deflection_constant or PAPER_KN_EDGE

@@ -331,8 +331,12 @@ class Contact:
         "Contact Mechanics, 1985, Sec. 11.4), the static load being the quasi-static solve's "
         "(docs/model.md, the impact's static term); 'static', Eq. 16 without the striking "
         "velocity, the ball's load put back on the edge's Hertz contact: F_imp = 2.5 F_co "
-        "cos(eta), an impact that vanishes with the ball's load (docs/model.md)", "",
-        choices=("paper", "kinetic", "static"),
+        "cos(eta), an impact that vanishes with the ball's load (docs/model.md); "
+        "'unloaded', the static reading on the part of the load the defect takes off the "
+        "ball, F_co - K_d (delta - h)_+^1.5 with delta = (F_co / K_n)^(2/3): a defect "
+        "shallower than the ball's approach strikes with a load growing as F_co^(1/3) h "
+        "(K_d = K_n), a deeper one with the whole F_co (docs/model.md)", "",
+        choices=("paper", "kinetic", "static", "unloaded"),
         source="docs/model.md")
 
 

@@ -202,3 +202,50 @@ def test_the_static_reading_is_eq16_without_the_striking_velocity():
     imp = derive(p).faults[0].impact
     assert imp.force == pytest.approx(2.5 * imp.contact_force
                                       * math.cos(derive(p).faults[0].geometry.eta), rel=1e-12)
+
+
+def test_the_unloaded_reading_strikes_with_the_load_the_defect_took_off():
+    """contact.impact_load 'unloaded' (docs/model.md, the impact's static term): the static
+    reading on F_co - K_d (delta - h)_+^1.5, delta = (F_co / K_n)^(2/3), h the defect's depth
+    at its centre (to 1e-12). A defect deeper than the ball's approach (0.021 in, h = 9 um)
+    strikes with the whole load, as the static reading; a shallow one (0.007 in, h = 1 um)
+    with a part that grows more slowly than the load: with K_d = K_n, as 1.5 K_n^(2/3)
+    F_co^(1/3) h for delta >> h (the ratio of the reliefs at 2000 and 250 N, 8x the load, is
+    8^(1/3) = 2 within 12 %, the next terms in h / delta). The kinematics and the whole load
+    (omega_f, rf: the sink's profile) are the ball's, and no load gives no strike."""
+    from bearing_sim_ros.physics.faults.impact import impact, relieved_load
+    from bearing_sim_ros.physics.geometry import defect_geometry
+
+    mb, edge, kn, kd = 2.06e-3, 3e10, 9.3e9, 6.65e9
+    args = (mb, 0.00397, 0.0235, 1.76, 75.0)
+    small = defect_geometry(OUTER, 0.03904, 0.00794, 1.778e-4, 0.0)
+    wide = defect_geometry(OUTER, 0.03904, 0.00794, 5.334e-4, 0.0)
+    assert small.max_sink == pytest.approx(1.0e-6, rel=0.01)
+    assert wide.max_sink == pytest.approx(8.97e-6, rel=0.01)
+    for f_co in (5.0, 30.0, 120.0):
+        st = impact(f_co, *args, wide, edge, reading="static")
+        un = impact(f_co, *args, wide, edge, reading="unloaded", stiffness=(kn, kd))
+        assert un.force == pytest.approx(st.force, rel=1e-12)  # (F / K_n)^(2/3) < 9 um
+        delta = (f_co / kn) ** (2.0 / 3.0)
+        lost = f_co - kd * max(delta - small.max_sink, 0.0) ** 1.5
+        un = impact(f_co, *args, small, edge, reading="unloaded", stiffness=(kn, kd))
+        st = impact(lost, *args, small, edge, reading="static")
+        assert relieved_load(f_co, kn, kd, small.max_sink) == pytest.approx(lost, rel=1e-12)
+        assert un.force == pytest.approx(2.5 * lost * math.cos(small.eta), rel=1e-12)
+        assert un.duration == st.duration and un.x_cmax == st.x_cmax
+        whole = impact(f_co, *args, small, edge, reading="static")
+        assert un.contact_force == f_co and un.rf == whole.rf and un.omega_f == whole.omega_f
+        assert un.velocity == 0.0 and 0.0 < un.force <= whole.force
+        assert (un.force < whole.force) == (delta > small.max_sink)  # 5 N: 0.66 um, all
+    assert impact(0.0, *args, small, edge, reading="unloaded", stiffness=(kn, kd)).force == 0.0
+    ratio = relieved_load(2000.0, kn, kn, small.max_sink) / relieved_load(250.0, kn, kn,
+                                                                          small.max_sink)
+    assert ratio == pytest.approx(2.0, rel=0.12)
+    with pytest.raises(ValueError, match="stiffness"):
+        impact(30.0, *args, small, edge, reading="unloaded")
+    p = ModelParameters().with_updates({"contact.impact_load": "unloaded"})
+    d = derive(p)
+    imp = d.faults[0].impact
+    lost = relieved_load(imp.contact_force, d.kn, d.kn_defect, d.faults[0].geometry.max_sink)
+    assert imp.force == pytest.approx(2.5 * lost * math.cos(d.faults[0].geometry.eta),
+                                      rel=1e-12)

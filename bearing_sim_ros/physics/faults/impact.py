@@ -104,9 +104,21 @@ def _strike(contact_force, ball_mass, ball_radius, pivot_radius, v2, omega_b, et
 STATIC_SHAPE = 2.0 / 3.0 * math.gamma(1.0 / 3.0) * math.gamma(0.5) / math.gamma(5.0 / 6.0)
 
 
+def relieved_load(contact_force: float, kn: float, kn_defect: float, depth: float) -> float:
+    """The part of a ball's load F_co that a defect of depth h takes off it with the rings
+    held: F_co - K_d (delta - h)_+^1.5, delta = (F_co / K_n)^(2/3) the ball's Hertz approach
+    on the race (K_n) and K_d its constant in the defect (Eq. 17, 22): a defect shallower than
+    the approach (delta > h) relieves about 1.5 K_n^(2/3) F_co^(1/3) h when K_d = K_n, a
+    deeper one the whole F_co."""
+    if contact_force <= 0.0:
+        return 0.0
+    approach = (contact_force / kn) ** (2.0 / 3.0)
+    return max(contact_force - kn_defect * max(approach - depth, 0.0) ** 1.5, 0.0)
+
+
 def impact(contact_force: float, ball_mass: float, ball_radius: float, pivot_radius: float,
            v2: float, omega_b: float, geometry: DefectGeometry, edge_constant: float,
-           reading: str = "paper") -> Impact:
+           reading: str = "paper", stiffness: tuple[float, float] | None = None) -> Impact:
     """Impact kinematics and force of a ball arriving at the defect centre.
 
     The outer race (Eq. 5-16 as printed): ``pivot_radius`` = R_o, ``v2`` = omega_c D_p / 2,
@@ -134,7 +146,25 @@ def impact(contact_force: float, ball_mass: float, ball_radius: float, pivot_rad
     its load put back on the edge's Hertz contact: 0 = A x - B x^2.5, x_cmax = (A / B)^(2/3),
     F_imp = k_c x_cmax^1.5 = 2.5 F_co cos(eta), t_c = STATIC_SHAPE x_cmax^(-1/4) / sqrt(B);
     the reported velocity is 0 (docs/model.md, the impact's static term).
+
+    'unloaded': the static reading on the load the defect took off the ball rather than its
+    whole load, :func:`relieved_load` with ``stiffness`` = (K_n, K_d) and h the defect's
+    depth at its centre (``geometry.max_sink``): what the exit puts back is what the entry
+    took, the rest of the ball's load having stayed on it. x_cmax, F_imp and the pulse are
+    the static reading's for that load; F_co, rf and omega_f (the sink's profile) stay the
+    whole load's (docs/model.md).
     """
+    if reading == "unloaded":
+        if stiffness is None:
+            raise ValueError("the 'unloaded' reading needs stiffness = (K_n, K_d)")
+        whole = impact(contact_force, ball_mass, ball_radius, pivot_radius, v2, omega_b,
+                       geometry, edge_constant, reading="static")
+        lost = relieved_load(float(contact_force), stiffness[0], stiffness[1],
+                             geometry.max_sink)
+        part = impact(lost, ball_mass, ball_radius, pivot_radius, v2, omega_b, geometry,
+                      edge_constant, reading="static")
+        return Impact(whole.contact_force, whole.rf, whole.omega_f, 0.0, part.x_cmax,
+                      part.force, part.duration)
     if reading == "static":
         rf, omega_f = _pivot(float(contact_force), float(ball_mass), float(ball_radius),
                              float(pivot_radius), float(omega_b), geometry.theta_d)
@@ -159,4 +189,4 @@ def warm() -> None:
     _strike(1.0, 1e-3, 1e-3, 1e-2, 1.0, 1.0, 0.1, 0.1, 1e10, 1.0, *_GAUSS)
 
 
-__all__ = ["STATIC_SHAPE", "Impact", "impact", "warm"]
+__all__ = ["STATIC_SHAPE", "Impact", "impact", "relieved_load", "warm"]

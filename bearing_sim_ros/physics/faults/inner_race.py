@@ -30,7 +30,7 @@ class InnerRaceDefect(MovingDefect):
     label = "inner race"
 
     def __init__(self, params, kin: Kinematics, kn_defect: float, kn_edge: float,
-                 ball_force: BallForce) -> None:
+                 ball_force: BallForce, kn_race: float) -> None:
         b, d = params.bearing, params.inner_defect
         self.geometry = defect_geometry(INNER, b.pitch_diameter, b.ball_diameter, d.length,
                                         d.edge_radius)
@@ -38,6 +38,7 @@ class InnerRaceDefect(MovingDefect):
         self.pitch_diameter = b.pitch_diameter
         self.mass = ball_mass(params)
         self.kn_edge = kn_edge
+        self.stiffness = (kn_race, kn_defect)  # the 'unloaded' reading's (K_n, K_d)
         self.reading = params.contact.impact_load
         self.relative_speed = 2.0 * math.pi * kin.shaft_hz - kin.cage_speed
         # the defect at alpha on the shaft is at ball i when psi + i phi_s = theta + alpha:
@@ -59,7 +60,7 @@ class InnerRaceDefect(MovingDefect):
     def meeting(self, j: int, f_co: float, rate: float) -> Impact:
         return impact(f_co, self.mass, self.ball_radius, self.race_radius,
                       rate * self.pitch_diameter / 2.0, rate, self.geometry, self.kn_edge,
-                      reading=self.reading)
+                      reading=self.reading, stiffness=self.stiffness)
 
     def projection(self, j: int, ball_angle: float) -> float:
         # the race moves past the ball: the trailing edge is behind it, eta before its radius

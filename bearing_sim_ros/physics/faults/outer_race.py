@@ -57,7 +57,7 @@ class OuterRaceDefect(Fault):
     label = "outer race"
 
     def __init__(self, params, kin: Kinematics, kn_defect: float, kn_edge: float,
-                 ball_force: BallForce) -> None:
+                 ball_force: BallForce, kn_race: float) -> None:
         b, d = params.bearing, params.defect
         r_o = (b.pitch_diameter + b.ball_diameter) / 2.0
         self.centers = [math.radians(d.angle_deg + k * d.spacing_deg) for k in range(d.count)]
@@ -78,7 +78,7 @@ class OuterRaceDefect(Fault):
         def strike(f_co: float) -> Impact:
             return impact(f_co, ball_mass(params), b.ball_diameter / 2.0, r_o,
                           kin.cage_speed * b.pitch_diameter / 2.0, kin.cage_speed, g, kn_edge,
-                          reading=reading)
+                          reading=reading, stiffness=(kn_race, kn_defect))
 
         self._impact_at, self._ball_force = strike, ball_force
         self._entries = entries

@@ -123,6 +123,7 @@ class BallDefect(MovingDefect):
         self.ball_radius = radii(b.pitch_diameter, b.ball_diameter)[0]
         self.mass = ball_mass(params)
         self.kn_edges = kn_edges
+        self.stiffness = (kn, kn)  # the 'unloaded' reading's: the track's K_n in the defect
         self.reading = params.contact.impact_load
         self.ratio = (b.pitch_diameter + b.ball_diameter) / b.ball_diameter
         self.spin_speed = self.ratio * kin.cage_speed
@@ -201,7 +202,7 @@ class BallDefect(MovingDefect):
         g = self.geometries[j % 2]
         return impact(f_co, self.mass, self.ball_radius, self.ball_radius,
                       rate * self.ball_radius, rate, g, self.kn_edges[j % 2],
-                      reading=self.reading)
+                      reading=self.reading, stiffness=self.stiffness)
 
     def projection(self, j: int, ball_angle: float) -> float:
         return self.project(ball_angle)
