@@ -249,3 +249,24 @@ def test_the_unloaded_reading_strikes_with_the_load_the_defect_took_off():
     lost = relieved_load(imp.contact_force, d.kn, d.kn_defect, d.faults[0].geometry.max_sink)
     assert imp.force == pytest.approx(2.5 * lost * math.cos(d.faults[0].geometry.eta),
                                       rel=1e-12)
+
+
+def test_the_moving_defects_strike_with_their_own_relieved_load():
+    """The 'unloaded' reading on the inner race (its K_d: its own edge in series with the
+    outer race) and a ball's defect (the race's K_n on both sides): each meeting's force is
+    2.5 cos(eta) times relieved_load with the fault's own constants and depth (to 1e-12)."""
+    from bearing_sim_ros.physics.faults.impact import relieved_load
+
+    for group in ("inner_defect", "ball_defect"):
+        p = ModelParameters().with_updates({"defect.enabled": False, f"{group}.enabled": True,
+                                            "contact.impact_load": "unloaded"})
+        d = derive(p)
+        fault = d.faults[0]
+        kn, kd = fault.stiffness
+        assert kn == d.kn
+        for j in (0, 1):
+            g = fault.geometry if group == "inner_defect" else fault.geometries[j % 2]
+            imp = fault.meeting(j, 60.0, 100.0)
+            lost = relieved_load(60.0, kn, kd, g.max_sink)
+            assert 0.0 < lost <= 60.0
+            assert imp.force == pytest.approx(2.5 * lost * math.cos(g.eta), rel=1e-12)
