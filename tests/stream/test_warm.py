@@ -22,7 +22,7 @@ import threading
 import numba.core.dispatcher as d
 from bearing_sim_ros.config.scenario import load_scenario
 from bearing_sim_ros.stream.sample_stream import SampleStream
-sc = load_scenario([sys.argv[1]], ["daq_rate=" + sys.argv[2]])
+sc = load_scenario([sys.argv[1]], ["daq_rate=" + sys.argv[2], *sys.argv[3:]])
 stream = SampleStream(sc.model, sc.daq, origin_ns=0)
 stream.warm()
 loaded = []
@@ -38,13 +38,16 @@ print(",".join(sorted(set(loaded))))
 """
 
 
-@pytest.mark.parametrize("config,rate", [
-    ("config/default.yaml", "51200"),          # outer race, the fast path, two filter stages
-    ("config/cwru_6205_ball.yaml", "12000"),   # a moving defect's windows, ball sizes, the
-                                               # transmission path, the sensor model
+@pytest.mark.parametrize("config,rate,extra", [
+    ("config/default.yaml", "51200", ()),         # outer race, the fast path, two filter stages
+    ("config/cwru_6205_ball.yaml", "12000", ()),  # a moving defect's windows, ball sizes, the
+                                                  # transmission path, the sensor model
+    ("config/cwru_6205_ball.yaml", "12000",  # the unloaded strike of each meeting's load,
+     ("contact.impact_load=unloaded", "forcing.bearing_share=1",  # computed from Python
+      "forcing.unbalance=1.52e-3")),
 ])
-def test_after_warm_the_first_chunks_load_no_kernel(config, rate):
-    out = subprocess.run([sys.executable, "-c", PROBE, config, rate], cwd=ROOT, check=True,
+def test_after_warm_the_first_chunks_load_no_kernel(config, rate, extra):
+    out = subprocess.run([sys.executable, "-c", PROBE, config, rate, *extra], cwd=ROOT, check=True,
                          capture_output=True, text=True, timeout=600)
     assert out.stdout.strip() == "", f"loaded in the first chunks: {out.stdout.strip()}"
 

@@ -185,8 +185,10 @@ def impact(contact_force: float, ball_mass: float, ball_radius: float, pivot_rad
 
 
 def warm() -> None:
-    """Load the compiled strike (numba reads it from its cache at its first call)."""
+    """Load the compiled strike and pivot (numba reads them from its cache at their first
+    call; the static and unloaded readings call the pivot from Python)."""
     _strike(1.0, 1e-3, 1e-3, 1e-2, 1.0, 1.0, 0.1, 0.1, 1e10, 1.0, *_GAUSS)
+    _pivot(1.0, 1e-3, 1e-3, 1e-2, 1.0, 0.1)
 
 
 __all__ = ["STATIC_SHAPE", "Impact", "impact", "relieved_load", "warm"]
