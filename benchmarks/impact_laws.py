@@ -28,8 +28,8 @@ and the moving defects (``unloaded`` by the parameter), and everything is simula
 here (no process pool). Without ``--sectors``: every record against its scenario
 (benchmarks/cwru_compare.py --all, the files' seeds); with it:
 config/cwru_6205_outer_race.yaml (and ``--set``) as benchmarks/sink_sectors.py measures it.
-This is evidence for the docs: no parameter selects ``none`` or ``static`` on the pulses'
-times of the printed Eq. 16.
+This is evidence for the docs: ``none`` and this ``static`` (the printed Eq. 16's pulse
+durations with the static law's peaks) are no reading of the model.
 """
 
 from __future__ import annotations
