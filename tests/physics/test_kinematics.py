@@ -36,7 +36,7 @@ def test_the_cwru_rig_across_its_motor_loads_follows_the_speed():
     from bearing_sim_ros.physics.derived import derive
 
     cfg = Path(__file__).resolve().parents[2] / "config" / "cwru_6205_outer_race.yaml"
-    base = load_scenario([str(cfg)]).model
+    base = load_scenario([str(cfg)], ["contact.impact_load=paper"]).model  # Eq. 16's v_0
     rows = []
     for rpm in (1797.0, 1772.0, 1750.0, 1730.0):
         d = derive(base.with_updates({"speed_rpm": rpm}))

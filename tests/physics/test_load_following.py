@@ -23,8 +23,10 @@ from bearing_sim_ros.physics.simulator import Simulator, _shift_table
 
 CONFIG = Path(__file__).resolve().parents[2] / "config"
 #: the CWRU rig with a 0.021 in outer-race defect at 6:00 and a rotor force of 106 N at
-#: 1797 rpm, half of it on this bearing: the load turns between -3 and 103 N
-STRONG = ["forcing.unbalance=3e-3", "defect.length=0.0005334"]
+#: 1797 rpm, half of it on this bearing: the load turns between -3 and 103 N (the share and
+#: the load given here, whatever the CWRU files' block)
+STRONG = ["forcing.unbalance=3e-3", "defect.length=0.0005334", "forcing.bearing_share=0.5",
+          "radial_load=50"]
 
 
 def _model(*extra: str):
@@ -36,7 +38,8 @@ def _scratch(n):
 
 
 def test_share_only_in_the_rig_and_when_asked():
-    assert derive(_model()).dynamics.share == 0.5
+    model = _model()
+    assert derive(model).dynamics.share == model.forcing.bearing_share > 0.0
     assert derive(_model("forcing.load_following=false")).dynamics.share == 0.0
     assert derive(_model("forcing.unbalance=0")).dynamics.share == 0.0  # no force: no table
     assert derive(_model("formulation=grounded")).dynamics.share == 0.0
@@ -72,6 +75,7 @@ def test_shift_table_against_eq22_at_the_load():
     k, dyn = d.bearing, d.dynamics
     t = _shift_table(k, dyn, 18600)
     shift, n_shift, lmin, lstep = t["shift"], t["n_shift"], t["load_min"], t["load_step"]
+    assert dyn.share == 0.5
     assert lmin == pytest.approx(-0.5 * 3e-3 * (2 * np.pi * 1797 / 60) ** 2, rel=1e-12)
     sc = shift_scales(n_shift, k.spacing, lstep, lmin)
     rng = np.random.default_rng(7)
@@ -160,7 +164,7 @@ def test_the_rings_follow_eq22_under_the_turned_load():
         th, psi = c.shaft_angle[sel], c.cage_angle[sel]
         force = dyn.f1_re * np.cos(th) - dyn.f1_im * np.sin(th)
         n = k.n_balls
-        want = np.array([coefficients_at(p, k, dyn, k.radial_load + 0.5 * f, -1.0,
+        want = np.array([coefficients_at(p, k, dyn, k.radial_load + dyn.share * f, -1.0,
                                          *_scratch(n))[0] for p, f in zip(psi, force)])
         got = c.shaft_disp[sel] - c.housing_disp[sel]
         swing = want.max() - want.min()
