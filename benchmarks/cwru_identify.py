@@ -49,7 +49,7 @@ CONFIG = ROOT / "config"
 
 #: (name, lower, upper, log scale?, first relative (log) or absolute step)
 SEARCH = (
-    ("radial_load", 50.0, 2000.0, True, 0.4),
+    ("radial_load", 5.0, 2000.0, True, 0.4),  # 50 N until 2026-12-21 (docs/validation.md)
     ("bearing.clearance", -30e-6, 20e-6, False, 5e-6),
     ("structure.cross_axis", 0.0, 1.0, False, 0.25),
     ("slip.std", 2e-4, 0.02, True, 0.7),
