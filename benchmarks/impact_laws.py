@@ -55,12 +55,13 @@ STRIKING = ("outer_race", "moving")
 
 
 def law(name: str):
-    """base.struck with its pulses' peaks given by the law ``name``."""
+    """base.struck with its pulses' peaks given by the law ``name`` (``none`` or
+    ``static``)."""
     original = base.struck
 
     def struck(t, ball, impacts, projection):
         part = original(t, ball, impacts, projection)
-        if part is None or name == "paper":
+        if part is None:
             return part
         events, pulses = part
         if name == "none":

@@ -157,14 +157,14 @@ def impact(contact_force: float, ball_mass: float, ball_radius: float, pivot_rad
     if reading == "unloaded":
         if stiffness is None:
             raise ValueError("the 'unloaded' reading needs stiffness = (K_n, K_d)")
-        whole = impact(contact_force, ball_mass, ball_radius, pivot_radius, v2, omega_b,
-                       geometry, edge_constant, reading="static")
+        rf, omega_f = _pivot(float(contact_force), float(ball_mass), float(ball_radius),
+                             float(pivot_radius), float(omega_b), geometry.theta_d)
         lost = relieved_load(float(contact_force), stiffness[0], stiffness[1],
                              geometry.max_sink)
         part = impact(lost, ball_mass, ball_radius, pivot_radius, v2, omega_b, geometry,
                       edge_constant, reading="static")
-        return Impact(whole.contact_force, whole.rf, whole.omega_f, 0.0, part.x_cmax,
-                      part.force, part.duration)
+        return Impact(contact_force, rf, omega_f, 0.0, part.x_cmax, part.force,
+                      part.duration)
     if reading == "static":
         rf, omega_f = _pivot(float(contact_force), float(ball_mass), float(ball_radius),
                              float(pivot_radius), float(omega_b), geometry.theta_d)
