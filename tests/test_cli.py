@@ -134,3 +134,16 @@ def test_progress_bar_on_a_terminal_only(tmp_path, monkeypatch, capsys, quiet):
     # piped (not a terminal): no bar whatever the option
     assert main(["analyze", str(tmp_path / "b")]) == 0
     assert "reading" not in capsys.readouterr().err
+
+
+def test_params_lists_every_parameter_of_a_scenario(capsys):
+    """`bearing-sim params` names every parameter the node declares (the model's, the DAQ's,
+    the node's: config/scenario.all_entries), each once, with its default."""
+    from bearing_sim_ros.config.scenario import all_entries
+
+    assert main(["params"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    names = [ln.split()[0] for ln in lines if ln and not ln[0].isspace() and ln[0] != "#"]
+    assert names == [e.name for _, e in all_entries()]
+    row = next(ln for ln in lines if ln.startswith("sensor.noise_density "))
+    assert "0.00025" in row and "(m/s^2)/sqrt(Hz)" in row
