@@ -44,6 +44,10 @@ bearing_sim:
       # the normal record's four lines at 4.0-4.4 kHz (electrical, that record's own) as
       # broadband noise: 6x every record's floor there (docs/validation.md, as above)
       band_noise: 0.0423
+      # the modes' motion relative to the housing, the form this block was identified
+      # with; the default, an accelerometer's absolute reading, and the blocks identified
+      # with it: docs/validation.md, "The sensor reads the structure's absolute motion"
+      mode_reading: relative
     daq_rate: 48000.0
     defect:
       enabled: false

@@ -147,3 +147,5 @@ def test_params_lists_every_parameter_of_a_scenario(capsys):
     assert names == [e.name for _, e in all_entries()]
     row = next(ln for ln in lines if ln.startswith("sensor.noise_density "))
     assert "0.00025" in row and "(m/s^2)/sqrt(Hz)" in row
+    row = next(ln for ln in lines if ln.startswith("transmission.mode_reading "))
+    assert "absolute" in row and "'relative'" in row

@@ -47,7 +47,8 @@ def _damping(k: int, damping: float):
 
 def _participation(k: int):
     return _p(0.0, f"Participation of mode {k} in the sensor's reading (0: off); the sensor "
-                   "reads g a + sum p_k R_k(a)", "1", -100.0, 100.0, "off")
+                   "reads g a + sum p_k M_k(a), M_k = T_k or R_k (mode_reading)", "1", -100.0,
+              100.0, "off")
 
 
 @dataclass(frozen=True)
@@ -58,6 +59,15 @@ class Transmission:
     direct: float = _p(1.0, "Part g of the housing's own acceleration in the sensor's reading "
                        "(1: the sensor on the outer ring, the paper's model)", "1", 0.0, 10.0,
                        "1: the paper's model")
+    mode_reading: str = _p(
+        "absolute", "What the sensor reads of mode k: 'absolute', the absolute acceleration "
+        "of the mode's mass, T_k(s) = (2 zeta_k w_k s + w_k^2) / (s^2 + 2 zeta_k w_k s + "
+        "w_k^2) (1 below f_k, falling as (f_k / f)^2 above it): an accelerometer on a "
+        "base-excited structure; 'relative', its motion relative to the housing, R_k(s) = "
+        "s^2 / (s^2 + 2 zeta_k w_k s + w_k^2) = 1 - T_k (0 below f_k, 1 above it), the form "
+        "until 2026-12-21 (daq/transmission.py)", "", choices=("absolute", "relative"),
+        source="base excitation: Rao, Mechanical Vibrations (2011), Sec. 3.6; Harris' Shock "
+        "and Vibration Handbook (2002), Ch. 2")
     mode1_hz: float = _hz(1, 3400.0)
     mode1_damping: float = _damping(1, 0.03)
     mode1_participation: float = _participation(1)

@@ -4,17 +4,26 @@ housing as the paper's model gives it).
 
 The accelerometer sits on a structure (the housing's wall, a bracket, the motor end) whose
 modes the bearing's motion excites. Each mode k (frequency f_k, damping ratio zeta_k,
-participation p_k) is a base-excited oscillator; its motion relative to the base follows
-the housing's acceleration a through
+participation p_k) is a base-excited oscillator driven by the housing's acceleration a
+(Rao, Mechanical Vibrations, Sec. 3.6). An accelerometer on the mode's mass reads its
+absolute acceleration (``mode_reading: absolute``, the default)
 
-    R_k(s) = s^2 / (s^2 + 2 zeta_k w_k s + w_k^2),   w_k = 2 pi f_k
+    T_k(s) = (2 zeta_k w_k s + w_k^2) / (s^2 + 2 zeta_k w_k s + w_k^2),   w_k = 2 pi f_k
 
-(0 at low frequency, 1 / (2 zeta_k) at f_k, 1 above), and the sensor reads
+(1 at low frequency, about 1 / (2 zeta_k) at f_k, falling as (f_k / f)^2 above it: the
+structure does not follow faster motion); its motion relative to the base is
 
-    a_sensor = g a + sum_k p_k R_k(a),
+    R_k(s) = s^2 / (s^2 + 2 zeta_k w_k s + w_k^2) = 1 - T_k(s)
+
+(0 at low frequency, 1 / (2 zeta_k) at f_k, 1 above; ``mode_reading: relative``, the form
+until 2026-12-21 and the committed CWRU block's, which passes everything above the modes),
+and the sensor reads
+
+    a_sensor = g a + sum_k p_k M_k(a),   M_k = T_k or R_k,
 
 g (``direct``) the part of the housing's own motion it sees (1: the paper's model, the
-default with every p_k = 0). A running machine adds broadband vibration at the housing
+default with every p_k = 0). The sections compute R_k; p_k T_k is p_k - p_k R_k, its
+constant part added to g. A running machine adds broadband vibration at the housing
 (motor, fan, coupling, other bearings): white Gaussian noise of ``machine_noise``
 ((m/s^2)/sqrt(Hz), seeded; optionally modulated once per revolution by
 ``noise_modulation``, rotor-borne sources), which goes through the same path, so it shows
@@ -276,8 +285,12 @@ class TransmissionPath:
         modes = [(getattr(config, f"mode{k}_hz"), getattr(config, f"mode{k}_damping"),
                   getattr(config, f"mode{k}_participation")) for k in range(1, N_MODES + 1)]
         self.modes = [(f, z, p) for f, z, p in modes if p != 0.0 and f < 0.45 * self.rate]
-        self.direct = config.direct
-        self._gains = np.array([p for _, _, p in self.modes], dtype=np.float64)
+        # the sections compute R_k; the absolute reading is p_k T_k = p_k - p_k R_k, whose
+        # constant part joins the direct one (a mode above the rate's band: T_k = 1 there)
+        self.absolute = config.mode_reading == "absolute"
+        sign = -1.0 if self.absolute else 1.0
+        self.direct = config.direct + (sum(p for _, _, p in modes) if self.absolute else 0.0)
+        self._gains = np.array([sign * p for _, _, p in self.modes], dtype=np.float64)
         self._b, self._a, self.deviation = self._design([(f, z) for f, z, _ in self.modes])
         self._state = np.zeros((len(self.modes), self._b.shape[1] - 1))
         self.noise_rms = config.machine_noise * math.sqrt(self.rate / 2.0)
@@ -393,8 +406,8 @@ class TransmissionPath:
     def response(self, f_hz: np.ndarray) -> np.ndarray:
         """|a_sensor / a| at f_hz (the continuous-time transmissibility)."""
         h = np.full(np.shape(f_hz), self.direct, dtype=complex)
-        for f, z, p in self.modes:
-            h += p * continuous(f, z, f_hz)
+        for (f, z, _), g in zip(self.modes, self._gains):
+            h += g * continuous(f, z, f_hz)
         return np.abs(h)
 
 

@@ -22,26 +22,58 @@ def test_off_by_default_is_the_identity():
     assert _path({}).apply(x) is x
 
 
+@pytest.mark.parametrize("reading,low", [("relative", 1.0), ("absolute", 1.7)])
 @pytest.mark.parametrize("f", [20.0, 1200.0, 3400.0, 6000.0])
-def test_sine_response_equals_the_transmissibility(f):
-    """A sine at f comes out scaled by |g + sum p R_k(2 pi i f)| within 0.5 %
-    (the bilinear transform at the simulation's 2 MHz, prewarped at each mode); at 20 Hz the
-    path is transparent (1 within 1e-3)."""
+def test_sine_response_equals_the_transmissibility(f, reading, low):
+    """A sine at f comes out scaled by |g + sum p M_k(2 pi i f)| within 0.5 % (the bilinear
+    transform at the simulation's 2 MHz, prewarped at each mode); at 20 Hz the relative
+    reading is transparent (1 within 1e-3), the absolute one g + sum p_k (1.7)."""
     rate = 2e6
-    path = _path(ON, rate)
+    path = _path({**ON, "transmission.mode_reading": reading}, rate)
     t = np.arange(int(0.5 * rate)) / rate
     y = path.apply(np.sin(2 * np.pi * f * t))[int(0.25 * rate):]  # after the transient
     got = np.sqrt(2 * np.mean(y * y))
     assert got == pytest.approx(float(path.response(np.array([f]))[0]), rel=0.005)
     if f == 20.0:
-        assert got == pytest.approx(1.0, abs=1e-3)
+        assert got == pytest.approx(low, abs=1e-3)
 
 
 def test_resonance_amplification_is_about_p_over_2_zeta():
-    path = _path({"transmission.direct": 0.0, "transmission.mode1_participation": 1.0,
-                  "transmission.mode1_damping": 0.02})
-    assert float(path.response(np.array([3400.0]))[0]) == pytest.approx(1 / 0.04, rel=0.01)
-    assert float(path.response(np.array([10.0]))[0]) < 1e-4  # the mode: high-pass
+    """One mode, g = 0, p = 1, zeta = 0.02: |M(f_k)| = 1 / (2 zeta) within 1 % in both
+    readings; below the mode the relative reading is a high-pass (< 1e-4 at 10 Hz) and the
+    absolute one 1 (within 1e-4); ten times above it (r = 10) the relative one is
+    r^2 / |1 - r^2 + 2i zeta r| (1.010) and the absolute one |1 + 2i zeta r| / |1 - r^2 +
+    2i zeta r| (0.0109: the (f_k / f)^2 fall, 0.01, and the damping's term), to 1e-9."""
+    one = {"transmission.direct": 0.0, "transmission.mode1_participation": 1.0,
+           "transmission.mode1_damping": 0.02}
+    rel = _path({**one, "transmission.mode_reading": "relative"})
+    ab = _path({**one, "transmission.mode_reading": "absolute"})
+    f = np.array([10.0, 3400.0, 34000.0])
+    r, a = rel.response(f), ab.response(f)
+    assert r[1] == pytest.approx(1 / 0.04, rel=0.01) and a[1] == pytest.approx(1 / 0.04, rel=0.01)
+    assert r[0] < 1e-4 and a[0] == pytest.approx(1.0, abs=1e-4)
+    d = abs(1 - 100 + 2j * 0.02 * 10)
+    assert r[2] == pytest.approx(100 / d, rel=1e-9)
+    assert a[2] == pytest.approx(abs(1 + 2j * 0.02 * 10) / d, rel=1e-9)
+
+
+@pytest.mark.parametrize("rate", [2e6, 5000.0])
+def test_absolute_reading_is_the_relative_one_mirrored(rate):
+    """g a + sum p_k T_k(a) = (g + sum p_k) a - sum p_k R_k(a), sample by sample (to 1e-12
+    of the peak), machine noise included; at 5 kHz the 3.4 kHz mode is above the rate's
+    band and the absolute reading keeps its p_k (T_k = 1 there) where the relative one
+    drops it."""
+    x = np.random.default_rng(4).standard_normal(20000)
+    upd = {**ON, "transmission.direct": 0.3, "transmission.machine_noise": 0.01}
+    ab = _path({**upd, "transmission.mode_reading": "absolute"}, rate).apply(x)
+    g = 0.3 + 0.5 + 0.2
+    mirrored = {**upd, "transmission.direct": g, "transmission.mode_reading": "relative",
+                "transmission.mode1_participation": -0.5,
+                "transmission.mode2_participation": -0.2}
+    rel = _path(mirrored, rate).apply(x)
+    assert np.max(np.abs(ab - rel)) <= 1e-12 * np.max(np.abs(rel))
+    if rate < 1e4:
+        assert _path({**upd, "transmission.mode_reading": "absolute"}, rate).direct == 1.0
 
 
 def test_any_chunking_gives_the_same_samples():
