@@ -34,6 +34,19 @@ def add_parser(sub) -> None:
 
 #: Foxglove's usual port for a live connection
 FOXGLOVE_PORT = 8765
+#: seconds the recorder may take to close its bag, and the node to stop, once told to (the
+#: node's own watchdog ends it after ros/runner.CLOSE_GRACE + SHUTDOWN_GRACE, 15 s)
+REC_STOP, NODE_STOP = 60.0, 30.0
+
+
+def stopped(proc: subprocess.Popen, timeout: float) -> str:
+    """The stderr of ``proc`` once it has ended; killed (SIGKILL) if it has not within
+    ``timeout`` seconds, which its last line then says."""
+    try:
+        return proc.communicate(timeout=timeout)[1] or ""
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        return (proc.communicate()[1] or "") + f"\n(it did not stop within {timeout:g} s: killed)"
 
 
 def _port(text: str) -> int:
@@ -113,11 +126,15 @@ def main(args: argparse.Namespace) -> int:
         cpu_share = (cpu_seconds(node.pid) - cpu0) / max(measured, 1e-9)
     finally:
         rec.send_signal(signal.SIGINT)
-        rec_err = rec.communicate(timeout=60)[1]
+        rec_err = stopped(rec, REC_STOP)
         node.send_signal(signal.SIGTERM)
-        node.communicate(timeout=30)
+        node_err = stopped(node, NODE_STOP)
     if rec.returncode != 0:
-        raise WriteError(f"the recorder failed: {rec_err.strip()}")
+        raise WriteError(f"the recorder failed (exit {rec.returncode}): {rec_err.strip()}")
+    if node.returncode != 0:  # the bag is complete: say it, keep the recording's result
+        print(f"bearing-sim: warning: bearing_sim_node did not stop cleanly (exit "
+              f"{node.returncode}; the bag was closed before): {node_err.strip()[-2000:]}",
+              file=sys.stderr, flush=True)
     s = read_stream(out)
     if not s.info or not len(s.widths):
         raise WriteError(f"{out} holds no complete stream (no stream_info or no samples): "

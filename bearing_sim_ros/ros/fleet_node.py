@@ -30,7 +30,7 @@ from ..stream import contract
 from . import params
 from .channel import StreamChannel
 from .live import FleetParameters, NodeThreadCalls, start_server, status_dict
-from .runner import run
+from .runner import CLOSE_GRACE, run
 
 NODE_NAME = "bearing_fleet"
 
@@ -101,7 +101,7 @@ def _close(node: FleetNode) -> int:
 
 def main(args: list[str] | None = None) -> int:
     """Entry point of ``bearing_fleet_node``; exits 2 with a message on a bad fleet file."""
-    return run("bearing_fleet_node", FleetNode, args, close=_close)
+    return run("bearing_fleet_node", FleetNode, args, close=_close, close_grace=CLOSE_GRACE)
 
 
 if __name__ == "__main__":

@@ -40,7 +40,7 @@ from ..stream import contract
 from . import params
 from .channel import StreamChannel
 from .live import NodeParameters, NodeThreadCalls, native, start_server, status_dict
-from .runner import run
+from .runner import CLOSE_GRACE, run
 
 NODE_NAME = contract.NODE_NAME
 
@@ -200,7 +200,7 @@ def _close(node: BearingSimNode) -> int:
 
 def main(args: list[str] | None = None) -> int:
     """Entry point of ``bearing_sim_node``; exits 1 with a message on bad parameters."""
-    return run("bearing_sim_node", BearingSimNode, args, close=_close)
+    return run("bearing_sim_node", BearingSimNode, args, close=_close, close_grace=CLOSE_GRACE)
 
 
 if __name__ == "__main__":

@@ -4,7 +4,9 @@ Exit status (errors.py): 2 for bad parameters at start-up, 1 for a failure while
 running, 0 after SIGINT/SIGTERM. Should the middleware's own shutdown hang (Fast DDS 2.14
 can spin in its participant's deletion while a discovery callback runs, a core at 100 %:
 eProsima/Fast-DDS#6513), the process exits with 1 after SHUTDOWN_GRACE seconds, the
-Python stacks on stderr, instead of never.
+Python stacks on stderr, instead of never. A node whose own close has nothing to save (the
+simulator nodes: their views' thread and the live server) gives ``close_grace``: the same
+watchdog then covers its close too.
 """
 
 from __future__ import annotations
@@ -22,6 +24,8 @@ from ..errors import EXIT_BAD_INPUT, BearingSimError
 
 #: seconds the node's destruction and rclpy's shutdown may take once the node is closed
 SHUTDOWN_GRACE = 5.0
+#: seconds the simulator nodes' close may take (their views' thread, the live server's stop)
+CLOSE_GRACE = 10.0
 
 
 def _rcl_message(e: Exception) -> str:
@@ -33,9 +37,11 @@ def _rcl_message(e: Exception) -> str:
 
 def run(prog: str, factory: Callable[[], Node], args: list[str] | None,
         done: Callable[[Node], bool] = lambda n: False,
-        close: Callable[[Node], int] = lambda n: 0) -> int:
+        close: Callable[[Node], int] = lambda n: 0,
+        close_grace: float | None = None) -> int:
     """Create the node (a bad parameter: message on stderr, its exit status), spin it until
-    SIGINT/SIGTERM or ``done(node)``, then ``close(node)`` gives the exit status."""
+    SIGINT/SIGTERM or ``done(node)``, then ``close(node)`` gives the exit status; with
+    ``close_grace`` (s) a close that takes longer dumps the stacks and exits with 1."""
     stop = {"flag": False}
 
     def on_signal(signum, frame):  # noqa: ARG001
@@ -73,8 +79,12 @@ def run(prog: str, factory: Callable[[], Node], args: list[str] | None,
     except KeyboardInterrupt:
         pass
     finally:
-        code = close(node)
-        _shutdown(node, executor)
+        if close_grace is not None:
+            faulthandler.dump_traceback_later(close_grace, exit=True)
+        try:
+            code = close(node)
+        finally:
+            _shutdown(node, executor)  # re-arms the watchdog, then cancels it
     return code
 
 

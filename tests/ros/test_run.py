@@ -1,6 +1,8 @@
 """`bearing-sim run` (what `make run` does): node + recorder, then a summary; and the nodes' life
 cycle (ros/runner.py)."""
 
+import textwrap
+
 from bearing_sim_ros.cli import main
 
 
@@ -43,6 +45,69 @@ def test_a_hung_middleware_shutdown_ends_the_process_with_status_1():
                          timeout=120)
     assert out.returncode == 1, out.stderr
     assert "Timeout" in out.stderr and "destroy_node" in out.stderr
+
+
+HANGING_CLOSE = textwrap.dedent("""
+    import os, signal, sys, threading, time
+    from rclpy.node import Node
+    from bearing_sim_ros.ros.runner import run
+
+    def close(node):
+        print("closing", flush=True)
+        time.sleep(60)  # a live server's stop that never returns
+        return 0
+
+    threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGTERM)).start()
+    sys.exit(run("hangs", lambda: Node("hangs_on_close"), None, close=close,
+                 close_grace={grace}))
+""")
+
+
+def _close_with_grace(grace):
+    import subprocess
+    import sys
+    import time
+
+    t0 = time.monotonic()
+    p = subprocess.run([sys.executable, "-c", HANGING_CLOSE.format(grace=grace)],
+                       capture_output=True, text=True, timeout=120)
+    return p, time.monotonic() - t0
+
+
+def test_a_close_that_hangs_ends_with_1_and_the_stacks_after_the_grace():
+    """close_grace 1 s: the process exits 1 (a failure while running) within the grace and
+    the start-up (well under the close's 60 s), the hanging close's line in the stacks."""
+    p, took = _close_with_grace(1.0)
+    assert "closing" in p.stdout
+    assert p.returncode == 1, p.stderr
+    assert took < 30.0
+    assert "in close" in p.stderr and "Timeout" in p.stderr
+
+
+def test_a_close_within_the_grace_is_not_cut():
+    """The same node with a close of 0.2 s and a grace of 10 s exits 0."""
+    import subprocess
+    import sys
+
+    quick = HANGING_CLOSE.replace("time.sleep(60)", "time.sleep(0.2)")
+    p = subprocess.run([sys.executable, "-c", quick.format(grace=10.0)],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+
+
+def test_run_kills_a_process_that_does_not_stop_and_says_so():
+    """cli/run.stopped: a process still running after the timeout is killed, and the
+    stderr handed back says so (run then reports it: the recorder's as a failure, the
+    node's, after the bag is closed, as a warning)."""
+    import subprocess
+    import sys
+
+    from bearing_sim_ros.cli.run import stopped
+
+    p = subprocess.Popen([sys.executable, "-c", "import sys, time; print('up', file=sys.stderr,"
+                          " flush=True); time.sleep(60)"], stderr=subprocess.PIPE, text=True)
+    err = stopped(p, 2.0)
+    assert p.returncode < 0 and "up" in err and "did not stop within 2 s: killed" in err
 
 
 def test_run_with_foxglove_serves_the_stream_until_ctrl_c_and_records_the_layouts_topics(
