@@ -287,9 +287,9 @@ class TransmissionPath:
         self.modes = [(f, z, p) for f, z, p in modes if p != 0.0 and f < 0.45 * self.rate]
         # the sections compute R_k; the absolute reading is p_k T_k = p_k - p_k R_k, whose
         # constant part joins the direct one (a mode above the rate's band: T_k = 1 there)
-        self.absolute = config.mode_reading == "absolute"
-        sign = -1.0 if self.absolute else 1.0
-        self.direct = config.direct + (sum(p for _, _, p in modes) if self.absolute else 0.0)
+        absolute = config.mode_reading == "absolute"
+        sign = -1.0 if absolute else 1.0
+        self.direct = config.direct + (sum(p for _, _, p in modes) if absolute else 0.0)
         self._gains = np.array([sign * p for _, _, p in self.modes], dtype=np.float64)
         self._b, self._a, self.deviation = self._design([(f, z) for f, z, _ in self.modes])
         self._state = np.zeros((len(self.modes), self._b.shape[1] - 1))
