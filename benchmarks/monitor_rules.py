@@ -3,7 +3,7 @@
 
     .venv/bin/python benchmarks/monitor_rules.py [--spec config/datasets/cwru_sim_to_real.yaml]
         [--out datasets/sim_to_real] [--workers 2] [--window 1] [--data ../shared/data/cwru]
-        [--write]
+        [--write] [--set NAME=VALUE ...]
 
 1. builds (or resumes) the labelled dataset of the calibrated rig with `bearing-sim dataset`
    (the sim-to-real benchmark's: healthy and the three fault types at three sizes, the outer
@@ -84,7 +84,7 @@ def main() -> None:
     import sys
 
     sys.path.insert(0, str(ROOT / "benchmarks"))
-    from sim_to_real import build_dataset
+    from sim_to_real import add_set_option, build_dataset, parse_sets, spec_of
 
     from bearing_sim_ros.monitor.diagnosis import FAULT_TYPES
     from bearing_sim_ros.monitor.tuning import choose_rules, decide
@@ -96,10 +96,15 @@ def main() -> None:
     p.add_argument("--window", type=float, default=1.0, help="analysis window, s")
     p.add_argument("--data", default=str(ROOT.parent / "shared/data/cwru"))
     p.add_argument("--write", action="store_true", help=f"write {RULES_FILE.name}")
+    add_set_option(p)
     a = p.parse_args()
+    a.sets = parse_sets(p, a.set)
+    if a.write and a.sets:
+        p.error("--write derives the rules of the block in the four config/cwru_6205_*.yaml: "
+                "write the --set values into those files first")
     stamp = time.strftime("%Y-%m-%d")
     print(f"{time.strftime('%Y-%m-%d %H:%M')}: rules on {a.window:g} s windows")
-    build_dataset(Path(a.spec), Path(a.out), a.workers)
+    build_dataset(spec_of(a), Path(a.out), a.workers)
     ev, truth = simulated(Path(a.out), a.window)
     rules, score = choose_rules(ev, truth)
     print(f"simulated windows: {len(truth)} ({dict(Counter(FAULT_TYPES[t] for t in truth))})")

@@ -3,7 +3,7 @@
 
     .venv/bin/python benchmarks/sim_to_real.py [--spec config/datasets/cwru_sim_to_real.yaml]
         [--out datasets/sim_to_real] [--workers 2] [--window 4096] [--data ../shared/data/cwru]
-        [--high-pass HZ] [--draws N]
+        [--high-pass HZ] [--draws N] [--set NAME=VALUE ...]
 
 1. builds the labelled dataset of the calibrated CWRU rig with `bearing-sim dataset` (the
    spec: fault type x size x location x speed, repeats with their own seeds; a dataset
@@ -19,6 +19,10 @@
    window accuracy without the record that item 1 shows to be unlike every other (UNLIKE:
    OR@6_14, docs/validation.md "Fault size and location"), the exception the issue's goal
    makes for the votes, beside the figure over all.
+
+``--set NAME=VALUE`` (repeatable): a value of the machine block over the spec's, in every
+run (a block tried without writing it into the four CWRU files; the spec with it is written
+beside the dataset, or into each draw's directory).
 
 ``--draws N``: the same for N datasets, the spec's seed and the N - 1 after it (each in
 ``--out``/draw_SEED, resumed if there), one line each and their mean, least and most: the
@@ -62,11 +66,15 @@ UNLIKE = ("1797_OR@6_14_DE12.npz",)
 
 
 def build_dataset(spec: Path, out: Path, workers: int) -> None:
+    """`bearing-sim dataset` of ``spec`` into ``out``; its failure (a bad value of the spec
+    or of --set, its message on stderr) ends the benchmark with its exit status."""
     cmd = [sys.executable, "-m", "bearing_sim_ros.cli", "dataset", str(spec), "--out",
            str(out), "--workers", str(workers)]
     print("$ " + " ".join(cmd[2:]), flush=True)
     t0 = time.monotonic()
-    subprocess.run(cmd, check=True, cwd=ROOT)
+    done = subprocess.run(cmd, cwd=ROOT)
+    if done.returncode != 0:
+        raise SystemExit(done.returncode)
     print(f"  dataset ready in {time.monotonic() - t0:.0f} s", flush=True)
 
 
@@ -178,17 +186,48 @@ def evaluate(X, y, rep, records, quiet: bool = False) -> dict:
             "importances": dict(zip(range(X.shape[1]), clf.feature_importances_))}
 
 
-def draw_spec(spec: Path, seed: int, out: Path) -> Path:
-    """The spec with ``seed`` and its base (if it names one) made absolute, written to
-    ``out``."""
+def draw_spec(spec: Path, seed: int | None, out: Path, sets: dict | None = None) -> Path:
+    """The spec with ``seed`` (None: its own), the values of ``sets`` over its ``set`` (a
+    machine block given on the command line: the same in every run, like the files' shared
+    block under it) and its base (if it names one) made absolute, written to
+    ``out``/spec.yaml."""
     doc = yaml.safe_load(spec.read_text())
-    doc["seed"] = int(seed)
+    if seed is not None:
+        doc["seed"] = int(seed)
+    if sets:
+        doc["set"] = {**(doc.get("set") or {}), **sets}
     if doc.get("base"):
         doc["base"] = str((spec.parent / doc["base"]).resolve())
     out.mkdir(parents=True, exist_ok=True)
     path = out / "spec.yaml"
     path.write_text(yaml.safe_dump(doc, sort_keys=False))
     return path
+
+
+def add_set_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   help="a value of the machine block over the spec's (repeatable): a block "
+                        "tried without writing it into the four config/cwru_6205_*.yaml")
+
+
+def parse_sets(p: argparse.ArgumentParser, texts: list[str]) -> dict:
+    """``--set`` NAME=VALUE pairs as a mapping (a malformed one: the parser's exit 2)."""
+    from bearing_sim_ros.config.files import parse_assignment
+    from bearing_sim_ros.errors import BearingSimError
+
+    try:
+        return dict(parse_assignment(t) for t in texts)
+    except BearingSimError as e:
+        p.error(str(e))
+
+
+def spec_of(a) -> Path:
+    """The spec one dataset is built from: ``--spec`` itself, or with ``--set`` the spec
+    with those values written beside the dataset (``--out``.spec/spec.yaml)."""
+    if not a.sets:
+        return Path(a.spec)
+    out = Path(a.out).resolve()
+    return draw_spec(Path(a.spec), None, out.parent / f"{out.name}.spec", a.sets)
 
 
 def draws(a, n: int) -> None:
@@ -198,7 +237,7 @@ def draws(a, n: int) -> None:
     rows = []
     for seed in range(first, first + n):
         out = Path(a.out).resolve() / f"draw_{seed}"
-        build_dataset(draw_spec(Path(a.spec), seed, out), out / "dataset", a.workers)
+        build_dataset(draw_spec(Path(a.spec), seed, out, a.sets), out / "dataset", a.workers)
         X, y, rep, _ = simulated(out / "dataset", a.window, a.high_pass)
         res = evaluate(X, y, rep, records, quiet=True)
         wrong = [name for name, (c, v, _) in res["votes"].items() if c != v]
@@ -227,12 +266,14 @@ def main() -> None:
                         "0: the raw windows)")
     p.add_argument("--draws", type=int, default=0, metavar="N",
                    help="the benchmark over N datasets, the spec's seed and the N - 1 after")
+    add_set_option(p)
     a = p.parse_args()
+    a.sets = parse_sets(p, a.set)
     print(f"{time.strftime('%Y-%m-%d %H:%M')}, {platform.node()}, {os.cpu_count()} cores")
     if a.draws > 0:
         draws(a, a.draws)
         return
-    build_dataset(Path(a.spec), Path(a.out), a.workers)
+    build_dataset(spec_of(a), Path(a.out), a.workers)
     t0 = time.monotonic()
     X, y, rep, _ = simulated(Path(a.out), a.window, a.high_pass)
     records = real(Path(a.data), a.window, a.high_pass)

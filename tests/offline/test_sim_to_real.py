@@ -73,3 +73,26 @@ def test_a_draw_is_the_spec_with_its_seed_and_an_absolute_base(tmp_path):
     assert Path(got["base"]).is_file()
     assert {k: v for k, v in got.items() if k not in ("seed", "base")} == {
         k: v for k, v in given.items() if k not in ("seed", "base")}
+
+
+def test_a_block_given_with_set_goes_over_the_spec_and_a_bad_one_exits_2(tmp_path):
+    """--set NAME=VALUE: the value over the spec's `set` (the rest as it was); a name the
+    dataset does not know ends the benchmark with the dataset's exit 2 and its message, no
+    traceback."""
+    import subprocess
+    import sys
+
+    import sim_to_real as s2r
+    import yaml
+
+    spec = ROOT / "config" / "datasets" / "cwru_sim_to_real.yaml"
+    sets = {"transmission.mode_reading": "absolute", "ball_defect.roughness": 0.01}
+    got = yaml.safe_load(s2r.draw_spec(spec, None, tmp_path / "d", sets).read_text())
+    given = yaml.safe_load(spec.read_text())
+    assert got["seed"] == given["seed"]
+    assert got["set"] == {**given["set"], **sets}
+    p = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "sim_to_real.py"), "--out",
+                        str(tmp_path / "ds"), "--set", "transmission.mode_readin=absolute"],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 2, p.stderr
+    assert "mode_readin" in p.stderr and "Traceback" not in p.stderr
