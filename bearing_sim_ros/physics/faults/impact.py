@@ -104,6 +104,19 @@ def _strike(contact_force, ball_mass, ball_radius, pivot_radius, v2, omega_b, et
 STATIC_SHAPE = 2.0 / 3.0 * math.gamma(1.0 / 3.0) * math.gamma(0.5) / math.gamma(5.0 / 6.0)
 
 
+def _static_pulse(load: float, ball_mass: float, eta: float, edge_constant: float
+                  ) -> tuple[float, float, float]:
+    """(x_cmax, F_imp, duration) of the static reading's pulse for ``load`` put back on the
+    edge: 0 = A x - B x^2.5 (zeros for no load)."""
+    if load <= 0.0:
+        return 0.0, 0.0, 0.0
+    a = 10.0 * load * math.cos(eta) / (7.0 * ball_mass)
+    b = 4.0 * edge_constant / (7.0 * ball_mass)
+    x_max = (a / b) ** (2.0 / 3.0)
+    t_c = STATIC_SHAPE * x_max ** -0.25 / math.sqrt(b)
+    return x_max, edge_constant * x_max ** 1.5, 2.0 * t_c
+
+
 def relieved_load(contact_force: float, kn: float, kn_defect: float, depth: float) -> float:
     """The part of a ball's load F_co that a defect of depth h takes off it with the rings
     held: F_co - K_d (delta - h)_+^1.5, delta = (F_co / K_n)^(2/3) the ball's Hertz approach
@@ -154,28 +167,16 @@ def impact(contact_force: float, ball_mass: float, ball_radius: float, pivot_rad
     the static reading's for that load; F_co, rf and omega_f (the sink's profile) stay the
     whole load's (docs/model.md).
     """
-    if reading == "unloaded":
-        if stiffness is None:
+    if reading in ("static", "unloaded"):
+        if reading == "unloaded" and stiffness is None:
             raise ValueError("the 'unloaded' reading needs stiffness = (K_n, K_d)")
         rf, omega_f = _pivot(float(contact_force), float(ball_mass), float(ball_radius),
                              float(pivot_radius), float(omega_b), geometry.theta_d)
-        lost = relieved_load(float(contact_force), stiffness[0], stiffness[1],
-                             geometry.max_sink)
-        part = impact(lost, ball_mass, ball_radius, pivot_radius, v2, omega_b, geometry,
-                      edge_constant, reading="static")
-        return Impact(contact_force, rf, omega_f, 0.0, part.x_cmax, part.force,
-                      part.duration)
-    if reading == "static":
-        rf, omega_f = _pivot(float(contact_force), float(ball_mass), float(ball_radius),
-                             float(pivot_radius), float(omega_b), geometry.theta_d)
-        if contact_force <= 0.0:
-            return Impact(contact_force, rf, omega_f, 0.0, 0.0, 0.0, 0.0)
-        a = 10.0 * contact_force * math.cos(geometry.eta) / (7.0 * ball_mass)
-        b = 4.0 * edge_constant / (7.0 * ball_mass)
-        x_max = (a / b) ** (2.0 / 3.0)
-        t_c = STATIC_SHAPE * x_max ** -0.25 / math.sqrt(b)
-        return Impact(contact_force, rf, omega_f, 0.0, x_max, edge_constant * x_max ** 1.5,
-                      2.0 * t_c)
+        load = (float(contact_force) if reading == "static" else
+                relieved_load(float(contact_force), stiffness[0], stiffness[1],
+                              geometry.max_sink))
+        return Impact(contact_force, rf, omega_f, 0.0,
+                      *_static_pulse(load, float(ball_mass), geometry.eta, edge_constant))
     nodes, weights = _GAUSS
     rf, omega_f, v0, x_max, force, duration = _strike(
         float(contact_force), float(ball_mass), float(ball_radius), float(pivot_radius),

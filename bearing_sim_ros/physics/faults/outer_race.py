@@ -74,11 +74,12 @@ class OuterRaceDefect(Fault):
         #: (bearing.ball_size_spread), else None: every ball strikes alike
         self.by_ball: list[list[Impact] | None] = []
         entries, sts = [], []
+        stiffness = (kn_race, kn_defect)  # the 'unloaded' reading's (K_n, K_d)
 
         def strike(f_co: float) -> Impact:
             return impact(f_co, ball_mass(params), b.ball_diameter / 2.0, r_o,
                           kin.cage_speed * b.pitch_diameter / 2.0, kin.cage_speed, g, kn_edge,
-                          reading=reading, stiffness=(kn_race, kn_defect))
+                          reading=reading, stiffness=stiffness)
 
         self._impact_at, self._ball_force = strike, ball_force
         self._entries = entries
