@@ -41,7 +41,7 @@ CASES = {"inner": INNER, "ball": BALL,
          "real machine": {"defect.enabled": True, **INNER, **BALL,
                           "bearing.clearance": -10e-6, "structure.cross_axis": 0.5,
                           "forcing.unbalance": 2e-3, "forcing.bearing_share": 0.5,
-                          "bearing.ball_size_spread": 1e-6}}
+                          "bearing.ball_size_spread": 1e-6, "ball_defect.roughness": 0.01}}
 
 
 def _run(params, durations, method="linear_map", update=None):
@@ -612,8 +612,8 @@ def test_rough_rolling_is_white_noise_following_the_cube_root_of_the_ball_load()
     """ball_defect.roughness sigma: the housing's acceleration gains white noise of density
     sigma ((m/s^2)/sqrt(Hz): rms sigma sqrt(1 / (2 dt))) where the ball is most loaded, as
     (Q / Q_max)^(1/3) elsewhere (a roughness through the Hertzian contact stiffness), none
-    where the ball is unloaded; it does not act back on the dynamics (the difference of
-    the runs is the noise alone)."""
+    where the ball is unloaded (16 us from a loaded step); it does not act back on the
+    dynamics (the difference of the runs is the noise alone)."""
     sigma = 0.02
     base = HEALTHY.with_updates({**BALL, "ball_defect.length": 0.1e-3})
     plain, _ = _run(base, [0.25])
@@ -626,7 +626,10 @@ def test_rough_rolling_is_white_noise_following_the_cube_root_of_the_ball_load()
     grid = np.linspace(-np.pi, np.pi, 721)
     q = np.array([fault.ball_force(float(a), fault.ball) for a in grid])
     load = np.interp(ang, grid, q) / q.max()
-    assert np.all(noise[load == 0.0] == 0.0) and np.mean(load == 0.0) > 0.1
+    # none where the ball is unloaded: the factor is computed every fault._every steps
+    # (16 us) and linear in between, so a step within that of a loaded one may carry some
+    near = np.convolve((load > 0.0).astype(float), np.ones(2 * fault._every + 1), "same")
+    assert np.all(noise[near == 0.0] == 0.0) and np.mean(near == 0.0) > 0.1
     full = sigma * np.sqrt(0.5 / base.dt)
     top = load > 0.97
     assert np.std(noise[top] / full) == pytest.approx(1.0, rel=0.03)
@@ -640,3 +643,47 @@ def test_rough_rolling_is_white_noise_following_the_cube_root_of_the_ball_load()
     # white: neighbouring samples uncorrelated
     z = noise[top]
     assert abs(np.corrcoef(z[:-1], z[1:])[0, 1]) < 0.02
+
+
+def test_rough_rolling_meets_the_load_that_turns_with_the_shaft():
+    """With the rotor's forces on the bearing (forcing.bearing_share), the rough rolling
+    meets the load the impacts meet (Strike.at: the resultant of F_r and the unbalance at
+    the step's shaft angle, docs/model.md "The load an impact meets"): its noise divided by
+    sigma sqrt(1 / (2 dt)) (Q / Q_top)^(1/3), Q the ball's load at its angle from the
+    resultant's line under the resultant and Q_top the most loaded position's under F_r,
+    is unit white noise within 3 % (the table's bilinear reading) wherever the ball carries
+    a tenth of Q_top or more, and within 5 % in the quarter of the steps where the resultant
+    is largest and in the quarter where it is smallest; the load under F_r alone leaves it
+    10 % or more too strong in the first, too weak in the second."""
+    sigma = 0.02
+    base = HEALTHY.with_updates({**BALL, "ball_defect.length": 0.1e-3,
+                                 "forcing.unbalance": 2e-3, "forcing.bearing_share": 1.0})
+    plain, _ = _run(base, [0.25])
+    rough, sim = _run(base.with_updates({"ball_defect.roughness": sigma}), [0.25])
+    noise = rough.housing_accel - plain.housing_accel
+    fault = sim.derived.faults[0]
+    strike = fault.strike
+    assert strike.varies
+    t = rough.t0 + rough.dt * np.arange(len(rough))
+    load, turn = strike.at(sim.schedule, t)
+    assert load.max() > 1.5 * load.min()  # the unbalance's force is a good part of F_r
+    ang = np.remainder(rough.cage_angle + fault.ball * fault.spacing + np.pi,
+                       2 * np.pi) - np.pi
+    top = max(fault.ball_force(float(a), fault.ball) for a in np.linspace(-np.pi, np.pi, 721))
+    every = slice(None, None, 7)  # the load's solve at a seventh of the steps suffices
+    q = np.array([fault.ball_force(float(a - b), fault.ball, float(f))
+                  for a, b, f in zip(ang[every], turn[every], load[every])]) / top
+    full = sigma * np.sqrt(0.5 / base.dt)
+    sel = q > 0.1
+    z = noise[every][sel] / (full * np.cbrt(q[sel]))
+    assert sel.mean() > 0.2
+    assert np.std(z) == pytest.approx(1.0, rel=0.03)
+    # the load under F_r alone does not describe it where the resultant is far from F_r
+    q0 = np.array([fault.ball_force(float(a), fault.ball) for a in ang[every]]) / top
+    for far, side in ((load[every] > np.quantile(load, 0.75), 1.0),
+                      (load[every] < np.quantile(load, 0.25), -1.0)):
+        far &= sel & (q0 > 0.1)
+        z0 = noise[every][far] / (full * np.cbrt(q0[far]))
+        assert far.sum() > 200 and side * (np.std(z0) - 1.0) > 0.1, side
+        assert np.std(noise[every][far] / (full * np.cbrt(q[far]))) == pytest.approx(
+            1.0, rel=0.05)

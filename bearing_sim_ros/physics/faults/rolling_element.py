@@ -22,49 +22,92 @@ import numpy as np
 from numba import njit
 
 from ..geometry import BALL_INNER, BALL_OUTER, defect_geometry, radii
-from ..kernels.linear_map import block_angles
 from ..kinematics import Kinematics
 from ..noise import NormalStream
 from ..parameters import ball_mass
-from ..schedule import CageSchedule
+from ..schedule import CageSchedule, cage_angle_of, shaft_angle_of
 from .base import BallForce
 from .impact import Impact, impact
 from .moving import MovingDefect, Track
 
 #: points of the ball's load around the bearing (rough rolling's modulation)
 LOAD_GRID = 180
+#: intervals of the resultant load's range over a shaft turn (rough rolling under a load
+#: that turns with the shaft: forcing.bearing_share)
+TURN_LOAD_GRID = 32
+#: intervals of the shaft's turn at which the resultant's magnitude and angle are tabulated
+TURN_GRID = 720
+#: time between the points at which the rough rolling's load factor is computed (s; linear
+#: in between, at least every step)
+TURN_NODE_TIME = 16e-6
 #: steps per block of the rough rolling's noise (each block seeded by its index)
 NOISE_BLOCK = 1 << 16
 #: sweeps of a wandering spin axis per block (each block seeded by its index)
 SWEEP_BLOCK = 1024
 
 
-#: steps whose ball angles :func:`_add_rough` computes at a time
-ROUGH_BLOCK = 1024
+@njit(cache=True, nogil=True)
+def _rough_factor(psi, th, offset, table, l0, dl, turning):
+    """The rough rolling's load factor at cage angle ``psi`` and shaft angle ``th`` (rad):
+    ``turning`` holds the resultant's magnitude L and angle a (unwrapped) at the TURN_GRID + 1
+    shaft angles 0 .. 2 pi (rows 0 and 1), read linearly; the factor is ``table``'s at (L,
+    ball angle psi + offset - a), bilinear: rows L = l0 + k dl, columns the LOAD_GRID
+    intervals over -pi .. pi."""
+    g = table.shape[1] - 1
+    rows = table.shape[0] - 1
+    gt = turning.shape[1] - 1
+    turn = 1.0 / (2.0 * math.pi)
+    ft = th * turn
+    ut = (ft - math.floor(ft)) * gt
+    it = min(int(ut), gt - 1)
+    wt = ut - it
+    lv = turning[0, it] + wt * (turning[0, it + 1] - turning[0, it])
+    av = turning[1, it] + wt * (turning[1, it + 1] - turning[1, it])
+    f = (psi + offset - av + math.pi) * turn
+    u = (f - math.floor(f)) * g
+    j = min(int(u), g - 1)
+    w = u - j
+    r = min(max((lv - l0) / dl, 0.0), float(rows))
+    k = min(int(r), rows - 1)
+    v = r - k
+    lo = table[k, j] + w * (table[k, j + 1] - table[k, j])
+    hi = table[k + 1, j] + w * (table[k + 1, j + 1] - table[k + 1, j])
+    return lo + v * (hi - lo)
 
 
 @njit(cache=True, nogil=True)
-def _add_rough(ph, n0, offset, load, rms, noise, a_h):
-    """a_h[i] += noise[i] times rms times the load factor (linear on the grid of LOAD_GRID
-    intervals over -pi .. pi) at step n0 + i's ball angle, cage angle + ``offset`` wrapped
-    to -pi .. pi. The cage angles are block_angles', ROUGH_BLOCK steps at a time (the same
-    values as for the whole run at once: the steps are counted in floats of integers)."""
-    g = load.shape[0] - 1
-    turn = 1.0 / (2.0 * math.pi)
-    angs = np.empty(ROUGH_BLOCK)
-    ramp = np.arange(ROUGH_BLOCK).astype(np.float64)
+def _add_rough(ph, n0, offset, table, l0, dl, turning, every, rms, noise, a_h):
+    """a_h[i] += noise[i] times rms times the load factor at step n0 + i: the factor
+    (:func:`_rough_factor`) at the absolute steps that are multiples of ``every`` (``ph``
+    covers them: from the last before n0 to the first after the run), linear in between
+    (a function of the absolute step: any chunking gives the same). The ball crosses a
+    column of the table in about a thousand steps; ``every`` steps are a few microseconds."""
     n = a_h.shape[0]
-    b = 0
-    while b < n:
-        nb = min(ROUGH_BLOCK, n - b)
-        block_angles(ph, n0 + b, nb, angs, ramp)
-        for q in range(nb):
-            f = (angs[q] + offset + math.pi) * turn
-            u = (f - math.floor(f)) * g
-            j = min(int(u), g - 1)
-            w = u - j
-            a_h[b + q] += noise[b + q] * (rms * (load[j] + w * (load[j + 1] - load[j])))
-        b += nb
+    if n == 0:
+        return
+    first = n0 // every
+    last = (n0 + n - 1) // every + 1
+    nodes = np.empty(last - first + 1)
+    psi_ref, w_dt, n_ref, w_acc, slip, u_ref = ph.psi_ref, ph.w_dt, ph.n_ref, ph.w_acc, \
+        ph.slip, ph.u_ref
+    knot_steps, knot0, cum, xi = ph.knot_steps, ph.knot0, ph.cum, ph.xi
+    for m in range(first, last + 1):
+        s = m * every
+        psi = cage_angle_of(psi_ref, w_dt, n_ref, w_acc, slip, u_ref, knot_steps, knot0,
+                            cum, xi, s)
+        th = shaft_angle_of(ph.th_ref, ph.ws_dt, ph.ws_acc, n_ref, float(s))
+        nodes[m - first] = _rough_factor(psi, th, offset, table, l0, dl, turning)
+    inv = 1.0 / every
+    i = 0
+    while i < n:
+        m = (n0 + i) // every
+        f0 = nodes[m - first]
+        df = (nodes[m - first + 1] - f0) * inv
+        r0 = n0 + i - m * every
+        end = min(n, (m + 1) * every - n0)
+        for q in range(i, end):
+            a_h[q] += noise[q] * (rms * (f0 + df * (r0 + q - i)))
+        i = end
 
 
 class SweepClock:
@@ -136,17 +179,15 @@ class BallDefect(MovingDefect):
         self.seed = d.seed
         self.track_half = min(1.0, 0.5 * d.length / (0.5 * b.ball_diameter))
         self._clock = sweep_clock(d.axis_sweep, d.seed) if d.axis_sweep > 0.0 else None
-        # rough rolling: white noise of density d.roughness at the most loaded position; a
-        # roughness between ball and race makes a force through the contact's stiffness
-        # dQ/d(delta) = 1.5 K^(2/3) Q^(1/3), so its amplitude goes as the cube root of the
-        # ball's load around the bearing (tabulated once), 0 where the ball is unloaded
+        # rough rolling: white noise of density d.roughness at the most loaded position
+        # under F_r; a roughness between ball and race makes a force through the contact's
+        # stiffness dQ/d(delta) = 1.5 K^(2/3) Q^(1/3), so its amplitude goes as the cube root
+        # of the ball's load, 0 where the ball is unloaded: the load the impacts meet
+        # (Strike, set by physics.derived), tabulated once when first used (_rough_table)
         self.noise_rms = d.roughness * math.sqrt(0.5 / params.dt)
         self._noise_block: tuple[int, np.ndarray] | None = None
-        if self.noise_rms > 0.0:
-            grid = np.linspace(-math.pi, math.pi, LOAD_GRID + 1)
-            q = np.array([ball_force(float(a), self.ball) for a in grid])
-            top = float(q.max())
-            self._load_grid = (grid, np.cbrt(q / top) if top > 0.0 else q)
+        self._table: tuple | None = None
+        self._every = max(1, int(round(TURN_NODE_TIME / params.dt)))
 
     def latitude(self, t: float) -> float:
         """Sine of the defect's latitude from the rolling equator at time ``t`` (s), 0 with
@@ -162,17 +203,51 @@ class BallDefect(MovingDefect):
     def meets(self, t: float) -> bool:
         return self._clock is None or abs(self.latitude(t)) <= self.track_half
 
+    def _rough_table(self) -> tuple:
+        """The rough rolling's load factor, cbrt(Q / Q_top) with Q_top the most loaded
+        position's under F_r, over the ball's angle from the resultant's line (columns)
+        and the resultant's magnitude (rows: F_r twice when constant; when the load turns
+        with the shaft, Strike.varies, TURN_LOAD_GRID intervals from its least to its
+        largest over a shaft turn). Returns (table, l0, dl, turning): ``turning`` the
+        resultant's magnitude and unwrapped angle at TURN_GRID + 1 shaft angles 0 .. 2 pi."""
+        if self._table is not None:
+            return self._table
+        grid = np.linspace(-math.pi, math.pi, LOAD_GRID + 1)
+        strike = self.strike
+        fr = None if strike is None else strike.radial_load
+        top = max(self.ball_force(float(a), self.ball, fr) for a in grid)
+        if strike is None or not strike.varies:
+            # rows alike: the magnitude read is 0, row 0
+            turning, loads, l0, dl = np.zeros((2, TURN_GRID + 1)), [fr, fr], 0.0, 1.0
+        else:
+            e = np.exp(1j * np.linspace(0.0, 2.0 * math.pi, TURN_GRID + 1))
+            total = strike.radial_load + strike.share * (strike.f1 * e + strike.f2 * e * e)
+            turning = np.ascontiguousarray([np.abs(total), np.unwrap(np.angle(total))])
+            l0, l1 = float(turning[0].min()), float(turning[0].max())
+            loads = list(np.linspace(l0, l1, TURN_LOAD_GRID + 1))
+            dl = (l1 - l0) / TURN_LOAD_GRID
+        table = np.array([[self.ball_force(float(a), self.ball, None if q is None else float(q))
+                           for a in grid] for q in loads])
+        table = np.cbrt(table / top) if top > 0.0 else table
+        self._table = (table, l0, dl if dl > 0.0 else 1.0, turning)
+        return self._table
+
     def add_housing_noise(self, schedule, n0: int, n: int, a_h: np.ndarray) -> None:
         if self.noise_rms <= 0.0 or n <= 0:
             return
-        _add_rough(schedule.phase(n0, n0 + n), n0, self.ball * self.spacing,
-                   self._load_grid[1], self.noise_rms, self._normals(n0, n), a_h)
+        table, l0, dl, turning = self._rough_table()
+        e = self._every
+        _add_rough(schedule.phase(n0 // e * e, ((n0 + n - 1) // e + 1) * e), n0,
+                   self.ball * self.spacing, table, l0, dl, turning, e, self.noise_rms,
+                   self._normals(n0, n), a_h)
 
     def warm(self) -> None:
         super().warm()
         if self.noise_rms > 0.0:
             still = CageSchedule(dt=1.0, n_ref=0, psi_ref=0.0, omega_c=0.0).phase()
-            _add_rough(still, 0, 0.0, self._load_grid[1], 0.0, np.zeros(0), np.zeros(0))
+            table, _, _, turning = self._rough_table()
+            _add_rough(still, 0, 0.0, table, 0.0, 1.0, turning, 1, 0.0, np.zeros(0),
+                       np.zeros(0))
             NormalStream(0).normal(0)
 
     def _normals(self, n0: int, n: int) -> np.ndarray:
