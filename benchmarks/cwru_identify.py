@@ -68,6 +68,7 @@ SEARCH = (
     ("forcing.unbalance", 1e-5, 1e-2, True, 0.5),
     ("forcing.bearing_share", 0.0, 1.0, False, 0.15),
     ("forcing.misalignment", 0.0, 2e-4, False, 1e-5),
+    ("forcing.side_load", -500.0, 500.0, False, 20.0),
     ("bearing.ball_size_spread", 0.0, 5e-6, False, 0.5e-6),
 )
 

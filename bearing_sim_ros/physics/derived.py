@@ -129,7 +129,7 @@ def derive(params: ModelParameters) -> DerivedConstants:
     forcing = _shaft_forcing(params, kin)
     strike = Strike(params.radial_load, params.forcing.bearing_share,
                     complex(forcing[1], forcing[2]), complex(forcing[3], forcing[4]),
-                    params.structure.cross_axis)
+                    params.structure.cross_axis, params.forcing.side_load)
     for fault in faults:
         fault.strike = strike
     kh, static_s, static_h, reaction = formulations.MODULES[formulation.name].load_path(

@@ -229,6 +229,10 @@ class Forcing:
                                    "(manufacturers' data)")
     misalignment_phase_deg: float = _p(0.0, "Angle of the 2X force from the load line at t = 0",
                                        "deg", -180.0, 180.0)
+    side_load: float = _p(
+        0.0, "Static load across the load line where a defect strikes (+ toward 90 deg): "
+        "the impacts and the rough rolling meet the resultant of F_r and it", "N",
+        -1e6, 1e6, "off; a coupling's static misalignment reaction or a belt's pull")
     bearing_share: float = _p(
         0.0, "Share of the shaft forcing in the bearing's load where a defect strikes: the "
         "impacts meet F_r + share x the 1X/2X force (0: the impacts meet F_r, as before)",

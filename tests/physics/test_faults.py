@@ -450,6 +450,39 @@ def test_impacts_meet_the_shaft_forcing_they_share():
     assert np.ptp(flat.impacts.force) == 0.0
 
 
+def test_a_static_side_load_turns_the_load_zone_towards_the_defect():
+    """forcing.side_load S (N, across the load line, + toward 90 deg): a defect's impacts
+    meet the resultant F_r + i S (faults/base.Strike.resultant), with no shaft forcing
+    too: each impact of a defect at 3:00 (90 deg) equals the static one of the same defect
+    turned back by arg(F_r + i S), at the load |F_r + i S|, to 1e-3 (the film stays at F_r's,
+    as above); with S = F_r the ball at 3:00 is loaded as one 45 deg from the load line is
+    without it, so the impacts are stronger than with S = 0; a negative S turns the zone
+    away (weaker, or none: 135 deg from the resultant); S = 0 leaves the strike constant
+    (Strike.varies false)."""
+    from bearing_sim_ros.physics.faults.base import Strike
+
+    assert not Strike(200.0).varies and Strike(200.0, side=10.0).varies
+    base = CWRU.with_updates({"defect.enabled": True, "defect.length": 0.1778e-3,
+                              "defect.depth": 0.2794e-3, "defect.angle_deg": 90.0,
+                              "bearing.clearance": -5e-6})
+    forces = {}
+    for side in (-200.0, 0.0, 200.0):
+        p = base.with_updates({"forcing.side_load": side})
+        chunk, _ = _run(p, [0.1])
+        ev = chunk.impacts
+        assert len(ev) >= (10 if side >= 0.0 else 0)
+        forces[side] = float(np.median(ev.force)) if len(ev) else 0.0
+        if side and len(ev):
+            turn = math.degrees(math.atan2(side, 200.0))
+            static = derive(p.with_updates({"radial_load": math.hypot(200.0, side),
+                                            "defect.angle_deg": 90.0 - turn,
+                                            "forcing.side_load": 0.0}))
+            assert ev.force == pytest.approx(static.faults[0].impact.force, rel=1e-3)
+        elif side == 0.0:
+            assert np.ptp(ev.force) == 0.0
+    assert forces[200.0] > 1.2 * forces[0.0] > 1.44 * forces[-200.0]
+
+
 def test_a_defect_opposite_the_load_zone_meets_a_rotating_load_once_per_revolution():
     """The resultant's direction (faults/base.Strike.at): with s F_u above F_r the load zone
     turns all the way round once per revolution, so a defect at 12:00 (180 deg), where the

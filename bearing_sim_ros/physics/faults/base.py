@@ -87,6 +87,7 @@ class Strike:
     f1: complex = 0j
     f2: complex = 0j
     cross_axis: float = 0.0
+    side: float = 0.0
 
     def project(self, angle: float) -> float:
         """The load-line part of a unit impact along ``angle`` (rad from the load line):
@@ -99,7 +100,14 @@ class Strike:
 
     @property
     def varies(self) -> bool:
-        return self.share > 0.0 and (self.f1 != 0 or self.f2 != 0)
+        return self.side != 0.0 or (self.share > 0.0 and (self.f1 != 0 or self.f2 != 0))
+
+    def resultant(self, theta: np.ndarray) -> np.ndarray:
+        """The load's vector (complex, N; real: along the load line) at shaft angles
+        ``theta`` (rad)."""
+        e = np.exp(1j * np.asarray(theta, dtype=np.float64))
+        return (self.radial_load + 1j * self.side) + self.share * (self.f1 * e
+                                                                    + self.f2 * e * e)
 
     def at(self, schedule: CageSchedule, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(load, direction) at times ``t`` (s): the magnitude (N, >= 0) and the angle (rad
@@ -111,8 +119,7 @@ class Strike:
         t = np.asarray(t, dtype=np.float64)
         if not self.varies:
             return np.full(t.shape, self.radial_load), np.zeros(t.shape)
-        e = np.exp(1j * schedule.shaft_angles_at(t / schedule.dt))
-        total = self.radial_load + self.share * (self.f1 * e + self.f2 * e * e)
+        total = self.resultant(schedule.shaft_angles_at(t / schedule.dt))
         return np.abs(total), np.angle(total)
 
 

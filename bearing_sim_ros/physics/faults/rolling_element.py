@@ -220,8 +220,7 @@ class BallDefect(MovingDefect):
             # rows alike: the magnitude read is 0, row 0
             turning, loads, l0, dl = np.zeros((2, TURN_GRID + 1)), [fr, fr], 0.0, 1.0
         else:
-            e = np.exp(1j * np.linspace(0.0, 2.0 * math.pi, TURN_GRID + 1))
-            total = strike.radial_load + strike.share * (strike.f1 * e + strike.f2 * e * e)
+            total = strike.resultant(np.linspace(0.0, 2.0 * math.pi, TURN_GRID + 1))
             turning = np.ascontiguousarray([np.abs(total), np.unwrap(np.angle(total))])
             l0, l1 = float(turning[0].min()), float(turning[0].max())
             loads = list(np.linspace(l0, l1, TURN_LOAD_GRID + 1))
