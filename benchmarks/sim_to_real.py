@@ -18,7 +18,11 @@
    record's vote (the majority of its windows) and the confusion matrix, printed; and the
    window accuracy without the record that item 1 shows to be unlike every other (UNLIKE:
    OR@6_14, docs/validation.md "Fault size and location"), the exception the issue's goal
-   makes for the votes, beside the figure over all.
+   makes for the votes, beside the figure over all;
+5. (one dataset) where each real record lies outside the simulated windows of its own
+   class: the features whose median over the record's windows is outside the 2.5-97.5
+   percentiles of its class's simulated windows, the forest's most important first (what
+   the simulation does not cover, feature by feature).
 
 ``--set NAME=VALUE`` (repeatable): a value of the machine block over the spec's, in every
 run (a block tried without writing it into the four CWRU files; the spec with it is written
@@ -186,6 +190,47 @@ def evaluate(X, y, rep, records, quiet: bool = False) -> dict:
             "importances": dict(zip(range(X.shape[1]), clf.feature_importances_))}
 
 
+#: the central share of a class's simulated windows a real record's feature is read
+#: against in :func:`gaps`
+GAP_RANGE = (2.5, 97.5)
+
+
+def gaps(X, y, records, names) -> dict[str, list[tuple[str, float, float, float, float]]]:
+    """Where each real record falls outside the simulation of its own class: for every
+    feature (``names``, the columns of X), the median over the record's windows against the
+    GAP_RANGE percentiles of the simulated windows of its class (y). Returns {record:
+    [(feature, the record's median, the simulated low and high, the share of simulated
+    windows below the median)]} of the features outside, in the columns' order."""
+    lo_q, hi_q = GAP_RANGE
+    out = {}
+    for name, (F, cls) in records.items():
+        sim = X[y == cls]
+        rows = []
+        if len(sim):
+            med = np.median(F, axis=0)
+            lo, hi = np.percentile(sim, [lo_q, hi_q], axis=0)
+            for j, feature in enumerate(names):
+                if med[j] < lo[j] or med[j] > hi[j]:
+                    rows.append((feature, float(med[j]), float(lo[j]), float(hi[j]),
+                                 float(np.mean(sim[:, j] < med[j]))))
+        out[name] = rows
+    return out
+
+
+def print_gaps(found: dict, importances: dict, names) -> None:
+    """:func:`gaps` per record, the forest's most important features first."""
+    rank = {names[i]: -v for i, v in importances.items()}
+    lo_q, hi_q = GAP_RANGE
+    print(f"\nwhere each record lies outside its class's simulated windows ({lo_q:g}-{hi_q:g} "
+          "percentiles; the record's median window, the forest's most important first):")
+    for name, rows in found.items():
+        rows = sorted(rows, key=lambda r: rank.get(r[0], 0.0))
+        text = "; ".join(f"{f} {m:.3g} ({a:.3g}..{b:.3g})" for f, m, a, b, _ in rows[:6])
+        more = f"; {len(rows) - 6} more" if len(rows) > 6 else ""
+        print(f"  {name:<24} {len(rows):2d} of {len(names)}" + (f": {text}{more}" if rows
+                                                                else ""))
+
+
 def draw_spec(spec: Path, seed: int | None, out: Path, sets: dict | None = None) -> Path:
     """The spec with ``seed`` (None: its own), the values of ``sets`` over its ``set`` (a
     machine block given on the command line: the same in every run, like the files' shared
@@ -285,6 +330,7 @@ def main() -> None:
 
     top = sorted(res["importances"].items(), key=lambda kv: -kv[1])[:8]
     print("most important features: " + ", ".join(f"{FEATURES[i]} {v:.3f}" for i, v in top))
+    print_gaps(gaps(X, y, records, FEATURES), res["importances"], FEATURES)
 
 
 if __name__ == "__main__":

@@ -96,3 +96,27 @@ def test_a_block_given_with_set_goes_over_the_spec_and_a_bad_one_exits_2(tmp_pat
                        capture_output=True, text=True, timeout=300)
     assert p.returncode == 2, p.stderr
     assert "mode_readin" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_the_gaps_name_the_features_a_record_has_outside_its_class():
+    """gaps(): a record's median window against the 2.5-97.5 percentiles of its own class's
+    simulated windows, feature by feature; only those outside, with the share of simulated
+    windows below the median (0 or 1 past the whole range); another class's windows do not
+    count."""
+    import sim_to_real as s2r
+
+    rng = np.random.default_rng(3)
+    sim = rng.uniform(0.0, 1.0, (1000, 3))
+    X = np.vstack([sim, sim + 10.0])
+    y = np.array(["healthy"] * 1000 + ["outer race"] * 1000)
+    inside = np.tile([0.5, 0.5, 0.5], (9, 1))
+    past = np.tile([0.5, 1.5, -0.01], (9, 1))  # feature b above its range, c just below
+    found = s2r.gaps(X, y, {"in": (inside, "healthy"), "out": (past, "healthy"),
+                            "other": (inside + 10.0, "outer race"),
+                            "wrong class": (inside, "outer race")}, ("a", "b", "c"))
+    assert found["in"] == [] and found["other"] == []
+    (b, med_b, lo_b, hi_b, below_b), (c, med_c, _, _, below_c) = found["out"]
+    assert (b, c) == ("b", "c") and med_b == 1.5 and med_c == -0.01
+    assert lo_b == pytest.approx(0.025, abs=0.02) and hi_b == pytest.approx(0.975, abs=0.02)
+    assert below_b == 1.0 and below_c == 0.0
+    assert [r[0] for r in found["wrong class"]] == ["a", "b", "c"]
