@@ -3,7 +3,7 @@
 
     .venv/bin/python benchmarks/sim_to_real.py [--spec config/datasets/cwru_sim_to_real.yaml]
         [--out datasets/sim_to_real] [--workers 2] [--window 4096] [--data ../shared/data/cwru]
-        [--high-pass HZ] [--draws N] [--set NAME=VALUE ...]
+        [--high-pass HZ] [--draws N] [--set NAME=VALUE ...] [--without NAMES]
 
 1. builds the labelled dataset of the calibrated CWRU rig with `bearing-sim dataset` (the
    spec: fault type x size x location x speed, repeats with their own seeds; a dataset
@@ -27,6 +27,10 @@
 ``--set NAME=VALUE`` (repeatable): a value of the machine block over the spec's, in every
 run (a block tried without writing it into the four CWRU files; the spec with it is written
 beside the dataset, or into each draw's directory).
+
+``--without NAMES``: the classifier without those features (comma-separated names of
+monitor/features.FEATURES), e.g. ``log_rms``, the one feature that depends on the sensor's
+calibration (a pipeline meant to run on sensors of unknown gain leaves it out).
 
 ``--draws N``: the same for N datasets, the spec's seed and the N - 1 after it (each in
 ``--out``/draw_SEED, resumed if there), one line each and their mean, least and most: the
@@ -52,7 +56,7 @@ import numpy as np
 import yaml
 
 from bearing_sim_ros.monitor.diagnosis import FAULT_TYPES
-from bearing_sim_ros.monitor.features import HIGH_PASS_HZ
+from bearing_sim_ros.monitor.features import FEATURES, HIGH_PASS_HZ
 from bearing_sim_ros.offline.cwru import RECORDS as CWRU_RECORDS
 from bearing_sim_ros.physics.faults import REGISTRY
 
@@ -231,6 +235,19 @@ def print_gaps(found: dict, importances: dict, names) -> None:
                                                                 else ""))
 
 
+def without(X, records, names, drop) -> tuple:
+    """(X, records, names) without the features ``drop`` (names of monitor/features.FEATURES;
+    an unknown one: ValueError): a classifier that does not see them, e.g. ``log_rms``, the
+    one feature that depends on the sensor's calibration."""
+    unknown = sorted(set(drop) - set(names))
+    if unknown:
+        raise ValueError(f"--without {','.join(unknown)}: not a feature (one of "
+                         f"{', '.join(names)})")
+    keep = np.array([n not in drop for n in names])
+    return (X[:, keep], {k: (F[:, keep], c) for k, (F, c) in records.items()},
+            tuple(n for n, k in zip(names, keep) if k))
+
+
 def draw_spec(spec: Path, seed: int | None, out: Path, sets: dict | None = None) -> Path:
     """The spec with ``seed`` (None: its own), the values of ``sets`` over its ``set`` (a
     machine block given on the command line: the same in every run, like the files' shared
@@ -284,7 +301,8 @@ def draws(a, n: int) -> None:
         out = Path(a.out).resolve() / f"draw_{seed}"
         build_dataset(draw_spec(Path(a.spec), seed, out, a.sets), out / "dataset", a.workers)
         X, y, rep, _ = simulated(out / "dataset", a.window, a.high_pass)
-        res = evaluate(X, y, rep, records, quiet=True)
+        X, records_used, _ = without(X, records, FEATURES, a.drop)
+        res = evaluate(X, y, rep, records_used, quiet=True)
         wrong = [name for name, (c, v, _) in res["votes"].items() if c != v]
         rows.append((res["real_accuracy"], res["real_accuracy_like"],
                      len(res["votes"]) - len(wrong)))
@@ -311,9 +329,17 @@ def main() -> None:
                         "0: the raw windows)")
     p.add_argument("--draws", type=int, default=0, metavar="N",
                    help="the benchmark over N datasets, the spec's seed and the N - 1 after")
+    p.add_argument("--without", default="", metavar="NAMES",
+                   help="comma-separated features the classifier does not see (e.g. log_rms, "
+                        "the one that depends on the sensor's calibration)")
     add_set_option(p)
     a = p.parse_args()
     a.sets = parse_sets(p, a.set)
+    a.drop = tuple(filter(None, a.without.split(",")))
+    try:
+        without(np.zeros((0, len(FEATURES))), {}, FEATURES, a.drop)
+    except ValueError as e:
+        p.error(str(e))
     print(f"{time.strftime('%Y-%m-%d %H:%M')}, {platform.node()}, {os.cpu_count()} cores")
     if a.draws > 0:
         draws(a, a.draws)
@@ -322,15 +348,14 @@ def main() -> None:
     t0 = time.monotonic()
     X, y, rep, _ = simulated(Path(a.out), a.window, a.high_pass)
     records = real(Path(a.data), a.window, a.high_pass)
+    X, records, names = without(X, records, FEATURES, a.drop)
     print(f"features: {len(y)} simulated windows ({dict(Counter(y))}), "
           f"{sum(len(F) for F, _ in records.values())} real windows of {len(records)} "
           f"records, {a.window} samples each ({time.monotonic() - t0:.0f} s)")
     res = evaluate(X, y, rep, records)
-    from bearing_sim_ros.monitor.features import FEATURES
-
     top = sorted(res["importances"].items(), key=lambda kv: -kv[1])[:8]
-    print("most important features: " + ", ".join(f"{FEATURES[i]} {v:.3f}" for i, v in top))
-    print_gaps(gaps(X, y, records, FEATURES), res["importances"], FEATURES)
+    print("most important features: " + ", ".join(f"{names[i]} {v:.3f}" for i, v in top))
+    print_gaps(gaps(X, y, records, names), res["importances"], names)
 
 
 if __name__ == "__main__":

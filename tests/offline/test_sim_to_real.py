@@ -120,3 +120,29 @@ def test_the_gaps_name_the_features_a_record_has_outside_its_class():
     assert lo_b == pytest.approx(0.025, abs=0.02) and hi_b == pytest.approx(0.975, abs=0.02)
     assert below_b == 1.0 and below_c == 0.0
     assert [r[0] for r in found["wrong class"]] == ["a", "b", "c"]
+
+
+def test_without_leaves_the_named_features_out_and_refuses_an_unknown_one(tmp_path):
+    """--without NAMES: the simulated and the real windows lose the same columns, the names
+    follow; a name that is not a feature ends the benchmark with exit 2 and its message."""
+    import subprocess
+    import sys
+
+    import sim_to_real as s2r
+
+    from bearing_sim_ros.monitor.features import FEATURES
+
+    X = np.arange(2 * len(FEATURES), dtype=float).reshape(2, -1)
+    records = {"r": (X + 100.0, "healthy")}
+    Xw, rw, names = s2r.without(X, records, FEATURES, ("log_rms", "band_5"))
+    assert names == tuple(n for n in FEATURES if n not in ("log_rms", "band_5"))
+    keep = [FEATURES.index(n) for n in names]
+    np.testing.assert_array_equal(Xw, X[:, keep])
+    np.testing.assert_array_equal(rw["r"][0], X[:, keep] + 100.0)
+    with pytest.raises(ValueError, match="log_rsm"):
+        s2r.without(X, records, FEATURES, ("log_rsm",))
+    p = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "sim_to_real.py"), "--out",
+                        str(tmp_path / "ds"), "--without", "log_rsm"],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 2 and "log_rsm" in p.stderr and "Traceback" not in p.stderr
+    assert not (tmp_path / "ds").exists()
