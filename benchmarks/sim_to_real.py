@@ -237,13 +237,15 @@ def print_gaps(found: dict, importances: dict, names) -> None:
 
 def without(X, records, names, drop) -> tuple:
     """(X, records, names) without the features ``drop`` (names of monitor/features.FEATURES;
-    an unknown one: ValueError): a classifier that does not see them, e.g. ``log_rms``, the
-    one feature that depends on the sensor's calibration."""
+    an unknown one, or all of them: ValueError): a classifier that does not see them, e.g.
+    ``log_rms``, the one feature that depends on the sensor's calibration."""
     unknown = sorted(set(drop) - set(names))
     if unknown:
         raise ValueError(f"--without {','.join(unknown)}: not a feature (one of "
                          f"{', '.join(names)})")
     keep = np.array([n not in drop for n in names])
+    if not keep.any():
+        raise ValueError("--without: every feature left out, the classifier would see none")
     return (X[:, keep], {k: (F[:, keep], c) for k, (F, c) in records.items()},
             tuple(n for n, k in zip(names, keep) if k))
 

@@ -124,7 +124,8 @@ def test_the_gaps_name_the_features_a_record_has_outside_its_class():
 
 def test_without_leaves_the_named_features_out_and_refuses_an_unknown_one(tmp_path):
     """--without NAMES: the simulated and the real windows lose the same columns, the names
-    follow; a name that is not a feature ends the benchmark with exit 2 and its message."""
+    follow; a name that is not a feature (or leaving out all of them) ends the benchmark
+    with exit 2 and its message."""
     import subprocess
     import sys
 
@@ -141,6 +142,8 @@ def test_without_leaves_the_named_features_out_and_refuses_an_unknown_one(tmp_pa
     np.testing.assert_array_equal(rw["r"][0], X[:, keep] + 100.0)
     with pytest.raises(ValueError, match="log_rsm"):
         s2r.without(X, records, FEATURES, ("log_rsm",))
+    with pytest.raises(ValueError, match="every feature"):
+        s2r.without(X, records, FEATURES, FEATURES)
     p = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "sim_to_real.py"), "--out",
                         str(tmp_path / "ds"), "--without", "log_rsm"],
                        capture_output=True, text=True, timeout=300)
