@@ -686,8 +686,8 @@ def test_rough_rolling_meets_the_load_that_turns_with_the_shaft():
     resultant's line under the resultant and Q_top the most loaded position's under F_r,
     is unit white noise within 3 % (the table's bilinear reading) wherever the ball carries
     a tenth of Q_top or more, and within 5 % in the quarter of the steps where the resultant
-    is largest and in the quarter where it is smallest; the load under F_r alone leaves it
-    10 % or more too strong in the first, too weak in the second."""
+    is largest and in the quarter where it is smallest; read against the load under F_r
+    alone, it is 10 % or more stronger in the first and weaker in the second."""
     sigma = 0.02
     base = HEALTHY.with_updates({**BALL, "ball_defect.length": 0.1e-3,
                                  "forcing.unbalance": 2e-3, "forcing.bearing_share": 1.0})
