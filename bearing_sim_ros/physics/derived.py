@@ -16,7 +16,7 @@ from . import contact, formulations, lubrication
 from .faults import BallDefect, Fault, InnerRaceDefect, OuterRaceDefect
 from .faults.base import Strike
 from .faults.outer_race import ABSENT
-from .kernels.quasi_static import ball_force, quasi_static
+from .kernels.quasi_static import ball_force, ball_force_grid, quasi_static
 from .kernels.types import BearingConstants, DynamicsConstants
 from .kinematics import Kinematics, kinematics
 from .parameters import ModelParameters
@@ -121,8 +121,7 @@ def derive(params: ModelParameters) -> DerivedConstants:
     if d.enabled:
         deltas = ball_deviations(params)
         outer = OuterRaceDefect(params, kin, kn_def, kn_edge,
-                                lambda psi, i=0, load=None: _ball_force(healthy, psi, deltas, i,
-                                                                        load), kn)
+                                BallLoad(healthy, deltas), kn)
         faults = (outer,)
         bearing = healthy._replace(outer=outer.constants)
     faults += _moving_faults(params, kin, e_eff, kn_i, kn_o, kn, bearing)
@@ -153,9 +152,7 @@ def _moving_faults(params: ModelParameters, kin: Kinematics, e_eff: float, kn_i:
     paper = params.contact.calibration == "paper"
     deltas = ball_deviations(params)
 
-    def force(angle: float, ball: int = 0, load: float | None = None) -> float:
-        return _ball_force(bearing, angle, deltas, ball, load)
-
+    force = BallLoad(bearing, deltas)
     out: list[Fault] = []
 
     def edge(radius: float, groove: float) -> float:
@@ -219,13 +216,26 @@ def ball_deviations(params: ModelParameters) -> np.ndarray:
     return rng.standard_normal(b.n_balls) * b.ball_size_spread
 
 
-def _ball_force(k: BearingConstants, psi: float, deltas: np.ndarray | None = None,
-                ball: int = 0, load: float | None = None) -> float:
+class BallLoad:
     """Quasi-static load (N) of ball ``ball`` (0-based) standing at angle psi: the bearing's
-    balls at psi + (j - ball) phi_s (Eq. 22) under the radial load ``load`` (None: F_r).
-    With diameter deviations, ball j's offset is smaller by delta_j / 2 (a larger ball
-    closes the clearance); compiled (kernels/quasi_static.ball_force): a stream with
-    varying loads solves it at every impact."""
-    d = np.zeros(k.n_balls) if deltas is None else deltas
-    return float(ball_force(float(psi), k, d, int(ball),
-                            float(k.radial_load if load is None else load)))
+    balls at psi + (j - ball) phi_s (Eq. 22) under the radial load ``load`` (None: F_r), the
+    BallForce the faults call. With diameter deviations, ball j's offset is smaller by
+    delta_j / 2 (a larger ball closes the clearance); compiled (kernels/quasi_static.
+    ball_force): a stream with varying loads solves it at every impact. :meth:`grid`: the
+    same over a grid of angles and loads, in one compiled loop."""
+
+    def __init__(self, k: BearingConstants, deltas: np.ndarray | None = None) -> None:
+        self.k = k
+        self.deltas = np.zeros(k.n_balls) if deltas is None else deltas
+
+    def __call__(self, psi: float, ball: int = 0, load: float | None = None) -> float:
+        k = self.k
+        return float(ball_force(float(psi), k, self.deltas, int(ball),
+                                float(k.radial_load if load is None else load)))
+
+    def grid(self, psis: np.ndarray, loads: np.ndarray, ball: int = 0) -> np.ndarray:
+        """[load, angle] -> the load of ball ``ball`` at each angle under each load."""
+        psis, loads = (np.ascontiguousarray(v, dtype=np.float64) for v in (psis, loads))
+        out = np.empty((loads.shape[0], psis.shape[0]))
+        ball_force_grid(psis, loads, self.k, self.deltas, int(ball), out)
+        return out

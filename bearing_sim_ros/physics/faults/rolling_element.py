@@ -215,18 +215,26 @@ class BallDefect(MovingDefect):
         grid = np.linspace(-math.pi, math.pi, LOAD_GRID + 1)
         strike = self.strike
         fr = None if strike is None else strike.radial_load
-        top = max(self.ball_force(float(a), self.ball, fr) for a in grid)
+        force = self.ball_force
+        if hasattr(force, "grid"):  # physics.derived.BallLoad: the table in one compiled loop
+            fr_n = force.k.radial_load if fr is None else fr
+            table_of = lambda loads: force.grid(grid, loads, self.ball)  # noqa: E731
+        else:
+            fr_n = fr
+            table_of = lambda loads: np.array([[force(float(a), self.ball, float(q))  # noqa: E731
+                                                for a in grid] for q in loads])
         if strike is None or not strike.varies:
             # rows alike: the magnitude read is 0, row 0
-            turning, loads, l0, dl = np.zeros((2, TURN_GRID + 1)), [fr, fr], 0.0, 1.0
+            turning, l0, dl = np.zeros((2, TURN_GRID + 1)), 0.0, 1.0
+            table = table_of([fr_n, fr_n])
+            top = float(table[0].max())
         else:
             total = strike.resultant(np.linspace(0.0, 2.0 * math.pi, TURN_GRID + 1))
             turning = np.ascontiguousarray([np.abs(total), np.unwrap(np.angle(total))])
             l0, l1 = float(turning[0].min()), float(turning[0].max())
-            loads = list(np.linspace(l0, l1, TURN_LOAD_GRID + 1))
             dl = (l1 - l0) / TURN_LOAD_GRID
-        table = np.array([[self.ball_force(float(a), self.ball, None if q is None else float(q))
-                           for a in grid] for q in loads])
+            table = table_of(np.linspace(l0, l1, TURN_LOAD_GRID + 1))
+            top = float(table_of([fr_n])[0].max())
         table = np.cbrt(table / top) if top > 0.0 else table
         self._table = (table, l0, dl if dl > 0.0 else 1.0, turning)
         return self._table

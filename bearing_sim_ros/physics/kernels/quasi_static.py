@@ -365,6 +365,15 @@ def ball_force(psi, k, deltas, ball, load):
 
 
 @njit(cache=True)
+def ball_force_grid(psis, loads, k, deltas, ball, out):
+    """out[a, b] = :func:`ball_force` at angle psis[b] under the load loads[a] (a table at
+    compiled speed: a ball's rough rolling tabulates its load over angle and load)."""
+    for a in range(loads.shape[0]):
+        for b in range(psis.shape[0]):
+            out[a, b] = ball_force(psis[b], k, deltas, ball, loads[a])
+
+
+@njit(cache=True)
 def ball_loads(psi, k, cosv, offv, knv, out_force):
     """Per-ball contact force (N) at cage angle ``psi`` into ``out_force``; returns x."""
     x = quasi_static(psi, k, -1.0, cosv, offv, knv)[0]
