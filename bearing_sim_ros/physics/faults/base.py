@@ -70,7 +70,7 @@ class Fault(ABC):
 #: the healthy bearing's load (N) on a ball standing at an angle from the load line
 #: (``ball_force(angle, ball=0, load=None)``, ``ball`` its 0-based index: the balls may differ
 #: in size, bearing.ball_size_spread; ``load`` the bearing's radial load, None: F_r), from
-#: physics.derived
+#: physics.derived (a BallLoad: also ``grid(angles, loads, ball)``, the same over a grid)
 BallForce = Callable[..., float]
 
 

@@ -91,11 +91,12 @@ def _add_rough(ph, n0, offset, table, l0, dl, turning, every, rms, noise, a_h):
     psi_ref, w_dt, n_ref, w_acc, slip, u_ref = ph.psi_ref, ph.w_dt, ph.n_ref, ph.w_acc, \
         ph.slip, ph.u_ref
     knot_steps, knot0, cum, xi = ph.knot_steps, ph.knot0, ph.cum, ph.xi
+    th_ref, ws_dt, ws_acc = ph.th_ref, ph.ws_dt, ph.ws_acc
     for m in range(first, last + 1):
         s = m * every
         psi = cage_angle_of(psi_ref, w_dt, n_ref, w_acc, slip, u_ref, knot_steps, knot0,
                             cum, xi, s)
-        th = shaft_angle_of(ph.th_ref, ph.ws_dt, ph.ws_acc, n_ref, float(s))
+        th = shaft_angle_of(th_ref, ws_dt, ws_acc, n_ref, float(s))
         nodes[m - first] = _rough_factor(psi, th, offset, table, l0, dl, turning)
     inv = 1.0 / every
     i = 0
@@ -213,28 +214,19 @@ class BallDefect(MovingDefect):
         if self._table is not None:
             return self._table
         grid = np.linspace(-math.pi, math.pi, LOAD_GRID + 1)
-        strike = self.strike
-        fr = None if strike is None else strike.radial_load
-        force = self.ball_force
-        if hasattr(force, "grid"):  # physics.derived.BallLoad: the table in one compiled loop
-            fr_n = force.k.radial_load if fr is None else fr
-            table_of = lambda loads: force.grid(grid, loads, self.ball)  # noqa: E731
-        else:
-            fr_n = fr
-            table_of = lambda loads: np.array([[force(float(a), self.ball, float(q))  # noqa: E731
-                                                for a in grid] for q in loads])
+        force, strike = self.ball_force, self.strike  # a physics.derived.BallLoad
+        under_fr = force.grid(grid, [force.k.radial_load], self.ball)
+        top = float(under_fr.max())
         if strike is None or not strike.varies:
             # rows alike: the magnitude read is 0, row 0
             turning, l0, dl = np.zeros((2, TURN_GRID + 1)), 0.0, 1.0
-            table = table_of([fr_n, fr_n])
-            top = float(table[0].max())
+            table = np.vstack([under_fr, under_fr])
         else:
             total = strike.resultant(np.linspace(0.0, 2.0 * math.pi, TURN_GRID + 1))
             turning = np.ascontiguousarray([np.abs(total), np.unwrap(np.angle(total))])
             l0, l1 = float(turning[0].min()), float(turning[0].max())
             dl = (l1 - l0) / TURN_LOAD_GRID
-            table = table_of(np.linspace(l0, l1, TURN_LOAD_GRID + 1))
-            top = float(table_of([fr_n])[0].max())
+            table = force.grid(grid, np.linspace(l0, l1, TURN_LOAD_GRID + 1), self.ball)
         table = np.cbrt(table / top) if top > 0.0 else table
         self._table = (table, l0, dl if dl > 0.0 else 1.0, turning)
         return self._table
