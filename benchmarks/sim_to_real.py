@@ -235,10 +235,9 @@ def print_gaps(found: dict, importances: dict, names) -> None:
                                                                 else ""))
 
 
-def without(X, records, names, drop) -> tuple:
-    """(X, records, names) without the features ``drop`` (names of monitor/features.FEATURES;
-    an unknown one, or all of them: ValueError): a classifier that does not see them, e.g.
-    ``log_rms``, the one feature that depends on the sensor's calibration."""
+def kept(names, drop) -> np.ndarray:
+    """Which of ``names`` (monitor/features.FEATURES) stay when ``drop`` is left out; an
+    unknown name, or all of them: ValueError."""
     unknown = sorted(set(drop) - set(names))
     if unknown:
         raise ValueError(f"--without {','.join(unknown)}: not a feature (one of "
@@ -246,6 +245,14 @@ def without(X, records, names, drop) -> tuple:
     keep = np.array([n not in drop for n in names])
     if not keep.any():
         raise ValueError("--without: every feature left out, the classifier would see none")
+    return keep
+
+
+def without(X, records, names, drop) -> tuple:
+    """(X, records, names) without the features ``drop`` (:func:`kept`): a classifier that
+    does not see them, e.g. ``log_rms``, the one feature that depends on the sensor's
+    calibration."""
+    keep = kept(names, drop)
     return (X[:, keep], {k: (F[:, keep], c) for k, (F, c) in records.items()},
             tuple(n for n, k in zip(names, keep) if k))
 
@@ -339,7 +346,7 @@ def main() -> None:
     a.sets = parse_sets(p, a.set)
     a.drop = tuple(filter(None, a.without.split(",")))
     try:
-        without(np.zeros((0, len(FEATURES))), {}, FEATURES, a.drop)
+        kept(FEATURES, a.drop)
     except ValueError as e:
         p.error(str(e))
     print(f"{time.strftime('%Y-%m-%d %H:%M')}, {platform.node()}, {os.cpu_count()} cores")
