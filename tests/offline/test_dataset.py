@@ -291,12 +291,19 @@ def _tree(root):
     return out
 
 
+#: the kill instants of each format: (runs complete, then seconds after the next run's
+#: temporary appeared); the first run's file at once in both, then one later instant each
+#: (three instants in each format took a minute per format, most of it processes starting)
+KILLS = {"parquet": ((0, 0.0), (5, 0.08)), "mcap": ((0, 0.0), (2, 0.03))}
+
+
 @pytest.mark.parametrize("fmt", ["parquet", "mcap"])
 def test_killed_while_a_run_is_written_then_rerun(tmp_path, fmt):
     """Issue 29, item 4: `bearing-sim dataset` (one worker) SIGKILLed, process group and
-    all, while a run's file is being written (its temporary exists), at a few instants; no
-    file left counts as done unless it checks out, the rerun redoes exactly the runs not
-    verified after the kill, and the final files equal an undisturbed sweep's."""
+    all, while a run's file is being written (its temporary exists), at two instants of
+    each format (KILLS); no file left counts as done unless it checks out, the rerun redoes
+    exactly the runs not verified after the kill, and the final files equal an undisturbed
+    sweep's."""
     from bearing_sim_ros.offline.dataset.run import verified
 
     spec_path = _spec(tmp_path, SMALL.replace("FORMAT", fmt))
@@ -305,7 +312,7 @@ def test_killed_while_a_run_is_written_then_rerun(tmp_path, fmt):
     assert run_sweep(spec, ref, workers=1).done == len(spec.runs) == 8
     want = _tree(ref)
     cut = []
-    for k, (after_done, delay) in enumerate(((0, 0.0), (2, 0.03), (5, 0.08))):
+    for k, (after_done, delay) in enumerate(KILLS[fmt]):
         out = tmp_path / f"out{k}"
         cmd = [sys.executable, "-m", "bearing_sim_ros.cli", "dataset", str(spec_path),
                "--out", str(out), "--workers", "1", "--quiet"]
