@@ -11,7 +11,9 @@ points of the energy above 1 kHz, and the envelope spectrum's lines over its flo
 fault frequency, 1X and FTF. Tolerances: kurtosis and crest factor +-50 %, energy median
 +-15 %, envelope ratios within a factor 3, rms within a factor 2. ``--set`` changes the
 shared parameters of all four (the structure, noise, load, slip; never per record). Prints
-the table and how many figures are within tolerance; ``--seeds N`` then runs the scenarios
+the table and how many figures are within tolerance (with ``--all`` also how far each
+record's kurtosis follows its 1X line: Spearman's rank correlation, real and simulated);
+``--seeds N`` then runs the scenarios
 N more times, every random process (offline.cwru.seed_set: the sensor's noise, the
 slip, the machine's vibration, the ball's wander and rough rolling, the ball set's sizes)
 seeded 1..N, and prints how often each figure is within and the range of its deviation
@@ -30,6 +32,7 @@ from bearing_sim_ros.offline.cwru import (
     FIGURES,
     RECORDS,
     compare,
+    impulsiveness,
     process_pool,
     seed_set,
     shared_parameters,
@@ -55,6 +58,19 @@ def print_table(results) -> int:
         ok += sum(c.within)
         print(f"{'':18s} within tolerance (rms kurt crest E50 env fault 1X FTF): {marks}")
     return ok
+
+
+def print_impulsiveness(results) -> None:
+    """Spearman's rank correlation of kurtosis with the envelope's 1X line over the faulty
+    records, real and simulated: over all of them and over the outer races (whose defect
+    stands still, so only the loading modulates its strikes)."""
+    for label, kinds in (("faulty records", None), ("outer races", ("outer race",))):
+        cells = []
+        for side in ("real", "sim"):
+            rho, n = impulsiveness(results, side, kinds)
+            cells.append(f"{side} {rho:+.2f}")
+        print(f"kurtosis against the 1X line, rank correlation over the {n} {label}: "
+              + ", ".join(cells))
 
 
 def print_seeds(results_by_seed) -> None:
@@ -102,6 +118,8 @@ def main() -> None:
         results = compare(DATA, CONFIG, overrides, a.seconds, pool, cases)
         ok = print_table(results)
         print(f"{ok} of {7 * len(results)} figures within tolerance", flush=True)
+        if a.all:
+            print_impulsiveness(results)
         if a.seeds > 0:
             print_seeds([compare(DATA, CONFIG, {**overrides, **seed_set(s)}, a.seconds, pool,
                                  cases) for s in range(1, a.seeds + 1)])

@@ -18,7 +18,7 @@ import multiprocessing as mp
 from concurrent.futures import Executor, ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
 
@@ -126,6 +126,24 @@ class Comparison:
         return tuple(abs(e) <= 1.0 for e in self.errors)
 
 
+def impulsiveness(results: Sequence[Comparison], side: str = "real",
+                  kinds: Iterable[str] | None = None) -> tuple[float, int]:
+    """(Spearman's rank correlation, count) of the kurtosis with the envelope's 1X line
+    over the faulty records of ``results`` (those of ``kinds``, default every fault),
+    of the real records (``side`` "real") or of the simulation ("sim"): how far a
+    record's impulsiveness follows its once-per-revolution modulation (docs/validation.md,
+    "The records' impulsiveness follows their 1X line"). NaN with fewer than three."""
+    from scipy.stats import spearmanr
+
+    keep = [c for c in results if c.case.kind != "healthy"
+            and (kinds is None or c.case.kind in tuple(kinds))]
+    if len(keep) < 3:
+        return math.nan, len(keep)
+    sig = [getattr(c, side) for c in keep]
+    rho = spearmanr([g.kurtosis for g in sig], [g.env_1x for g in sig])[0]
+    return float(rho), len(keep)
+
+
 def scenario_parameters(case: Case, config_dir: Path,
                         overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """The case's flat parameters: its file, the record's own fault (size, position), then
@@ -222,5 +240,6 @@ def shared_parameters(config_dir: Path) -> dict[str, Any]:
 
 
 __all__ = ["CASES", "RECORDS", "Case", "Comparison", "FAULT_GROUPS", "FIGURES", "OWN", "compare",
-           "compare_case", "error", "fault_frequency", "figures", "frequencies", "process_pool",
+           "compare_case", "error", "fault_frequency", "figures", "frequencies", "impulsiveness",
+           "process_pool",
            "scenario_parameters", "seed_set", "shared_parameters", "simulate"]

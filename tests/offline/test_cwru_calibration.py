@@ -15,7 +15,10 @@ from bearing_sim_ros.config.scenario import scenario_from_flat
 from bearing_sim_ros.offline.cwru import (
     CASES,
     FIGURES,
+    RECORDS,
+    Comparison,
     compare_case,
+    impulsiveness,
     scenario_parameters,
     shared_parameters,
     simulate,
@@ -91,3 +94,30 @@ def test_a_process_pool_gives_the_same_figures_in_the_same_order():
     assert [c.case for c in pooled] == list(CASES)
     assert [c.errors for c in pooled] == [c.errors for c in alone]
     assert [c.errors for c in other] != [c.errors for c in alone]
+
+
+def test_impulsiveness_is_the_rank_correlation_of_kurtosis_with_the_1x_line():
+    """offline.cwru.impulsiveness on known answers: Spearman's rho of the kurtosis with the
+    envelope's 1X line over the faulty records (the healthy one left out), of the side
+    asked for, of the kinds asked for; NaN below three records."""
+    from bearing_sim_ros.monitor.signature import Signature
+
+    def sig(kurtosis, env_1x):
+        return Signature(1.0, kurtosis, 5.0, (1e3, 2e3, 3e3), 10.0, env_1x, 5.0, (1e3, 4e3))
+
+    faulty = [c for c in RECORDS if c.kind != "healthy"][:5]
+    normal = next(c for c in RECORDS if c.kind == "healthy")
+    ranks = [(3.0, 11.0), (4.2, 18.0), (7.6, 49.0), (21.0, 174.0), (35.0, 253.0)]
+    res = [Comparison(c, sig(k, x), sig(k, 300.0 - x)) for c, (k, x) in zip(faulty, ranks)]
+    res.append(Comparison(normal, sig(100.0, 1.0), sig(100.0, 1.0)))  # would break the order
+    assert impulsiveness(res) == (pytest.approx(1.0), 5)
+    assert impulsiveness(res, "sim") == (pytest.approx(-1.0), 5)
+    kinds = {c.kind for c in faulty}
+    assert impulsiveness(res, kinds=kinds)[1] == 5
+    others = {c.kind for c in RECORDS} - kinds - {"healthy"}
+    assert impulsiveness(res, kinds=others)[1] == 0
+    swapped = res[:3] + [Comparison(faulty[3], sig(35.0, 174.0), sig(1, 1)),
+                         Comparison(faulty[4], sig(21.0, 253.0), sig(1, 1))]
+    assert impulsiveness(swapped)[0] == pytest.approx(0.9)  # one swap of five: 1 - 6 * 2 / 120
+    rho, n = impulsiveness(res[:2])
+    assert n == 2 and rho != rho
