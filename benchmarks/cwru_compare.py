@@ -13,11 +13,10 @@ fault frequency, 1X and FTF. Tolerances: kurtosis and crest factor +-50 %, energ
 shared parameters of all four (the structure, noise, load, slip; never per record). Prints
 the table and how many figures are within tolerance (with ``--all`` also how far each
 record's kurtosis follows its 1X line: Spearman's rank correlation, real and simulated);
-``--seeds N`` then runs the scenarios
-N more times, every random process (offline.cwru.seed_set: the sensor's noise, the
-slip, the machine's vibration, the ball's wander and rough rolling, the ball set's sizes)
-seeded 1..N, and prints how often each figure is within and the range of its deviation
-(in units of its tolerance).
+``--seeds N`` then runs the scenarios N more times, every random process
+(offline.cwru.seed_set: the sensor's noise, the slip, the machine's vibration, the ball's
+wander and rough rolling, the ball set's sizes) seeded 1..N, and prints how often each
+figure is within and the range of its deviation (in units of its tolerance).
 """
 
 from __future__ import annotations

@@ -135,8 +135,9 @@ def impulsiveness(results: Sequence[Comparison], side: str = "real",
     "The records' impulsiveness follows their 1X line"). NaN with fewer than three."""
     from scipy.stats import spearmanr
 
+    kinds = None if kinds is None else tuple(kinds)  # once: an iterator is read once
     keep = [c for c in results if c.case.kind != "healthy"
-            and (kinds is None or c.case.kind in tuple(kinds))]
+            and (kinds is None or c.case.kind in kinds)]
     if len(keep) < 3:
         return math.nan, len(keep)
     sig = [getattr(c, side) for c in keep]
@@ -241,5 +242,4 @@ def shared_parameters(config_dir: Path) -> dict[str, Any]:
 
 __all__ = ["CASES", "RECORDS", "Case", "Comparison", "FAULT_GROUPS", "FIGURES", "OWN", "compare",
            "compare_case", "error", "fault_frequency", "figures", "frequencies", "impulsiveness",
-           "process_pool",
-           "scenario_parameters", "seed_set", "shared_parameters", "simulate"]
+           "process_pool", "scenario_parameters", "seed_set", "shared_parameters", "simulate"]

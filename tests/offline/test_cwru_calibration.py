@@ -113,7 +113,7 @@ def test_impulsiveness_is_the_rank_correlation_of_kurtosis_with_the_1x_line():
     assert impulsiveness(res) == (pytest.approx(1.0), 5)
     assert impulsiveness(res, "sim") == (pytest.approx(-1.0), 5)
     kinds = {c.kind for c in faulty}
-    assert impulsiveness(res, kinds=kinds)[1] == 5
+    assert impulsiveness(res, kinds=iter(kinds))[1] == 5  # an iterator of kinds too
     others = {c.kind for c in RECORDS} - kinds - {"healthy"}
     assert impulsiveness(res, kinds=others)[1] == 0
     swapped = res[:3] + [Comparison(faulty[3], sig(35.0, 174.0), sig(1, 1)),
