@@ -100,8 +100,16 @@ class Transmission:
                               "no source: where the CWRU normal record's lines are (4.0-4.4 kHz)",
                               lo_open=True)
     band_noise_damping: float = _p(0.03, "Damping ratio zeta_n of the band (its noise "
-                                   "bandwidth is pi zeta_n f_n)", "1", 1e-4, 1.0,
+                                   "bandwidth is pi zeta_n f_n at order 1, half that at "
+                                   "order 2)", "1", 1e-4, 1.0,
                                    "no source: the CWRU normal record's lines span 360 Hz")
+    band_noise_order: int = _p(
+        1, "Order of the band's filter: its section R_n(s) applied this many times in "
+        "cascade, R_n^order (the density at f_n the same; above and below the band it falls "
+        "as (2 zeta_n f_n / f)^order in amplitude: 1, one pole's skirt, 2, two)", "1", 1, 2,
+        "1: the band as one resonance; lines such as the CWRU baseline's have no skirt, and "
+        "one pole's lifts its floor above 6 kHz (docs/validation.md, the baseline above 6 "
+        "kHz)")
     rotor_harmonics: float = _p(
         0.0, "The machine's rotor-borne harmonics at the sensor: the rms of sum_k A_k "
         "cos(k theta_s + phi_k) over the orders rotor_harmonics_low .. _high, the A_k and "

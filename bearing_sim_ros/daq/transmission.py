@@ -31,6 +31,7 @@ the structure's resonances as a real record's floor does (McFadden & Smith 1984;
 Antoni 2011, Sec. 1: the signal "is modified by the transmission path"). Vibration that
 reaches the sensor through its own path (``band_noise``: another component ringing in a
 band) is white noise through the band-pass 2 zeta_n w_n s / (s^2 + 2 zeta_n w_n s + w_n^2),
+or through two of them in cascade (``band_noise_order`` 2: its skirts fall twice as fast),
 added after the modes from its own stream.
 
 **Where it runs** (issue 27). The path is linear and time-invariant, so it commutes with the
@@ -163,7 +164,8 @@ def _biquad_path(x, noise, scale, factors, direct, gains, b, a, state, band_nois
     """The whole path at the simulation's rate in one pass, sample by sample: the machine
     noise added to x (``noise`` empty: none), direct x plus each mode's gain times its
     biquad (up to N_MODES, state in registers), plus the band noise's source through its
-    biquad (``band_noise`` empty: none); ``factors`` the modulation (empty: 1). The sums of
+    biquad, or its two in cascade (rows of bb, ba; ``band_noise`` empty: none);
+    ``factors`` the modulation (empty: 1). The sums of
     :func:`_add_noise` and :func:`_sections` in their order, so the same bits; the modes'
     and the band's recursions interleave (each is one long chain of dependent operations,
     which alone leaves the core idle)."""
@@ -184,9 +186,15 @@ def _biquad_path(x, noise, scale, factors, direct, gains, b, a, state, band_nois
     s00, s01, s10, s11, s20, s21 = s[0, 0], s[0, 1], s[1, 0], s[1, 1], s[2, 0], s[2, 1]
     q0, q1, q2, qa1, qa2 = z, z, z, z, z
     t0, t1 = z, z
+    r0, r1, r2, ra1, ra2 = z, z, z, z, z  # the band's second section (band_noise_order 2)
+    u0, u1 = z, z
+    band2 = band and bb.shape[0] > 1
     if band:
         q0, q1, q2, qa1, qa2 = bb[0, 0], bb[0, 1], bb[0, 2], ba[0, 1], ba[0, 2]
         t0, t1 = band_state[0, 0], band_state[0, 1]
+    if band2:
+        r0, r1, r2, ra1, ra2 = bb[1, 0], bb[1, 1], bb[1, 2], ba[1, 1], ba[1, 2]
+        u0, u1 = band_state[1, 0], band_state[1, 1]
     for i in range(x.shape[0]):
         xi = x[i]
         f = factors[i] if modulated else 1.0
@@ -214,6 +222,11 @@ def _biquad_path(x, noise, scale, factors, direct, gains, b, a, state, band_nois
             y = q0 * src + t0
             t0 = q1 * src - qa1 * y + t1
             t1 = q2 * src - qa2 * y
+            if band2:
+                w = y
+                y = r0 * w + u0
+                u0 = r1 * w - ra1 * y + u1
+                u1 = r2 * w - ra2 * y
             acc += y
         out[i] = acc
     s[0, 0], s[0, 1], s[1, 0], s[1, 1], s[2, 0], s[2, 1] = s00, s01, s10, s11, s20, s21
@@ -221,6 +234,8 @@ def _biquad_path(x, noise, scale, factors, direct, gains, b, a, state, band_nois
         state[k, 0], state[k, 1] = s[k, 0], s[k, 1]
     if band:
         band_state[0, 0], band_state[0, 1] = t0, t1
+    if band2:
+        band_state[1, 0], band_state[1, 1] = u0, u1
 
 
 #: 1 / (k (k + 1)) for the Taylor factors of cos d (k odd) and sin d (k even), multiplied
@@ -299,11 +314,12 @@ class TransmissionPath:
         self.band_rms = (config.band_noise * math.sqrt(self.rate / 2.0)
                          if config.band_noise_hz < 0.45 * self.rate else 0.0)
         if self.band_rms > 0.0:
-            bb, ba, dev = self._design([(config.band_noise_hz, config.band_noise_damping)],
-                                       band=True)
+            # band_noise_order sections of R_n, one after the other (rows of bb, ba)
+            bb, ba, dev = self._design([(config.band_noise_hz, config.band_noise_damping)]
+                                       * config.band_noise_order, band=True)
             self.deviation = max(self.deviation, dev)
             self._band_b, self._band_a = bb, ba
-            self._band_state = np.zeros((1, bb.shape[1] - 1))
+            self._band_state = np.zeros((bb.shape[0], bb.shape[1] - 1))
             self._band_noise = NormalStream(config.seed, 8)
         if self.deviation > FIT_TOLERANCE:
             raise ValueError(f"the path's sections deviate by {self.deviation:.2g} at "
@@ -392,8 +408,11 @@ class TransmissionPath:
             src = np.empty(n)
             _add_noise(np.zeros(n), self._band_noise.normal(n), self.band_rms, factors, src)
             band = np.empty(n)
-            _sections(src, 0.0, np.ones(1), self._band_b, self._band_a, self._band_state, band)
-            out += band
+            for k in range(self._band_b.shape[0]):  # the sections in cascade
+                _sections(src, 0.0, np.ones(1), self._band_b[k:k + 1], self._band_a[k:k + 1],
+                          self._band_state[k:k + 1], band)
+                src, band = band, src
+            out += src
         return self._finish(out, shaft_angle, n)
 
     def _finish(self, out: np.ndarray, shaft_angle: np.ndarray | None, n: int) -> np.ndarray:

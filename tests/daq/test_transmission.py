@@ -154,6 +154,45 @@ def test_band_noise_density_at_its_centre_and_independent_of_machine_noise():
     assert np.allclose(y2, x, rtol=0, atol=1e-12)
 
 
+@pytest.mark.parametrize("rate,fit_hz", [(48000.0, None), (125000.0, 6600.0)])
+def test_band_noise_of_order_two_keeps_its_centre_and_drops_its_skirts(rate, fit_hz):
+    """transmission.band_noise_order 2: the band-pass twice in cascade, R_n(s)^2, at the
+    simulation's rate (the compiled biquads) and at a tap (the fitted sections, exact to
+    fit_hz): the density at f_n is band_noise (Welch, +-10 %), the noise bandwidth half of
+    order 1's, pi zeta f_n / 2 (the power, +-10 %), the skirt at 1.5 f_n (6.3 kHz) below
+    order 1's by |R_n|^2 there (the continuous response, +-20 %), and any chunking gives
+    the same samples; order 1's samples are those of the single section (the default)."""
+    from scipy.signal import welch
+
+    from bearing_sim_ros.daq.transmission import continuous
+
+    d, f_n, zeta = 0.02, 4200.0, 0.03
+    band = {"transmission.band_noise": d, "transmission.band_noise_hz": f_n,
+            "transmission.band_noise_damping": zeta, "transmission.seed": 5}
+
+    def path(order):
+        cfg = DaqParameters().with_updates({**band, "transmission.band_noise_order": order})
+        return TransmissionPath(cfg.transmission, rate, fit_hz)
+
+    zeros = np.zeros(int(10 * rate))
+    one, two = path(1).apply(zeros), path(2).apply(zeros)
+    f, p1 = welch(one, rate, nperseg=int(rate / 4))
+    _, p2 = welch(two, rate, nperseg=int(rate / 4))
+    near = np.abs(f - f_n) < 20.0
+    assert np.sqrt(np.mean(p2[near])) == pytest.approx(d, rel=0.1)
+    assert np.mean(two ** 2) == pytest.approx(d * d * np.pi * zeta * f_n / 2, rel=0.1)
+    assert np.mean(one ** 2) == pytest.approx(d * d * np.pi * zeta * f_n, rel=0.1)
+    skirt = np.abs(f - 1.5 * f_n) < 200.0
+    r2 = float(np.mean(np.abs(continuous(f_n, zeta, f[skirt], band=True)) ** 2))
+    assert np.mean(p2[skirt]) / np.mean(p1[skirt]) == pytest.approx(r2, rel=0.2)
+    p = path(2)
+    cuts = (0, 7, 5000, 123457, zeros.size)
+    parts = np.concatenate([p.apply(zeros[a:b]) for a, b in zip(cuts, cuts[1:])])
+    assert np.array_equal(parts, two)
+    default = TransmissionPath(DaqParameters().with_updates(band).transmission, rate, fit_hz)
+    assert np.array_equal(default.apply(zeros), one)
+
+
 # -- where the path runs (issue 27): a tap of the DAQ's cascade ---------------------------
 
 CWRU = "config/cwru_6205_outer_race.yaml"
