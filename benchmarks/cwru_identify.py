@@ -176,6 +176,10 @@ def main() -> None:
     start = shared_parameters(a.config)
     x = dict(parse_assignment(s) for s in a.set)
     only = set(filter(None, a.only.split(",")))
+    unknown = sorted(only - {row[0] for row in SEARCH})
+    if unknown:  # a name the search does not hold would be left out without a word
+        ap.error(f"--only {','.join(unknown)}: not a searched parameter (the search holds "
+                 f"{', '.join(row[0] for row in SEARCH)})")
     space = [row for row in SEARCH if not only or row[0] in only]
     defaults = {"transmission.mode2_hz": 2700.0, "transmission.mode2_participation": 0.0,
                 "transmission.mode3_hz": 1320.0, "transmission.mode3_participation": 0.0,

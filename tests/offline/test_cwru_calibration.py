@@ -121,3 +121,18 @@ def test_impulsiveness_is_the_rank_correlation_of_kurtosis_with_the_1x_line():
     assert impulsiveness(swapped)[0] == pytest.approx(0.9)  # one swap of five: 1 - 6 * 2 / 120
     rho, n = impulsiveness(res[:2])
     assert n == 2 and rho != rho
+
+
+def test_identify_refuses_a_name_it_does_not_search():
+    """benchmarks/cwru_identify.py --only with a name outside its search space: exit 2
+    naming it and the names it searches, no traceback (it was left out without a word)."""
+    import subprocess
+    import sys
+
+    script = ROOT / "benchmarks" / "cwru_identify.py"
+    out = subprocess.run([sys.executable, str(script), "--only",
+                          "radial_load,transmission.band_noise_hz", "--budget", "1"],
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 2, out.stderr
+    assert "--only transmission.band_noise_hz: not a searched parameter" in out.stderr
+    assert "radial_load" in out.stderr and "Traceback" not in out.stderr
