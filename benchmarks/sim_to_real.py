@@ -33,7 +33,8 @@ monitor/features.FEATURES), e.g. ``log_rms``, the one feature that depends on th
 calibration (a pipeline meant to run on sensors of unknown gain leaves it out).
 
 ``--draws N``: the same for N datasets, the spec's seed and the N - 1 after it (each in
-``--out``/draw_SEED, resumed if there), one line each and their mean, least and most: the
+``--out``/draw_SEED, resumed if there), one line each and their mean, least and most, then
+each record's windows right in each draw and in how many draws its vote is right: the
 benchmark's figure is one draw of the simulated rig, and a forest's vote on a record the
 simulation does not cover moves with it.
 
@@ -301,17 +302,36 @@ def spec_of(a) -> Path:
     return draw_spec(Path(a.spec), None, out.parent / f"{out.name}.spec", a.sets)
 
 
+def record_table(seeds: list[int], votes: list[dict], sizes: dict[str, int]) -> str:
+    """Each real record over the draws: its windows right in each draw (``*``: the vote
+    wrong) and in how many draws its vote is right. ``votes``: one evaluate()["votes"] per
+    seed ({record: (class, vote, share of windows right)}); ``sizes``: each record's
+    windows."""
+    rows = ["record".ljust(26) + "true".ljust(17)
+            + "".join(str(seed).rjust(8) for seed in seeds) + "   voted right"]
+    for name, n in sizes.items():
+        cells, right = [], 0
+        for v in votes:
+            cls, vote, share = v[name]
+            right += vote == cls
+            cells.append(f"{round(share * n)}/{n}{'' if vote == cls else '*'}".rjust(8))
+        rows.append(f"{name:<26}{votes[0][name][0]:<17}" + "".join(cells)
+                    + f"   {right} of {len(votes)}")
+    return "\n".join(rows)
+
+
 def draws(a, n: int) -> None:
     """The benchmark over ``n`` datasets, seeds the spec's and the n - 1 after it."""
     first = int(yaml.safe_load(Path(a.spec).read_text()).get("seed", 0))
     records = real(Path(a.data), a.window, a.high_pass)
-    rows = []
+    rows, votes = [], []
     for seed in range(first, first + n):
         out = Path(a.out).resolve() / f"draw_{seed}"
         build_dataset(draw_spec(Path(a.spec), seed, out, a.sets), out / "dataset", a.workers)
         X, y, rep, _ = simulated(out / "dataset", a.window, a.high_pass)
         X, records_used, _ = without(X, records, FEATURES, a.drop)
         res = evaluate(X, y, rep, records_used, quiet=True)
+        votes.append(res["votes"])
         wrong = [name for name, (c, v, _) in res["votes"].items() if c != v]
         rows.append((res["real_accuracy"], res["real_accuracy_like"],
                      len(res["votes"]) - len(wrong)))
@@ -324,6 +344,9 @@ def draws(a, n: int) -> None:
           f"{acc.max() * 100:.1f}), {like.mean() * 100:.1f} % without {', '.join(UNLIKE)} "
           f"({like.min() * 100:.1f}-{like.max() * 100:.1f}); records voted right "
           f"{right.min():.0f}-{right.max():.0f}")
+    print("\neach record's windows right in each draw (* its vote wrong):")
+    print(record_table(list(range(first, first + n)), votes,
+                       {name: len(F) for name, (F, _) in records.items()}))
 
 
 def main() -> None:

@@ -122,6 +122,19 @@ def test_the_gaps_name_the_features_a_record_has_outside_its_class():
     assert [r[0] for r in found["wrong class"]] == ["a", "b", "c"]
 
 
+def test_the_record_table_gives_each_draws_windows_right_and_marks_a_wrong_vote():
+    """record_table(): per record and draw the windows right (share x the record's windows,
+    rounded), ``*`` where the vote is wrong, and the draws whose vote is right."""
+    import sim_to_real as s2r
+
+    votes = [{"a": ("healthy", "healthy", 1.0), "b": ("outer race", "ball", 3 / 29)},
+             {"a": ("healthy", "ball", 5 / 14), "b": ("outer race", "outer race", 28 / 29)}]
+    rows = s2r.record_table([7, 8], votes, {"a": 14, "b": 29}).split("\n")
+    assert rows[0].split() == ["record", "true", "7", "8", "voted", "right"]
+    assert rows[1].split() == ["a", "healthy", "14/14", "5/14*", "1", "of", "2"]
+    assert rows[2].split() == ["b", "outer", "race", "3/29*", "28/29", "1", "of", "2"]
+
+
 def test_without_leaves_the_named_features_out_and_refuses_an_unknown_one(tmp_path):
     """--without NAMES: the simulated and the real windows lose the same columns, the names
     follow; a name that is not a feature (or leaving out all of them) ends the benchmark
